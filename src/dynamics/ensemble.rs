@@ -1,0 +1,278 @@
+//! The probabilistic ensemble dynamics model F (paper §III-A, eqs 1–2).
+//!
+//! N member networks share one architecture. Member n maps the normalised input (x, u) to the
+//! normalised state change: 2·D outputs, the mean μ̂ and a raw log-variance that a soft clamp
+//! bounds to `log_var_bounds`. In physical units member n predicts
+//!
+//!   x′ ~ N(x + m_Δ + s_Δ ⊙ μ̂,  diag(s_Δ² ⊙ exp(ℓ)))
+//!
+//! where (m_Δ, s_Δ) normalise Δx. The aleatoric noise is the members' variance; the
+//! disagreement between members is the epistemic part that eq (2) folds in.
+
+use super::config::EnsembleConfig;
+use super::moment_matching::moment_match;
+use super::normalizer::Normalizer;
+use crate::error::{check_finite, check_len, DataError};
+use crate::nn::{AdamConfig, MlpSpec, NativeNetwork, Network};
+use crate::rng::Rng;
+
+/// PETS' soft clamp of the log-variance into [lo, hi], and its derivative.
+#[inline]
+pub(crate) fn bounded_log_var(raw: f64, lo: f64, hi: f64) -> (f64, f64) {
+    let softplus = |z: f64| z.max(0.0) + (-z.abs()).exp().ln_1p();
+    let sigmoid = |z: f64| 1.0 / (1.0 + (-z).exp());
+    let upper = hi - softplus(hi - raw);
+    let value = lo + softplus(upper - lo);
+    let slope = sigmoid(hi - raw) * sigmoid(upper - lo);
+    (value, slope)
+}
+
+#[derive(Debug, Clone)]
+pub struct Ensemble {
+    pub(super) config: EnsembleConfig,
+    pub(super) state_dim: usize,
+    pub(super) action_dim: usize,
+    pub(super) members: Vec<NativeNetwork>,
+    pub(super) input_norm: Normalizer,
+    pub(super) output_norm: Normalizer,
+    scratch: Scratch,
+}
+
+/// Buffers reused across calls so that prediction and propagation allocate nothing once warm.
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    inputs: Vec<f64>,
+    outputs: Vec<f64>,
+    jac: Vec<f64>,
+    particles: Vec<f64>,
+    actions: Vec<f64>,
+    means: Vec<f64>,
+    vars: Vec<f64>,
+}
+
+impl Ensemble {
+    pub fn new(config: EnsembleConfig, state_dim: usize, action_dim: usize, rng: &mut Rng) -> Self {
+        let mut sizes = vec![state_dim + action_dim];
+        sizes.extend_from_slice(&config.hidden);
+        sizes.push(2 * state_dim);
+        let spec = MlpSpec::new(sizes, config.activation);
+        let adam = AdamConfig {
+            weight_decay: config.training.weight_decay,
+            ..AdamConfig::with_learning_rate(config.training.learning_rate)
+        };
+        let members = (0..config.members)
+            .map(|_| NativeNetwork::new(spec.clone(), adam, &mut rng.fork()))
+            .collect();
+        Ensemble {
+            config,
+            state_dim,
+            action_dim,
+            members,
+            input_norm: Normalizer::identity(state_dim + action_dim),
+            output_norm: Normalizer::identity(state_dim),
+            scratch: Scratch::default(),
+        }
+    }
+
+    pub fn config(&self) -> &EnsembleConfig {
+        &self.config
+    }
+    pub fn state_dim(&self) -> usize {
+        self.state_dim
+    }
+    pub fn action_dim(&self) -> usize {
+        self.action_dim
+    }
+    pub fn n_members(&self) -> usize {
+        self.members.len()
+    }
+    pub fn member_spec(&self) -> &MlpSpec {
+        self.members[0].spec()
+    }
+    /// All member parameters, member after member (the format of [`crate::nn::mlp`]).
+    pub fn member_parameters(&self, n: usize) -> &[f64] {
+        self.members[n].parameters()
+    }
+
+    fn encode_batch(&mut self, states: &[f64], actions: &[f64], batch: usize) {
+        let (d, a) = (self.state_dim, self.action_dim);
+        let n_in = d + a;
+        self.scratch.inputs.resize(n_in * batch, 0.0);
+        for s in 0..batch {
+            let row = &mut self.scratch.inputs[s * n_in..(s + 1) * n_in];
+            row[..d].copy_from_slice(&states[s * d..(s + 1) * d]);
+            row[d..].copy_from_slice(&actions[s * a..(s + 1) * a]);
+            for k in 0..n_in {
+                row[k] = (row[k] - self.input_norm.mean[k]) / self.input_norm.std[k];
+            }
+        }
+    }
+
+    /// Member n's Gaussian prediction of x′ for a batch, in physical units.
+    pub fn predict_member(
+        &mut self,
+        n: usize,
+        states: &[f64],
+        actions: &[f64],
+        batch: usize,
+        mean: &mut [f64],
+        var: &mut [f64],
+    ) {
+        let d = self.state_dim;
+        self.encode_batch(states, actions, batch);
+        self.scratch.outputs.resize(2 * d * batch, 0.0);
+        self.members[n].forward(&self.scratch.inputs, batch, &mut self.scratch.outputs);
+        let [lo, hi] = self.config.log_var_bounds;
+        for s in 0..batch {
+            let out = &self.scratch.outputs[s * 2 * d..(s + 1) * 2 * d];
+            for k in 0..d {
+                let (m, sd) = (self.output_norm.mean[k], self.output_norm.std[k]);
+                mean[s * d + k] = states[s * d + k] + m + sd * out[k];
+                let (lv, _) = bounded_log_var(out[d + k], lo, hi);
+                var[s * d + k] = sd * sd * lv.exp();
+            }
+        }
+    }
+
+    /// Eq (2) for a known state: every member predicts from (x, u) and the N Gaussians are
+    /// moment-matched. Returns μ̄ and σ̄² of x′.
+    pub fn predict(&mut self, x: &[f64], u: &[f64], mean: &mut [f64], var: &mut [f64]) {
+        let d = self.state_dim;
+        let n = self.members.len();
+        let mut means = std::mem::take(&mut self.scratch.means);
+        let mut vars = std::mem::take(&mut self.scratch.vars);
+        means.resize(n * d, 0.0);
+        vars.resize(n * d, 0.0);
+        for m in 0..n {
+            self.predict_member(
+                m,
+                x,
+                u,
+                1,
+                &mut means[m * d..(m + 1) * d],
+                &mut vars[m * d..(m + 1) * d],
+            );
+        }
+        moment_match(&means, &vars, d, mean, var);
+        self.scratch.means = means;
+        self.scratch.vars = vars;
+    }
+
+    /// Eq (2) for an uncertain state p(x) = N(μ, diag σ²): M particles per member are drawn
+    /// from p(x), member n predicts for its M particles, and all N·M Gaussians are
+    /// moment-matched into (μ̄, σ̄²).
+    pub fn propagate(
+        &mut self,
+        mu: &[f64],
+        var: &[f64],
+        u: &[f64],
+        rng: &mut Rng,
+        mean_out: &mut [f64],
+        var_out: &mut [f64],
+    ) {
+        let (d, a) = (self.state_dim, self.action_dim);
+        let m = self.config.particles;
+        let n = self.members.len();
+        let mut particles = std::mem::take(&mut self.scratch.particles);
+        let mut actions = std::mem::take(&mut self.scratch.actions);
+        let mut means = std::mem::take(&mut self.scratch.means);
+        let mut vars = std::mem::take(&mut self.scratch.vars);
+        particles.resize(m * d, 0.0);
+        actions.resize(m * a, 0.0);
+        means.resize(n * m * d, 0.0);
+        vars.resize(n * m * d, 0.0);
+        for s in 0..m {
+            actions[s * a..(s + 1) * a].copy_from_slice(u);
+        }
+        for member in 0..n {
+            for s in 0..m {
+                for k in 0..d {
+                    particles[s * d + k] = mu[k] + var[k].sqrt() * rng.normal();
+                }
+            }
+            let block = member * m * d..(member + 1) * m * d;
+            self.predict_member(
+                member,
+                &particles,
+                &actions,
+                m,
+                &mut means[block.clone()],
+                &mut vars[block],
+            );
+        }
+        moment_match(&means, &vars, d, mean_out, var_out);
+        self.scratch.particles = particles;
+        self.scratch.actions = actions;
+        self.scratch.means = means;
+        self.scratch.vars = vars;
+    }
+
+    /// x̃′ ~ N(μ̄, diag σ̄²): the sampled prediction of the paper (after eq 2).
+    pub fn sample(mean: &[f64], var: &[f64], rng: &mut Rng, out: &mut [f64]) {
+        for k in 0..mean.len() {
+            out[k] = mean[k] + var[k].sqrt() * rng.normal();
+        }
+    }
+
+    /// The ensemble mean μ̄(x, u) = 1/N Σ_n μ_n(x, u) and its exact Jacobians
+    /// f_x = ∂μ̄/∂x (D × D) and f_u = ∂μ̄/∂u (D × A), both column-major. Through the
+    /// normalisation: ∂μ̄/∂(x,u) = [I 0] + diag(s_Δ) · (1/N Σ_n J_n) · diag(1/s_in).
+    pub fn mean_jacobian(
+        &mut self,
+        x: &[f64],
+        u: &[f64],
+        next: &mut [f64],
+        fx: &mut [f64],
+        fu: &mut [f64],
+    ) {
+        let (d, a) = (self.state_dim, self.action_dim);
+        let n_in = d + a;
+        let n_out = 2 * d;
+        let n = self.members.len() as f64;
+        self.encode_batch(x, u, 1);
+        self.scratch.jac.resize(n_out * n_in, 0.0);
+        self.scratch.outputs.resize(n_out, 0.0);
+        next[..d].fill(0.0);
+        fx[..d * d].fill(0.0);
+        fu[..d * a].fill(0.0);
+        for member in &mut self.members {
+            member.input_jacobian(
+                &self.scratch.inputs,
+                1,
+                &mut self.scratch.outputs,
+                &mut self.scratch.jac,
+            );
+            for i in 0..d {
+                next[i] += self.scratch.outputs[i] / n;
+                for j in 0..n_in {
+                    let g = self.scratch.jac[j * n_out + i] / n;
+                    if j < d {
+                        fx[j * d + i] += g;
+                    } else {
+                        fu[(j - d) * d + i] += g;
+                    }
+                }
+            }
+        }
+        for i in 0..d {
+            let sd = self.output_norm.std[i];
+            next[i] = x[i] + self.output_norm.mean[i] + sd * next[i];
+            for j in 0..n_in {
+                let scale = sd / self.input_norm.std[j];
+                if j < d {
+                    fx[j * d + i] = fx[j * d + i] * scale + if i == j { 1.0 } else { 0.0 };
+                } else {
+                    fu[(j - d) * d + i] *= scale;
+                }
+            }
+        }
+    }
+
+    /// Check a state/action pair before it reaches the networks.
+    pub fn check_input(&self, x: &[f64], u: &[f64]) -> Result<(), DataError> {
+        check_len("model state", x, self.state_dim)?;
+        check_len("model action", u, self.action_dim)?;
+        check_finite("model state", x)?;
+        check_finite("model action", u)
+    }
+}

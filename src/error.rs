@@ -1,0 +1,92 @@
+//! Typed errors of the controller core, one enum per concern.
+
+use thiserror::Error;
+
+/// A configuration or model file that cannot be used. Every variant names the file and the
+/// field (as a dotted path such as `dynamics.hidden[1]`) so that the user knows what to fix.
+#[derive(Debug, Error)]
+pub enum ConfigError {
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{file}: field `{field}`: {message}")]
+    Parse {
+        file: String,
+        field: String,
+        message: String,
+    },
+    #[error("{file}: field `{field}`: {message}")]
+    Invalid {
+        file: String,
+        field: String,
+        message: String,
+    },
+}
+
+/// Data that must not be learned from or that does not fit the model.
+#[derive(Debug, Error, PartialEq)]
+pub enum DataError {
+    #[error("{what}: non-finite value {value} at index {index}")]
+    NonFinite {
+        what: &'static str,
+        index: usize,
+        value: f64,
+    },
+    #[error("{what}: expected length {expected}, got {got}")]
+    Dimension {
+        what: &'static str,
+        expected: usize,
+        got: usize,
+    },
+    #[error("{0}")]
+    Insufficient(String),
+}
+
+/// Saved bytes (checkpoints, replay buffers) that cannot be restored.
+#[derive(Debug, Error)]
+pub enum PersistError {
+    #[error("I/O error on {path}: {source}")]
+    Io {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("not a limbic {expected} file (bad magic)")]
+    BadMagic { expected: &'static str },
+    #[error("unsupported format version {found} (this build reads {supported})")]
+    Version { found: u32, supported: u32 },
+    #[error("truncated data")]
+    Truncated,
+    #[error("checksum mismatch: the data is corrupted")]
+    Checksum,
+    #[error("inconsistent data: {0}")]
+    Corrupt(String),
+}
+
+/// Reject NaN and ±Inf with the position of the first offender.
+pub fn check_finite(what: &'static str, values: &[f64]) -> Result<(), DataError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(DataError::NonFinite {
+            what,
+            index,
+            value: values[index],
+        }),
+    }
+}
+
+/// Reject a slice of the wrong length.
+pub fn check_len(what: &'static str, values: &[f64], expected: usize) -> Result<(), DataError> {
+    if values.len() == expected {
+        Ok(())
+    } else {
+        Err(DataError::Dimension {
+            what,
+            expected,
+            got: values.len(),
+        })
+    }
+}

@@ -1,0 +1,22 @@
+//! # limbic — the controller core
+//!
+//! Plain Rust, no FFI and no FMI: the paper's concepts as modules.
+//!
+//! * [`dynamics`] — the probabilistic ensemble dynamics model (eqs 1–2) and its replay buffer.
+//! * [`nn`] — the networks everything is built from, with exact input derivatives.
+//! * [`task`] — a task configuration: variables, reward (eq 12), episode length, model sizes.
+//! * [`reward`] — the quadratic reward of eq (12), with the sign of READING-NOTES §1.
+//! * [`rng`] — the one seeded random generator, part of every saved state.
+//! * [`persist`] — versioned, checksummed binary format and atomic file writes.
+
+pub mod config;
+pub mod dynamics;
+pub mod error;
+pub mod nn;
+pub mod persist;
+pub mod reward;
+pub mod rng;
+pub mod task;
+
+pub use error::{ConfigError, DataError, PersistError};
+pub use rng::Rng;

@@ -1,0 +1,108 @@
+//! Adam (Kingma & Ba 2015) with optional decoupled weight decay (AdamW).
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdamConfig {
+    pub learning_rate: f64,
+    #[serde(default = "default_beta1")]
+    pub beta1: f64,
+    #[serde(default = "default_beta2")]
+    pub beta2: f64,
+    #[serde(default = "default_eps")]
+    pub eps: f64,
+    /// Decoupled decay: each step multiplies the weights by (1 − lr · weight_decay).
+    #[serde(default)]
+    pub weight_decay: f64,
+}
+
+fn default_beta1() -> f64 {
+    0.9
+}
+fn default_beta2() -> f64 {
+    0.999
+}
+fn default_eps() -> f64 {
+    1e-8
+}
+
+impl AdamConfig {
+    pub fn with_learning_rate(learning_rate: f64) -> Self {
+        AdamConfig {
+            learning_rate,
+            beta1: default_beta1(),
+            beta2: default_beta2(),
+            eps: default_eps(),
+            weight_decay: 0.0,
+        }
+    }
+}
+
+/// Optimiser state: the moment estimates are part of what a checkpoint saves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Adam {
+    pub config: AdamConfig,
+    pub step: u64,
+    pub m: Vec<f64>,
+    pub v: Vec<f64>,
+}
+
+impl Adam {
+    pub fn new(config: AdamConfig, n_params: usize) -> Self {
+        Adam {
+            config,
+            step: 0,
+            m: vec![0.0; n_params],
+            v: vec![0.0; n_params],
+        }
+    }
+
+    pub fn update(&mut self, params: &mut [f64], grad: &[f64]) {
+        assert_eq!(params.len(), grad.len());
+        assert_eq!(params.len(), self.m.len());
+        let c = self.config;
+        self.step += 1;
+        let bc1 = 1.0 - c.beta1.powf(self.step as f64);
+        let bc2 = 1.0 - c.beta2.powf(self.step as f64);
+        let step_size = c.learning_rate / bc1;
+        let decay = 1.0 - c.learning_rate * c.weight_decay;
+        for i in 0..params.len() {
+            let g = grad[i];
+            self.m[i] = c.beta1 * self.m[i] + (1.0 - c.beta1) * g;
+            self.v[i] = c.beta2 * self.v[i] + (1.0 - c.beta2) * g * g;
+            let denom = (self.v[i] / bc2).sqrt() + c.eps;
+            params[i] = params[i] * decay - step_size * self.m[i] / denom;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_step_moves_each_weight_by_the_learning_rate() {
+        // With bias correction, Adam's first step is lr · sign(g) (up to eps).
+        let mut adam = Adam::new(AdamConfig::with_learning_rate(0.1), 3);
+        let mut p = vec![1.0, 1.0, 1.0];
+        adam.update(&mut p, &[2.0, -0.5, 1e-3]);
+        for (pi, e) in p.iter().zip([0.9, 1.1, 0.9]) {
+            assert!((pi - e).abs() < 1e-6, "{p:?}");
+        }
+    }
+
+    #[test]
+    fn minimises_a_quadratic() {
+        let mut adam = Adam::new(AdamConfig::with_learning_rate(0.05), 2);
+        let mut p = vec![3.0, -2.0];
+        for _ in 0..2000 {
+            let g = [2.0 * (p[0] - 1.0), 8.0 * (p[1] + 0.5)];
+            adam.update(&mut p, &g);
+        }
+        assert!(
+            (p[0] - 1.0).abs() < 1e-3 && (p[1] + 0.5).abs() < 1e-3,
+            "{p:?}"
+        );
+    }
+}

@@ -1,0 +1,179 @@
+//! Exact derivatives of an [`Mlp`] with respect to its *inputs*.
+//!
+//! These feed the planner: the dynamics Jacobians ∂f/∂(x, u) for iLQR, and the critic's
+//! ∇Q and ∇²Q for the terminal value (eqs 17–19, 52–53).
+//!
+//! * Jacobian — forward mode: the tangent ∂z_l/∂x of every layer is carried along,
+//!   T₀ = W₀, T_{l+1} = W_{l+1} · diag(σ'(z_l)) · T_l. Batched, the tangents of all samples sit
+//!   side by side so that each layer costs one matrix product.
+//! * Hessian of a scalar output — since affine maps have no curvature, only the activations
+//!   contribute: ∇²y = Σ_l T_lᵀ · diag(g_l ⊙ σ''(z_l)) · T_l with g_l = ∂y/∂a_l, the
+//!   reverse-mode adjoint of layer l.
+
+use super::mlp::{col_major, col_major_mut, Mlp, MlpWorkspace};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Par};
+
+impl Mlp {
+    /// Jacobians ∂y/∂x at each of `batch` inputs. `jac` receives `batch` matrices of shape
+    /// `n_out × n_in`, each column-major (entry (i, j) of sample s at `s·n_out·n_in + j·n_out + i`).
+    /// Also leaves the forward pass in `ws`; returns the outputs.
+    pub fn input_jacobian<'w>(
+        &self,
+        ws: &'w mut MlpWorkspace,
+        x: &[f64],
+        batch: usize,
+        jac: &mut [f64],
+    ) -> &'w [f64] {
+        let n = self.n_inputs();
+        let n_out = self.n_outputs();
+        assert_eq!(jac.len(), n_out * n * batch, "Jacobian buffer size");
+        self.forward(ws, x, batch);
+        let act = self.spec().activation;
+        let last = self.n_layers() - 1;
+        if last == 0 {
+            let w = self.weight_of(0);
+            for s in 0..batch {
+                col_major_mut(&mut jac[s * n_out * n..], n_out, n).copy_from(w);
+            }
+            return &ws.z[0][..n_out * batch];
+        }
+        // S₀ = diag(σ'(z₀)) W₀ for every sample, then T_{l+1} = W_{l+1} S_l.
+        let (_, w0) = self.layer_dims(0);
+        {
+            let w = self.weight_of(0);
+            let s_all = &mut ws.tangent[0];
+            for s in 0..batch {
+                let z = &ws.z[0][s * w0..(s + 1) * w0];
+                let mut block = col_major_mut(&mut s_all[s * w0 * n..], w0, n);
+                for j in 0..n {
+                    for i in 0..w0 {
+                        block[(i, j)] = w[(i, j)] * act.first(z[i]);
+                    }
+                }
+            }
+        }
+        for l in 1..=last {
+            let (n_in, n_out_l) = self.layer_dims(l);
+            let [s_prev, t_next] = &mut ws.tangent;
+            let dst: &mut [f64] = if l == last { jac } else { t_next };
+            matmul(
+                col_major_mut(dst, n_out_l, n * batch),
+                Accum::Replace,
+                self.weight_of(l),
+                col_major(s_prev, n_in, n * batch),
+                1.0,
+                Par::Seq,
+            );
+            if l < last {
+                for s in 0..batch {
+                    let z = &ws.z[l][s * n_out_l..(s + 1) * n_out_l];
+                    for col in
+                        t_next[s * n_out_l * n..(s + 1) * n_out_l * n].chunks_exact_mut(n_out_l)
+                    {
+                        col.iter_mut().zip(z).for_each(|(t, &z)| *t *= act.first(z));
+                    }
+                }
+                ws.tangent.swap(0, 1);
+            }
+        }
+        &ws.z[last][..n_out * batch]
+    }
+
+    /// Value, gradient ∇ₓy (length n_in) and Hessian ∇²ₓy (n_in × n_in, symmetric, column-major)
+    /// of a scalar-output network at one input.
+    pub fn input_gradient_hessian(
+        &self,
+        ws: &mut MlpWorkspace,
+        x: &[f64],
+        grad: &mut [f64],
+        hess: &mut [f64],
+    ) -> f64 {
+        let n = self.n_inputs();
+        assert_eq!(
+            self.n_outputs(),
+            1,
+            "gradient/Hessian need a scalar-output network"
+        );
+        assert_eq!(grad.len(), n, "gradient buffer size");
+        assert_eq!(hess.len(), n * n, "Hessian buffer size");
+        let y = self.forward(ws, x, 1)[0];
+        let act = self.spec().activation;
+        let last = self.n_layers() - 1;
+        hess.fill(0.0);
+        if last == 0 {
+            for (j, g) in grad.iter_mut().enumerate() {
+                *g = self.weight_of(0)[(0, j)];
+            }
+            return y;
+        }
+        // Forward tangents T_l = ∂z_l/∂x of the hidden layers.
+        for l in 0..last {
+            let (n_in, n_out) = self.layer_dims(l);
+            if l == 0 {
+                col_major_mut(&mut ws.layer_tangents[0], n_out, n).copy_from(self.weight_of(0));
+            } else {
+                let (before, after) = ws.layer_tangents.split_at_mut(l);
+                let s_prev = &mut ws.scratch;
+                let t_prev = &before[l - 1];
+                let z_prev = &ws.z[l - 1];
+                for j in 0..n {
+                    for i in 0..n_in {
+                        s_prev[j * n_in + i] = t_prev[j * n_in + i] * act.first(z_prev[i]);
+                    }
+                }
+                matmul(
+                    col_major_mut(&mut after[0], n_out, n),
+                    Accum::Replace,
+                    self.weight_of(l),
+                    col_major(s_prev, n_in, n),
+                    1.0,
+                    Par::Seq,
+                );
+            }
+        }
+        // Reverse adjoints g_l = ∂y/∂a_l, accumulating the Hessian terms on the way down.
+        let (_, w_top) = self.layer_dims(last - 1);
+        let [g, g_next] = &mut ws.tangent;
+        for i in 0..w_top {
+            g[i] = self.weight_of(last)[(0, i)];
+        }
+        for l in (0..last).rev() {
+            let (n_in, n_out) = self.layer_dims(l);
+            let z = &ws.z[l];
+            let t = &ws.layer_tangents[l];
+            // U = diag(g ⊙ σ''(z)) T_l, then H += T_lᵀ U.
+            let u = &mut ws.scratch;
+            for j in 0..n {
+                for i in 0..n_out {
+                    u[j * n_out + i] = t[j * n_out + i] * g[i] * act.second(z[i]);
+                }
+            }
+            matmul(
+                col_major_mut(hess, n, n),
+                Accum::Add,
+                col_major(t, n_out, n).transpose(),
+                col_major(u, n_out, n),
+                1.0,
+                Par::Seq,
+            );
+            // ∂y/∂z_l = g ⊙ σ'(z_l), then g_{l-1} = W_lᵀ ∂y/∂z_l (or the input gradient).
+            for i in 0..n_out {
+                g[i] *= act.first(z[i]);
+            }
+            let dst: &mut [f64] = if l == 0 { grad } else { g_next };
+            matmul(
+                col_major_mut(dst, n_in, 1),
+                Accum::Replace,
+                self.weight_of(l).transpose(),
+                col_major(g, n_out, 1),
+                1.0,
+                Par::Seq,
+            );
+            if l > 0 {
+                std::mem::swap(g, g_next);
+            }
+        }
+        y
+    }
+}

@@ -1,0 +1,14 @@
+//! Neural networks, natively: MLPs with smooth activations, batched through faer, with exact
+//! input derivatives, trained by Adam.
+
+pub mod activation;
+pub mod adam;
+mod derivatives;
+pub mod fastexp;
+pub mod mlp;
+pub mod network;
+
+pub use activation::Activation;
+pub use adam::{Adam, AdamConfig};
+pub use mlp::{Mlp, MlpSpec, MlpWorkspace};
+pub use network::{NativeNetwork, Network};

@@ -1,0 +1,102 @@
+//! The network interface that the learners use, small enough for a second backend (libtorch
+//! through tch) to implement: forward, a training step on a caller-supplied loss, input
+//! derivatives, and the parameters in and out in the format documented in [`super::mlp`].
+
+use super::adam::{Adam, AdamConfig};
+use super::mlp::{Mlp, MlpSpec, MlpWorkspace};
+use crate::rng::Rng;
+
+pub trait Network {
+    fn spec(&self) -> &MlpSpec;
+    /// Batched inference: `y` receives `n_out · batch` values.
+    fn forward(&mut self, x: &[f64], batch: usize, y: &mut [f64]);
+    /// One optimiser step. `loss` gets the batch outputs and fills ∂L/∂outputs; it returns L.
+    fn train_step(
+        &mut self,
+        x: &[f64],
+        batch: usize,
+        loss: &mut dyn FnMut(&[f64], &mut [f64]) -> f64,
+    ) -> f64;
+    /// Batched input Jacobians (see [`Mlp::input_jacobian`] for the layout).
+    fn input_jacobian(&mut self, x: &[f64], batch: usize, y: &mut [f64], jac: &mut [f64]);
+    /// Scalar-output networks only: value, ∇ₓ and ∇²ₓ at one input.
+    fn input_gradient_hessian(&mut self, x: &[f64], grad: &mut [f64], hess: &mut [f64]) -> f64;
+    fn parameters(&self) -> &[f64];
+    fn set_parameters(&mut self, params: &[f64]);
+}
+
+/// The native backend: an [`Mlp`], its workspace and its Adam state.
+#[derive(Debug, Clone)]
+pub struct NativeNetwork {
+    pub mlp: Mlp,
+    pub adam: Adam,
+    ws: MlpWorkspace,
+    grad: Vec<f64>,
+    d_out: Vec<f64>,
+}
+
+impl NativeNetwork {
+    pub fn new(spec: MlpSpec, adam: AdamConfig, rng: &mut Rng) -> Self {
+        let mlp = Mlp::new(spec, rng);
+        Self::from_mlp(mlp, adam)
+    }
+
+    pub fn from_mlp(mlp: Mlp, adam: AdamConfig) -> Self {
+        let n = mlp.params().len();
+        let ws = mlp.workspace();
+        NativeNetwork {
+            adam: Adam::new(adam, n),
+            grad: vec![0.0; n],
+            d_out: Vec::new(),
+            ws,
+            mlp,
+        }
+    }
+
+    pub fn workspace(&mut self) -> &mut MlpWorkspace {
+        &mut self.ws
+    }
+}
+
+impl Network for NativeNetwork {
+    fn spec(&self) -> &MlpSpec {
+        self.mlp.spec()
+    }
+
+    fn forward(&mut self, x: &[f64], batch: usize, y: &mut [f64]) {
+        y.copy_from_slice(self.mlp.forward(&mut self.ws, x, batch));
+    }
+
+    fn train_step(
+        &mut self,
+        x: &[f64],
+        batch: usize,
+        loss: &mut dyn FnMut(&[f64], &mut [f64]) -> f64,
+    ) -> f64 {
+        let n_out = self.mlp.n_outputs() * batch;
+        self.d_out.resize(n_out, 0.0);
+        let out = self.mlp.forward(&mut self.ws, x, batch);
+        let value = loss(out, &mut self.d_out[..n_out]);
+        self.grad.fill(0.0);
+        self.mlp
+            .backward(&mut self.ws, x, batch, &self.d_out[..n_out], &mut self.grad);
+        self.adam.update(self.mlp.params_mut(), &self.grad);
+        value
+    }
+
+    fn input_jacobian(&mut self, x: &[f64], batch: usize, y: &mut [f64], jac: &mut [f64]) {
+        y.copy_from_slice(self.mlp.input_jacobian(&mut self.ws, x, batch, jac));
+    }
+
+    fn input_gradient_hessian(&mut self, x: &[f64], grad: &mut [f64], hess: &mut [f64]) -> f64 {
+        self.mlp.input_gradient_hessian(&mut self.ws, x, grad, hess)
+    }
+
+    fn parameters(&self) -> &[f64] {
+        self.mlp.params()
+    }
+
+    fn set_parameters(&mut self, params: &[f64]) {
+        self.mlp.params_mut().copy_from_slice(params);
+    }
+}
