@@ -1,0 +1,82 @@
+//! The `plant` section of `models/cartpole.json`: the cart-pole's physics.
+
+use limbic::config::{parse_value, Check};
+use limbic::ConfigError;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CartPoleParams {
+    /// Which simulator implements this plant (only "rapier2d-f64").
+    pub engine: String,
+    /// kg.
+    pub cart_mass: f64,
+    /// kg; the pole is a uniform rod pivoting at one end.
+    pub pole_mass: f64,
+    /// m.
+    pub pole_length: f64,
+    /// m/s², downwards.
+    pub gravity: f64,
+    /// N at u = 1.
+    pub force_scale: f64,
+    /// The cart's rail is [−rail_limit, rail_limit] m (a prismatic joint limit).
+    pub rail_limit: f64,
+    /// rapier multibody joint damping of the cart's and the pole's joint (rapier applies a
+    /// default of 0.1 to angular joints; limbic sets both from here).
+    pub cart_damping: f64,
+    pub pole_damping: f64,
+    /// Physics steps per control step.
+    pub substeps: usize,
+    pub solver_iterations: usize,
+    /// Mean and standard deviation of the initial [x, v, θ, θ̇] (θ = 0 upright, π hanging).
+    pub initial_mean: [f64; 4],
+    pub initial_std: [f64; 4],
+}
+
+impl CartPoleParams {
+    pub fn from_task(task: &limbic::task::TaskConfig) -> Result<Self, ConfigError> {
+        let p: CartPoleParams = parse_value(&task.plant, &task.source, "plant")?;
+        p.validate(&Check::new(&task.source).section("plant"))?;
+        Ok(p)
+    }
+
+    pub fn validate(&self, c: &Check) -> Result<(), ConfigError> {
+        if self.engine != "rapier2d-f64" {
+            return Err(c.fail(
+                "engine",
+                format!(
+                    "unknown engine {:?} (expected \"rapier2d-f64\")",
+                    self.engine
+                ),
+            ));
+        }
+        c.in_range("cart_mass", self.cart_mass, 1e-3, 1e3)?;
+        c.in_range("pole_mass", self.pole_mass, 1e-3, 1e3)?;
+        c.in_range("pole_length", self.pole_length, 1e-2, 1e2)?;
+        c.in_range("gravity", self.gravity, 0.0, 100.0)?;
+        c.in_range("force_scale", self.force_scale, 0.0, 1e4)?;
+        c.in_range("rail_limit", self.rail_limit, 1e-2, 1e3)?;
+        c.in_range("cart_damping", self.cart_damping, 0.0, 1e3)?;
+        c.in_range("pole_damping", self.pole_damping, 0.0, 1e3)?;
+        c.count("substeps", self.substeps, 1, 10_000)?;
+        c.count("solver_iterations", self.solver_iterations, 1, 1_000)?;
+        c.all_finite("initial_mean", &self.initial_mean)?;
+        for (i, &s) in self.initial_std.iter().enumerate() {
+            c.non_negative(&format!("initial_std[{i}]"), s)?;
+        }
+        if self.initial_mean[0].abs() >= self.rail_limit {
+            return Err(c.fail("initial_mean[0]", "the cart must start inside the rail"));
+        }
+        Ok(())
+    }
+
+    /// Distance from the pivot to the pole's centre of mass.
+    pub fn com_distance(&self) -> f64 {
+        0.5 * self.pole_length
+    }
+
+    /// The pole's moment of inertia about its centre of mass (uniform rod).
+    pub fn pole_inertia(&self) -> f64 {
+        self.pole_mass * self.pole_length * self.pole_length / 12.0
+    }
+}

@@ -1,0 +1,72 @@
+//! Plants: the simulated systems that the harness couples a controller to.
+//!
+//! A plant is driven through [`Plant`]: reset it with a seed, read its observation, step it
+//! with an action. Its variables, action box, reward and episode length are those of its task
+//! configuration, which the controller reads too.
+
+pub mod cartpole;
+pub mod cartpole_analytic;
+mod cartpole_params;
+
+pub use cartpole::CartPole;
+pub use cartpole_params::CartPoleParams;
+
+use limbic::task::TaskConfig;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum PlantError {
+    #[error(transparent)]
+    Config(#[from] limbic::ConfigError),
+    #[error("action has {got} components, the plant takes {expected}")]
+    ActionSize { expected: usize, got: usize },
+    #[error("action component {index} is {value}: actions must be finite")]
+    NonFiniteAction { index: usize, value: f64 },
+    #[error("the simulation diverged (non-finite state)")]
+    Diverged,
+}
+
+pub trait Plant {
+    /// The task this plant belongs to: observation and action specs, reward, episode length.
+    fn task(&self) -> &TaskConfig;
+
+    /// Start a new episode; the initial state is drawn from the plant's initial-state
+    /// distribution by a generator seeded with `seed`.
+    fn reset(&mut self, seed: u64);
+
+    /// Current observation (length `task().state_dim()`).
+    fn observe(&self, obs: &mut [f64]);
+
+    /// Apply `action` (clamped into the task's action box) for one control period.
+    fn step(&mut self, action: &[f64]) -> Result<(), PlantError>;
+
+    fn observation_dim(&self) -> usize {
+        self.task().state_dim()
+    }
+
+    fn action_dim(&self) -> usize {
+        self.task().action_dim()
+    }
+
+    /// The task's reward r(x, u) (eq 12 with READING-NOTES §1's sign).
+    fn reward(&self, obs: &[f64], action: &[f64]) -> f64 {
+        self.task().reward.reward(obs, action)
+    }
+}
+
+/// Check an action and clamp it into the task's box; used by every plant's `step`.
+pub fn clamp_action(task: &TaskConfig, action: &[f64], out: &mut [f64]) -> Result<(), PlantError> {
+    if action.len() != task.action_dim() {
+        return Err(PlantError::ActionSize {
+            expected: task.action_dim(),
+            got: action.len(),
+        });
+    }
+    for (i, (&a, spec)) in action.iter().zip(&task.action).enumerate() {
+        if !a.is_finite() {
+            return Err(PlantError::NonFiniteAction { index: i, value: a });
+        }
+        out[i] = a.clamp(spec.min, spec.max);
+    }
+    Ok(())
+}
