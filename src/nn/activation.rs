@@ -73,41 +73,83 @@ impl Activation {
         }
     }
 
-    /// a[i] = σ(z[i]); written as a plain loop per variant so it vectorises.
+    /// a[i] = σ(z[i]).
     pub fn apply(self, z: &[f64], a: &mut [f64]) {
-        match self {
-            Activation::Tanh => a
-                .iter_mut()
-                .zip(z)
-                .for_each(|(a, &z)| *a = Self::Tanh.value(z)),
-            Activation::Silu => a
-                .iter_mut()
-                .zip(z)
-                .for_each(|(a, &z)| *a = Self::Silu.value(z)),
-            Activation::Softplus => a
-                .iter_mut()
-                .zip(z)
-                .for_each(|(a, &z)| *a = Self::Softplus.value(z)),
-        }
+        self.map(Op::Value, z, a)
+    }
+
+    /// out[i] = σ'(z[i]).
+    pub fn first_into(self, z: &[f64], out: &mut [f64]) {
+        self.map(Op::First, z, out)
+    }
+
+    /// out[i] = σ''(z[i]).
+    pub fn second_into(self, z: &[f64], out: &mut [f64]) {
+        self.map(Op::Second, z, out)
     }
 
     /// d[i] *= σ'(z[i]) (the backward pass through the activation).
     pub fn scale_by_first(self, z: &[f64], d: &mut [f64]) {
-        match self {
-            Activation::Tanh => d
-                .iter_mut()
-                .zip(z)
-                .for_each(|(d, &z)| *d *= Self::Tanh.first(z)),
-            Activation::Silu => d
-                .iter_mut()
-                .zip(z)
-                .for_each(|(d, &z)| *d *= Self::Silu.first(z)),
-            Activation::Softplus => d
-                .iter_mut()
-                .zip(z)
-                .for_each(|(d, &z)| *d *= Self::Softplus.first(z)),
+        self.map(Op::ScaleByFirst, z, d)
+    }
+
+    fn map(self, op: Op, z: &[f64], out: &mut [f64]) {
+        assert_eq!(z.len(), out.len(), "activation buffers");
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { self.map_avx2(op, z, out) };
+        }
+        self.map_portable(op, z, out)
+    }
+
+    // The same loops compiled for AVX2 (4 lanes instead of SSE2's 2). No fused multiply-add is
+    // enabled, so both versions round identically and results do not depend on the CPU.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn map_avx2(self, op: Op, z: &[f64], out: &mut [f64]) {
+        self.map_portable(op, z, out)
+    }
+
+    /// One plain loop per (activation, operation), so that each vectorises.
+    #[inline(always)]
+    fn map_portable(self, op: Op, z: &[f64], out: &mut [f64]) {
+        macro_rules! each {
+            ($act:expr, $f:ident) => {
+                out.iter_mut().zip(z).for_each(|(o, &z)| *o = $act.$f(z))
+            };
+        }
+        macro_rules! scale {
+            ($act:expr) => {
+                out.iter_mut()
+                    .zip(z)
+                    .for_each(|(o, &z)| *o *= $act.first(z))
+            };
+        }
+        use Activation::*;
+        match (self, op) {
+            (Tanh, Op::Value) => each!(Tanh, value),
+            (Silu, Op::Value) => each!(Silu, value),
+            (Softplus, Op::Value) => each!(Softplus, value),
+            (Tanh, Op::First) => each!(Tanh, first),
+            (Silu, Op::First) => each!(Silu, first),
+            (Softplus, Op::First) => each!(Softplus, first),
+            (Tanh, Op::Second) => each!(Tanh, second),
+            (Silu, Op::Second) => each!(Silu, second),
+            (Softplus, Op::Second) => each!(Softplus, second),
+            (Tanh, Op::ScaleByFirst) => scale!(Tanh),
+            (Silu, Op::ScaleByFirst) => scale!(Silu),
+            (Softplus, Op::ScaleByFirst) => scale!(Softplus),
         }
     }
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Op {
+    Value,
+    First,
+    Second,
+    ScaleByFirst,
 }
 
 #[cfg(test)]
@@ -123,6 +165,30 @@ mod tests {
                 let d2 = (act.first(z + h) - act.first(z - h)) / (2.0 * h);
                 assert!((d1 - act.first(z)).abs() < 1e-9, "{act:?} σ' at {z}");
                 assert!((d2 - act.second(z)).abs() < 1e-9, "{act:?} σ'' at {z}");
+            }
+        }
+    }
+
+    #[test]
+    fn vector_and_portable_paths_give_the_same_bits() {
+        let z: Vec<f64> = (0..1001).map(|i| (i as f64 - 500.0) * 0.037).collect();
+        for act in [Activation::Tanh, Activation::Silu, Activation::Softplus] {
+            for op in [Op::Value, Op::First, Op::Second, Op::ScaleByFirst] {
+                let (mut a, mut b) = (vec![1.5; z.len()], vec![1.5; z.len()]);
+                act.map(op, &z, &mut a);
+                act.map_portable(op, &z, &mut b);
+                assert!(
+                    a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
+                    "{act:?} {op:?}"
+                );
+                // And each element equals the scalar formula.
+                let scalar = match op {
+                    Op::Value => act.value(z[17]),
+                    Op::First => act.first(z[17]),
+                    Op::Second => act.second(z[17]),
+                    Op::ScaleByFirst => 1.5 * act.first(z[17]),
+                };
+                assert_eq!(a[17].to_bits(), scalar.to_bits());
             }
         }
     }

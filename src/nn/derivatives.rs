@@ -43,12 +43,14 @@ impl Mlp {
         {
             let w = self.weight_of(0);
             let s_all = &mut ws.tangent[0];
+            let d = &mut ws.deriv[0][..w0 * batch];
+            act.first_into(&ws.z[0][..w0 * batch], d);
             for s in 0..batch {
-                let z = &ws.z[0][s * w0..(s + 1) * w0];
+                let d = &d[s * w0..(s + 1) * w0];
                 let mut block = col_major_mut(&mut s_all[s * w0 * n..], w0, n);
                 for j in 0..n {
                     for i in 0..w0 {
-                        block[(i, j)] = w[(i, j)] * act.first(z[i]);
+                        block[(i, j)] = w[(i, j)] * d[i];
                     }
                 }
             }
@@ -116,10 +118,11 @@ impl Mlp {
                 let (before, after) = ws.layer_tangents.split_at_mut(l);
                 let s_prev = &mut ws.scratch;
                 let t_prev = &before[l - 1];
-                let z_prev = &ws.z[l - 1];
+                let d = &mut ws.deriv[0][..n_in];
+                act.first_into(&ws.z[l - 1][..n_in], d);
                 for j in 0..n {
                     for i in 0..n_in {
-                        s_prev[j * n_in + i] = t_prev[j * n_in + i] * act.first(z_prev[i]);
+                        s_prev[j * n_in + i] = t_prev[j * n_in + i] * d[i];
                     }
                 }
                 matmul(
@@ -140,13 +143,18 @@ impl Mlp {
         }
         for l in (0..last).rev() {
             let (n_in, n_out) = self.layer_dims(l);
-            let z = &ws.z[l];
             let t = &ws.layer_tangents[l];
+            let [d1, d2] = &mut ws.deriv;
+            act.first_into(&ws.z[l][..n_out], &mut d1[..n_out]);
+            act.second_into(&ws.z[l][..n_out], &mut d2[..n_out]);
             // U = diag(g ⊙ σ''(z)) T_l, then H += T_lᵀ U.
             let u = &mut ws.scratch;
+            for i in 0..n_out {
+                d2[i] *= g[i];
+            }
             for j in 0..n {
                 for i in 0..n_out {
-                    u[j * n_out + i] = t[j * n_out + i] * g[i] * act.second(z[i]);
+                    u[j * n_out + i] = t[j * n_out + i] * d2[i];
                 }
             }
             matmul(
@@ -159,7 +167,7 @@ impl Mlp {
             );
             // ∂y/∂z_l = g ⊙ σ'(z_l), then g_{l-1} = W_lᵀ ∂y/∂z_l (or the input gradient).
             for i in 0..n_out {
-                g[i] *= act.first(z[i]);
+                g[i] *= d1[i];
             }
             let dst: &mut [f64] = if l == 0 { grad } else { g_next };
             matmul(

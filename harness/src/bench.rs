@@ -1,0 +1,146 @@
+//! `limbic bench`: one-core timings of the ensemble's hot paths next to a large matrix
+//! product measured in the same run, so the achieved GFLOP/s can be read against what the
+//! core can do at all.
+
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, Par};
+use limbic::dynamics::Ensemble;
+use limbic::task::TaskConfig;
+use limbic::Rng;
+use std::time::Instant;
+
+pub struct BenchRow {
+    pub name: String,
+    pub micros: f64,
+    pub gflops: f64,
+}
+
+/// Median over `reps` timings of `inner` calls of `f`, in seconds per call.
+fn time_per_call(reps: usize, inner: usize, mut f: impl FnMut()) -> f64 {
+    for _ in 0..inner.max(1) {
+        f(); // warm caches and workspaces
+    }
+    let mut samples: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..inner {
+                f();
+            }
+            t.elapsed().as_secs_f64() / inner as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
+fn row(name: impl Into<String>, seconds: f64, flops: f64) -> BenchRow {
+    BenchRow {
+        name: name.into(),
+        micros: seconds * 1e6,
+        gflops: flops / seconds * 1e-9,
+    }
+}
+
+pub fn run(task: &TaskConfig, quick: bool) -> Vec<BenchRow> {
+    let reps = if quick { 5 } else { 25 };
+    let mut rows = Vec::new();
+
+    let n = 1024;
+    let a = Mat::<f64>::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 * 0.1);
+    let b = Mat::<f64>::from_fn(n, n, |i, j| ((i * 5 + j) % 13) as f64 * 0.1);
+    let mut c = Mat::<f64>::zeros(n, n);
+    let t = time_per_call(reps.min(9), 1, || {
+        matmul(
+            c.as_mut(),
+            Accum::Replace,
+            a.as_ref(),
+            b.as_ref(),
+            1.0,
+            Par::Seq,
+        )
+    });
+    rows.push(row(
+        format!("matmul {n}x{n}x{n} (faer, f64)"),
+        t,
+        2.0 * (n * n * n) as f64,
+    ));
+
+    let (d, a_dim) = (task.state_dim(), task.action_dim());
+    let cfg = task.dynamics.clone();
+    let mut rng = Rng::seed_from_u64(0);
+    let mut ens = Ensemble::new(cfg.clone(), d, a_dim, &mut rng);
+    let m = cfg.particles;
+    let states: Vec<f64> = (0..m * d).map(|_| rng.normal()).collect();
+    let actions: Vec<f64> = (0..m * a_dim).map(|_| rng.uniform_in(-1.0, 1.0)).collect();
+    let (mut mean, mut var) = (vec![0.0; m * d], vec![0.0; m * d]);
+    let per_sample = ens.member_spec().forward_flops() as f64;
+    let t = time_per_call(reps, 20, || {
+        for member in 0..cfg.members {
+            ens.predict_member(member, &states, &actions, m, &mut mean, &mut var);
+        }
+    });
+    rows.push(row(
+        format!(
+            "ensemble forward {}x{} particles {:?}",
+            cfg.members,
+            m,
+            ens.member_spec().sizes
+        ),
+        t,
+        per_sample * (cfg.members * m) as f64,
+    ));
+
+    let (mut next, mut fx, mut fu) = (vec![0.0; d], vec![0.0; d * d], vec![0.0; d * a_dim]);
+    let sizes = ens.member_spec().sizes.clone();
+    let n_in = sizes[0];
+    // Forward pass plus the tangent products W_l · T_{l-1} (n_in columns) of layers 1.. .
+    let tangent: usize = sizes
+        .windows(2)
+        .skip(1)
+        .map(|w| 2 * w[0] * w[1] * n_in)
+        .sum();
+    let t = time_per_call(reps, 50, || {
+        ens.mean_jacobian(&states[..d], &actions[..a_dim], &mut next, &mut fx, &mut fu)
+    });
+    rows.push(row(
+        format!("ensemble mean Jacobian d/d(x,u), {} members", cfg.members),
+        t,
+        (per_sample + tangent as f64) * cfg.members as f64,
+    ));
+
+    let (mut mu, mut v) = (vec![0.0; d], vec![0.0; d]);
+    let var0 = vec![1e-4; d];
+    let t = time_per_call(reps, 20, || {
+        ens.propagate(
+            &states[..d],
+            &var0,
+            &actions[..a_dim],
+            &mut rng,
+            &mut mu,
+            &mut v,
+        )
+    });
+    rows.push(row(
+        format!("eq (2) propagation, {}x{} particles", cfg.members, m),
+        t,
+        per_sample * (cfg.members * m) as f64,
+    ));
+    rows
+}
+
+pub fn print_table(rows: &[BenchRow]) {
+    let reference = rows.first().map(|r| r.gflops).unwrap_or(f64::NAN);
+    println!(
+        "{:<58} {:>12} {:>10} {:>10}",
+        "benchmark (one core)", "time [µs]", "GFLOP/s", "of matmul"
+    );
+    for r in rows {
+        println!(
+            "{:<58} {:>12.1} {:>10.2} {:>9.0}%",
+            r.name,
+            r.micros,
+            r.gflops,
+            100.0 * r.gflops / reference
+        );
+    }
+}
