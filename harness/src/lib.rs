@@ -2,5 +2,9 @@
 //! reach the FMU (rapier, later Bullet and libtorch) lives in this crate.
 
 pub mod bench;
+pub mod cli;
+pub mod episode;
+pub mod jobs;
 pub mod plant;
+pub mod plot;
 pub mod tasks;

@@ -1,5 +1,9 @@
+use clap::Parser;
+
 fn main() {
-    let task = limbic_harness::tasks::load("cartpole").unwrap();
-    let rows = limbic_harness::bench::run(&task, false);
-    limbic_harness::bench::print_table(&rows);
+    let cli = limbic_harness::cli::Cli::parse();
+    if let Err(e) = limbic_harness::cli::run(cli) {
+        eprintln!("limbic: error: {e}");
+        std::process::exit(1);
+    }
 }

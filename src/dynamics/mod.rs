@@ -6,6 +6,7 @@ mod ensemble;
 pub mod moment_matching;
 mod normalizer;
 mod replay;
+mod rollout;
 mod training;
 
 pub use config::{EnsembleConfig, Sampling, TrainingConfig};

@@ -174,6 +174,17 @@ impl ReplayBuffer {
         if !consistent {
             return Err(PersistError::Corrupt("replay buffer sizes disagree".into()));
         }
+        // A file is outside input like any other: it must not smuggle NaN into training.
+        for (what, v) in [
+            ("states", &buf.states),
+            ("actions", &buf.actions),
+            ("rewards", &buf.rewards),
+            ("next states", &buf.next_states),
+        ] {
+            if let Err(e) = check_finite("replay buffer", v) {
+                return Err(PersistError::Corrupt(format!("{what}: {e}")));
+            }
+        }
         Ok(buf)
     }
 
@@ -206,6 +217,21 @@ mod tests {
         assert_eq!(eps, vec![2, 3, 4]);
         let c = ReplayBuffer::from_bytes(&b.to_bytes()).unwrap();
         assert_eq!(b, c);
+    }
+
+    #[test]
+    fn a_file_with_nan_inside_is_refused_even_with_a_valid_checksum() {
+        let mut w = Writer::new();
+        for v in [1u64, 1, 1, 0, 1] {
+            w.u64(v);
+        }
+        w.f64s(&[f64::NAN]);
+        w.f64s(&[0.0]);
+        w.f64s(&[0.0]);
+        w.f64s(&[0.0]);
+        w.u32s(&[0]);
+        let e = ReplayBuffer::from_bytes(&w.seal(MAGIC, VERSION)).unwrap_err();
+        assert!(e.to_string().contains("non-finite"), "{e}");
     }
 
     #[test]

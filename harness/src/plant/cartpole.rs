@@ -23,6 +23,7 @@ pub struct CartPole {
     cart: RigidBodyHandle,
     rail_joint: MultibodyJointHandle,
     pole_joint: MultibodyJointHandle,
+    touched_limit: bool,
 }
 
 impl CartPole {
@@ -37,6 +38,7 @@ impl CartPole {
             cart,
             rail_joint,
             pole_joint,
+            touched_limit: false,
         })
     }
 
@@ -51,6 +53,7 @@ impl CartPole {
         self.cart = cart;
         self.rail_joint = rail;
         self.pole_joint = pole;
+        self.touched_limit = false;
     }
 
     /// The physical state [x, v, θ, θ̇], read from the joints (θ wrapped to (−π, π]).
@@ -152,6 +155,10 @@ impl Plant for CartPole {
         &self.task
     }
 
+    fn touched_limit(&self) -> bool {
+        self.touched_limit
+    }
+
     fn reset(&mut self, seed: u64) {
         let mut rng = Rng::seed_from_u64(seed);
         let mut s = [0.0; 4];
@@ -174,8 +181,12 @@ impl Plant for CartPole {
         let cart = &mut self.world.bodies[self.cart];
         cart.reset_forces(true);
         cart.add_force(Vector::new(force, 0.0), true);
+        // Within this tolerance of the rail's end the limit constraint is (about to be) active.
+        let contact = self.params.rail_limit - 1e-3;
+        self.touched_limit = false;
         for _ in 0..self.params.substeps {
             self.world.step();
+            self.touched_limit |= self.state()[0].abs() >= contact;
         }
         if self.state().iter().all(|v| v.is_finite()) {
             Ok(())

@@ -48,6 +48,13 @@ pub trait Plant {
         self.task().action_dim()
     }
 
+    /// Whether the last step touched a hard limit (the rail's end, a joint stop). There the
+    /// dynamics are not smooth — an impact changes velocities within one control period — and
+    /// reports separate those transitions from the rest.
+    fn touched_limit(&self) -> bool {
+        false
+    }
+
     /// The task's reward r(x, u) (eq 12 with READING-NOTES §1's sign).
     fn reward(&self, obs: &[f64], action: &[f64]) -> f64 {
         self.task().reward.reward(obs, action)

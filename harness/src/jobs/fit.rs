@@ -1,0 +1,551 @@
+//! `limbic fit`: collect random-policy episodes from a plant, train the probabilistic ensemble
+//! on them, and measure how well it predicts episodes it has not seen.
+//!
+//! Writes into the output folder: `report.json` (held-out NLL, 1-step MSE, open-loop RMSE for
+//! horizons 1..H, per-epoch training curve), `trajectories.svg` (predicted mean ± 2σ against
+//! the true trajectory of a held-out episode), `training.svg`, `rollout_rmse.svg`, and the
+//! collected transitions as `replay.bin`.
+
+use super::{io_error, JobError};
+use crate::episode::{run_episode, Episode, RandomPolicy};
+use crate::plant::Plant;
+use crate::plot::{Figure, Panel, BLACK, BLUE, GREY, ORANGE};
+use limbic::config::{parse_value, Check};
+use limbic::dynamics::{Ensemble, EpochStats, ReplayBuffer};
+use limbic::persist::write_atomic;
+use limbic::Rng;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use std::time::Instant;
+
+/// `experiments.fit` of the task file.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FitSettings {
+    pub random_policy: RandomPolicySettings,
+    /// Fraction of the collected episodes kept out of training for the report's metrics.
+    pub holdout_fraction: f64,
+    /// Longest open-loop prediction evaluated (the paper's iLQR baseline plans 25 steps).
+    pub rollout_horizon: usize,
+    /// Open-loop predictions start every `rollout_stride` steps of each held-out episode.
+    pub rollout_stride: usize,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomPolicySettings {
+    pub correlation: f64,
+    pub scale: f64,
+}
+
+impl FitSettings {
+    pub fn from_task(task: &limbic::task::TaskConfig) -> Result<Self, limbic::ConfigError> {
+        let value = task
+            .experiments
+            .get("fit")
+            .cloned()
+            .unwrap_or(serde_json::Value::Null);
+        let s: FitSettings = parse_value(&value, &task.source, "experiments.fit")?;
+        let c = Check::new(&task.source).section("experiments.fit");
+        c.in_range(
+            "random_policy.correlation",
+            s.random_policy.correlation,
+            0.0,
+            0.999,
+        )?;
+        c.in_range("random_policy.scale", s.random_policy.scale, 0.0, 1e3)?;
+        c.in_range("holdout_fraction", s.holdout_fraction, 0.01, 0.9)?;
+        c.count("rollout_horizon", s.rollout_horizon, 1, task.episode_steps)?;
+        c.count("rollout_stride", s.rollout_stride, 1, task.episode_steps)?;
+        Ok(s)
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct FitOptions {
+    pub episodes: usize,
+    pub seed: u64,
+    /// Overrides `dynamics.training.epochs` when set.
+    pub epochs: Option<usize>,
+    pub quiet: bool,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct FitReport {
+    pub task: String,
+    pub seed: u64,
+    pub episodes: usize,
+    pub train_episodes: Vec<usize>,
+    pub heldout_episodes: Vec<usize>,
+    pub n_train_transitions: usize,
+    pub n_heldout_transitions: usize,
+    /// Mean over held-out transitions of −log N(x′; μ̄, diag σ̄²), eq (2) from the true state,
+    /// physical units, summed over state dimensions (nats per transition).
+    pub heldout_nll: f64,
+    /// Mean over held-out transitions and dimensions of (μ̄ − x′)².
+    pub heldout_mse_1step: f64,
+    pub heldout_mse_1step_per_dim: Vec<f64>,
+    /// The same error of the trivial prediction x′ = x, for scale.
+    pub zero_change_mse_1step: f64,
+    /// 1-step MSE on the held-out transitions that touched no hard limit (see
+    /// `Plant::touched_limit`): impacts at the rail's end dominate the overall error.
+    pub heldout_mse_1step_free: f64,
+    pub heldout_mse_1step_free_per_dim: Vec<f64>,
+    /// Fraction of held-out transitions that touched a limit.
+    pub heldout_limit_fraction: f64,
+    /// Open-loop prediction error: entry h−1 is the RMSE over starts and dimensions of the
+    /// predicted mean h steps ahead, with the recorded actions.
+    pub rollout_rmse: Vec<f64>,
+    pub rollout_rmse_per_dim: Vec<Vec<f64>>,
+    pub n_rollouts: usize,
+    /// The same over the open-loop windows that touched no limit.
+    pub rollout_rmse_free: Vec<f64>,
+    pub n_rollouts_free: usize,
+    pub mean_random_policy_return: f64,
+    pub training: TrainingReport,
+    pub seconds: Timings,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct TrainingReport {
+    pub members: usize,
+    pub particles: usize,
+    pub hidden: Vec<usize>,
+    pub epochs: Vec<EpochStats>,
+    pub best_epoch: Vec<usize>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Timings {
+    pub collection: f64,
+    pub training: f64,
+    pub evaluation: f64,
+}
+
+/// Collect `episodes` random-policy episodes, each reset with a seed drawn from `rng`.
+pub fn collect_random_episodes(
+    plant: &mut dyn Plant,
+    settings: &RandomPolicySettings,
+    episodes: usize,
+    rng: &mut Rng,
+) -> Result<Vec<Episode>, JobError> {
+    let a = plant.action_dim();
+    (0..episodes)
+        .map(|_| {
+            let seed = rng.next_u64();
+            let mut policy = RandomPolicy::new(settings.correlation, settings.scale, a, rng.fork());
+            Ok(run_episode(plant, seed, &mut |_, u| policy.act(u))?)
+        })
+        .collect()
+}
+
+pub fn run(plant: &mut dyn Plant, options: &FitOptions, out: &Path) -> Result<FitReport, JobError> {
+    let task = plant.task().clone();
+    let settings = FitSettings::from_task(&task)?;
+    if options.episodes < 2 {
+        return Err(JobError::Usage(
+            "--episodes must be at least 2 (one is held out)".into(),
+        ));
+    }
+    std::fs::create_dir_all(out).map_err(io_error(out))?;
+    let mut rng = Rng::seed_from_u64(options.seed);
+    let (d, a) = (task.state_dim(), task.action_dim());
+
+    let t0 = Instant::now();
+    let episodes =
+        collect_random_episodes(plant, &settings.random_policy, options.episodes, &mut rng)?;
+    let collection = t0.elapsed().as_secs_f64();
+    let mut order: Vec<usize> = (0..episodes.len()).collect();
+    rng.shuffle(&mut order);
+    let n_held = ((episodes.len() as f64 * settings.holdout_fraction).round() as usize)
+        .clamp(1, episodes.len() - 1);
+    let mut heldout_episodes = order[..n_held].to_vec();
+    let mut train_episodes = order[n_held..].to_vec();
+    heldout_episodes.sort_unstable();
+    train_episodes.sort_unstable();
+
+    let steps = task.episode_steps;
+    let mut train = ReplayBuffer::new(d, a, episodes.len() * steps);
+    for &i in &train_episodes {
+        episodes[i].store(&mut train, i as u32)?;
+    }
+    let mut all = train.clone();
+    for &i in &heldout_episodes {
+        episodes[i].store(&mut all, i as u32)?;
+    }
+    all.save(&out.join("replay.bin"))?;
+
+    let mut cfg = task.dynamics.clone();
+    if let Some(e) = options.epochs {
+        cfg.training.epochs = e;
+    }
+    cfg.validate(&Check::new("--epochs").section("dynamics"))?;
+    let total_epochs = cfg.training.epochs;
+    let mut ensemble = Ensemble::new(cfg.clone(), d, a, &mut rng);
+    let t1 = Instant::now();
+    let quiet = options.quiet;
+    let summary = ensemble.train(&train, &mut rng, &mut |s: &EpochStats| {
+        if !quiet {
+            println!(
+                "epoch {:>4}/{total_epochs}  train NLL {:>9.4}  held-out NLL {:>9.4}  held-out MSE {:.3e}  [{:.1} s]",
+                s.epoch,
+                s.train_nll,
+                s.holdout_nll,
+                s.holdout_mse,
+                t1.elapsed().as_secs_f64()
+            );
+        }
+    })?;
+    let training = t1.elapsed().as_secs_f64();
+
+    let t2 = Instant::now();
+    let held: Vec<&Episode> = heldout_episodes.iter().map(|&i| &episodes[i]).collect();
+    let one_step = one_step_metrics(&mut ensemble, &held);
+    let rollouts = rollout_metrics(&mut ensemble, &held, &settings, &mut rng);
+    let evaluation = t2.elapsed().as_secs_f64();
+
+    let report = FitReport {
+        task: task.name.clone(),
+        seed: options.seed,
+        episodes: episodes.len(),
+        n_train_transitions: train.len(),
+        n_heldout_transitions: held.iter().map(|e| e.steps()).sum(),
+        train_episodes,
+        heldout_episodes,
+        heldout_nll: one_step.nll,
+        heldout_mse_1step: one_step.mse,
+        heldout_mse_1step_per_dim: one_step.mse_per_dim,
+        zero_change_mse_1step: one_step.zero_change_mse,
+        heldout_mse_1step_free: one_step.free_mse,
+        heldout_mse_1step_free_per_dim: one_step.free_mse_per_dim,
+        heldout_limit_fraction: one_step.limit_fraction,
+        rollout_rmse: rollouts.all.rmse,
+        rollout_rmse_per_dim: rollouts.all.rmse_per_dim,
+        n_rollouts: rollouts.all.count,
+        rollout_rmse_free: rollouts.free.rmse,
+        n_rollouts_free: rollouts.free.count,
+        mean_random_policy_return: episodes.iter().map(Episode::total_reward).sum::<f64>()
+            / episodes.len() as f64,
+        training: TrainingReport {
+            members: cfg.members,
+            particles: cfg.particles,
+            hidden: cfg.hidden.clone(),
+            epochs: summary.epochs,
+            best_epoch: summary.best_epoch,
+        },
+        seconds: Timings {
+            collection,
+            training,
+            evaluation,
+        },
+    };
+    let json = serde_json::to_string_pretty(&report).expect("report serialises");
+    write_atomic(&out.join("report.json"), json.as_bytes())?;
+    let names: Vec<String> = task.observation.iter().map(|v| v.name.clone()).collect();
+    trajectory_figure(
+        &mut ensemble,
+        held[0],
+        heldout_episodes_first(&report),
+        &names,
+        &settings,
+        &mut rng,
+    )
+    .save(&out.join("trajectories.svg"))
+    .map_err(io_error(out))?;
+    training_figure(&report)
+        .save(&out.join("training.svg"))
+        .map_err(io_error(out))?;
+    rollout_figure(&report, &names)
+        .save(&out.join("rollout_rmse.svg"))
+        .map_err(io_error(out))?;
+    Ok(report)
+}
+
+fn heldout_episodes_first(r: &FitReport) -> usize {
+    r.heldout_episodes[0]
+}
+
+struct OneStep {
+    nll: f64,
+    mse: f64,
+    mse_per_dim: Vec<f64>,
+    zero_change_mse: f64,
+    free_mse: f64,
+    free_mse_per_dim: Vec<f64>,
+    limit_fraction: f64,
+}
+
+fn one_step_metrics(ens: &mut Ensemble, held: &[&Episode]) -> OneStep {
+    let d = ens.state_dim();
+    let (mut mean, mut var) = (vec![0.0; d], vec![0.0; d]);
+    let (mut nll, mut zero, mut n, mut n_free) = (0.0, 0.0, 0usize, 0usize);
+    let mut se = vec![0.0; d];
+    let mut se_free = vec![0.0; d];
+    let log_2pi = (2.0 * std::f64::consts::PI).ln();
+    for ep in held {
+        for t in 0..ep.steps() {
+            let (x, u, y) = (&ep.observations[t], &ep.actions[t], &ep.observations[t + 1]);
+            ens.predict(x, u, &mut mean, &mut var);
+            for k in 0..d {
+                let v = var[k].max(1e-300);
+                let e = y[k] - mean[k];
+                nll += 0.5 * (log_2pi + v.ln() + e * e / v);
+                se[k] += e * e;
+                if !ep.touched_limit[t] {
+                    se_free[k] += e * e;
+                }
+                zero += (y[k] - x[k]).powi(2);
+            }
+            n += 1;
+            n_free += usize::from(!ep.touched_limit[t]);
+        }
+    }
+    let mse_per_dim: Vec<f64> = se.iter().map(|s| s / n as f64).collect();
+    let free_mse_per_dim: Vec<f64> = se_free.iter().map(|s| s / n_free.max(1) as f64).collect();
+    OneStep {
+        nll: nll / n as f64,
+        mse: mse_per_dim.iter().sum::<f64>() / d as f64,
+        mse_per_dim,
+        zero_change_mse: zero / (n * d) as f64,
+        free_mse: free_mse_per_dim.iter().sum::<f64>() / d as f64,
+        free_mse_per_dim,
+        limit_fraction: 1.0 - n_free as f64 / n as f64,
+    }
+}
+
+/// Squared errors of open-loop predictions, summed per horizon and dimension.
+struct RolloutErrors {
+    se: Vec<Vec<f64>>,
+    count: usize,
+}
+
+struct RolloutStats {
+    rmse: Vec<f64>,
+    rmse_per_dim: Vec<Vec<f64>>,
+    count: usize,
+}
+
+impl RolloutErrors {
+    fn new(h: usize, d: usize) -> Self {
+        RolloutErrors {
+            se: vec![vec![0.0; d]; h],
+            count: 0,
+        }
+    }
+
+    fn stats(&self) -> RolloutStats {
+        let n = self.count.max(1) as f64;
+        let d = self.se.first().map_or(1, Vec::len) as f64;
+        RolloutStats {
+            rmse: self
+                .se
+                .iter()
+                .map(|row| (row.iter().sum::<f64>() / (n * d)).sqrt())
+                .collect(),
+            rmse_per_dim: self
+                .se
+                .iter()
+                .map(|row| row.iter().map(|s| (s / n).sqrt()).collect())
+                .collect(),
+            count: self.count,
+        }
+    }
+}
+
+struct Rollouts {
+    all: RolloutStats,
+    free: RolloutStats,
+}
+
+fn rollout_metrics(
+    ens: &mut Ensemble,
+    held: &[&Episode],
+    s: &FitSettings,
+    rng: &mut Rng,
+) -> Rollouts {
+    let (d, a) = (ens.state_dim(), ens.action_dim());
+    let h = s.rollout_horizon;
+    let mut all = RolloutErrors::new(h, d);
+    let mut free = RolloutErrors::new(h, d);
+    let (mut means, mut vars) = (vec![0.0; h * d], vec![0.0; h * d]);
+    let mut actions = vec![0.0; h * a];
+    for ep in held {
+        for start in (0..ep.steps().saturating_sub(h - 1)).step_by(s.rollout_stride) {
+            for k in 0..h {
+                actions[k * a..(k + 1) * a].copy_from_slice(&ep.actions[start + k]);
+            }
+            ens.rollout(
+                &ep.observations[start],
+                &actions,
+                rng,
+                &mut means,
+                &mut vars,
+            );
+            let touched = ep.touched_limit[start..start + h].iter().any(|&c| c);
+            for errors in [Some(&mut all), (!touched).then_some(&mut free)]
+                .into_iter()
+                .flatten()
+            {
+                for k in 0..h {
+                    let truth = &ep.observations[start + k + 1];
+                    for j in 0..d {
+                        errors.se[k][j] += (means[k * d + j] - truth[j]).powi(2);
+                    }
+                }
+                errors.count += 1;
+            }
+        }
+    }
+    Rollouts {
+        all: all.stats(),
+        free: free.stats(),
+    }
+}
+
+/// The true trajectory of one held-out episode and, every `rollout_horizon` steps, an
+/// open-loop prediction restarted from the true state (mean ± 2σ).
+fn trajectory_figure(
+    ens: &mut Ensemble,
+    ep: &Episode,
+    index: usize,
+    names: &[String],
+    s: &FitSettings,
+    rng: &mut Rng,
+) -> Figure {
+    let (d, a) = (ens.state_dim(), ens.action_dim());
+    let h = s.rollout_horizon;
+    let steps = ep.steps();
+    let dt_steps: Vec<f64> = (0..=steps).map(|t| t as f64).collect();
+    let mut pred_mean = vec![vec![f64::NAN; steps + 1]; d];
+    let mut pred_lo = pred_mean.clone();
+    let mut pred_hi = pred_mean.clone();
+    let (mut means, mut vars) = (vec![0.0; h * d], vec![0.0; h * d]);
+    let mut actions = vec![0.0; h * a];
+    for start in (0..steps).step_by(h) {
+        let len = h.min(steps - start);
+        for k in 0..len {
+            actions[k * a..(k + 1) * a].copy_from_slice(&ep.actions[start + k]);
+        }
+        ens.rollout(
+            &ep.observations[start],
+            &actions[..len * a],
+            rng,
+            &mut means[..len * d],
+            &mut vars[..len * d],
+        );
+        for j in 0..d {
+            // Each segment starts at the true state; the NaN before it breaks the line.
+            pred_mean[j][start] = ep.observations[start][j];
+            pred_lo[j][start] = ep.observations[start][j];
+            pred_hi[j][start] = ep.observations[start][j];
+            for k in 0..len {
+                let (m, sd) = (means[k * d + j], vars[k * d + j].sqrt());
+                pred_mean[j][start + k + 1] = m;
+                pred_lo[j][start + k + 1] = m - 2.0 * sd;
+                pred_hi[j][start + k + 1] = m + 2.0 * sd;
+            }
+            if start + len < steps {
+                // Leave a gap between segments.
+                pred_mean[j][start + len] = f64::NAN;
+            }
+        }
+    }
+    let mut fig = Figure::new(
+        &format!("held-out episode {index}: true trajectory and {h}-step open-loop predictions (mean ± 2σ)"),
+        2,
+    );
+    for j in 0..d {
+        let truth: Vec<f64> = ep.observations.iter().map(|o| o[j]).collect();
+        fig = fig.panel(
+            Panel::new(&names[j], "step", &names[j])
+                .band(
+                    "prediction ± 2σ",
+                    dt_steps.clone(),
+                    pred_lo[j].clone(),
+                    pred_hi[j].clone(),
+                    BLUE,
+                )
+                .line("true", dt_steps.clone(), truth, BLACK, false)
+                .line(
+                    "predicted mean",
+                    dt_steps.clone(),
+                    pred_mean[j].clone(),
+                    BLUE,
+                    false,
+                ),
+        );
+    }
+    let u: Vec<f64> = ep.actions.iter().map(|u| u[0]).collect();
+    fig.panel(Panel::new("action", "step", "u").line(
+        "random policy",
+        dt_steps[..steps].to_vec(),
+        u,
+        GREY,
+        false,
+    ))
+}
+
+fn training_figure(r: &FitReport) -> Figure {
+    let e: Vec<f64> = r.training.epochs.iter().map(|s| s.epoch as f64).collect();
+    let train: Vec<f64> = r.training.epochs.iter().map(|s| s.train_nll).collect();
+    let held: Vec<f64> = r.training.epochs.iter().map(|s| s.holdout_nll).collect();
+    let mse: Vec<f64> = r
+        .training
+        .epochs
+        .iter()
+        .map(|s| s.holdout_mse.log10())
+        .collect();
+    Figure::new("ensemble training (eq 1, normalised units)", 2)
+        .panel(
+            Panel::new("NLL per transition", "epoch", "eq (1) loss")
+                .line("train", e.clone(), train, BLUE, false)
+                .line("held-out split", e.clone(), held, ORANGE, false),
+        )
+        .panel(
+            Panel::new("held-out squared error", "epoch", "log10 MSE").line(
+                "held-out split",
+                e,
+                mse,
+                ORANGE,
+                false,
+            ),
+        )
+}
+
+fn rollout_figure(r: &FitReport, names: &[String]) -> Figure {
+    let h: Vec<f64> = (1..=r.rollout_rmse.len()).map(|k| k as f64).collect();
+    let colours = [BLUE, ORANGE, crate::plot::GREEN, crate::plot::RED, GREY];
+    let panel = |log: bool| {
+        let f = |v: &[f64]| -> Vec<f64> {
+            v.iter().map(|&x| if log { x.log10() } else { x }).collect()
+        };
+        let (title, y) = if log {
+            ("the same, logarithmic", "log10 RMSE")
+        } else {
+            ("open-loop RMSE on held-out episodes", "RMSE")
+        };
+        let mut p = Panel::new(title, "horizon [steps]", y)
+            .line(
+                "all dimensions",
+                h.clone(),
+                f(&r.rollout_rmse),
+                BLACK,
+                false,
+            )
+            .line(
+                "windows without limit contact",
+                h.clone(),
+                f(&r.rollout_rmse_free),
+                BLACK,
+                true,
+            );
+        for (j, name) in names.iter().enumerate() {
+            let ys: Vec<f64> = r.rollout_rmse_per_dim.iter().map(|row| row[j]).collect();
+            p = p.line(name, h.clone(), f(&ys), colours[j % colours.len()], false);
+        }
+        p
+    };
+    Figure::new(&format!("{}: prediction error against horizon", r.task), 2)
+        .panel(panel(false))
+        .panel(panel(true))
+}

@@ -1,0 +1,33 @@
+//! The harness's jobs, one module each; the command line only parses arguments and calls them.
+
+pub mod fit;
+
+use crate::plant::PlantError;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum JobError {
+    #[error(transparent)]
+    Config(#[from] limbic::ConfigError),
+    #[error(transparent)]
+    Plant(#[from] PlantError),
+    #[error(transparent)]
+    Data(#[from] limbic::DataError),
+    #[error(transparent)]
+    Persist(#[from] limbic::PersistError),
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{0}")]
+    Usage(String),
+}
+
+pub(crate) fn io_error(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> JobError + '_ {
+    move |source| JobError::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
