@@ -15,7 +15,7 @@ pub fn moment_match(
     var_out: &mut [f64],
 ) {
     assert_eq!(means.len(), vars.len());
-    assert!(dim > 0 && means.len() % dim == 0 && !means.is_empty());
+    assert!(dim > 0 && means.len().is_multiple_of(dim) && !means.is_empty());
     let n = (means.len() / dim) as f64;
     mean_out[..dim].fill(0.0);
     var_out[..dim].fill(0.0);

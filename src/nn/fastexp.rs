@@ -8,7 +8,7 @@
 //! the same bits on every run.
 
 const LOG2_E: f64 = std::f64::consts::LOG2_E;
-const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
+const LN2_HI: f64 = 6.931_471_803_691_238e-1;
 const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
 /// 1.5 · 2^52: adding it rounds to the nearest integer and leaves that integer in the low
 /// mantissa bits, avoiding a float→int conversion that would block vectorisation.
