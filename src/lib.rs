@@ -10,6 +10,7 @@
 //! * [`persist`] — versioned, checksummed binary format and atomic file writes.
 
 pub mod config;
+pub mod control;
 pub mod dynamics;
 pub mod error;
 pub mod nn;
