@@ -10,7 +10,8 @@ fn random_problem(rng: &mut Rng, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec
     let mut h = vec![0.0; n * n];
     for j in 0..n {
         for i in 0..n {
-            h[j * n + i] = (0..n).map(|k| m[k * n + i] * m[k * n + j]).sum::<f64>() + if i == j { 0.1 } else { 0.0 };
+            h[j * n + i] = (0..n).map(|k| m[k * n + i] * m[k * n + j]).sum::<f64>()
+                + if i == j { 0.1 } else { 0.0 };
         }
     }
     let g: Vec<f64> = (0..n).map(|_| 3.0 * rng.normal()).collect();
@@ -28,12 +29,17 @@ fn projected_newton_and_clarabel_agree_on_random_problems() {
             let (h, g, lo, up) = random_problem(&mut rng, n);
             let mut qp = BoxQp::new(n);
             let mut x_pn = vec![0.0; n];
-            qp.solve(QpSolver::ProjectedNewton, &h, &g, &lo, &up, &mut x_pn).unwrap();
+            qp.solve(QpSolver::ProjectedNewton, &h, &g, &lo, &up, &mut x_pn)
+                .unwrap();
             let free_pn = qp.free.clone();
             let mut x_cl = vec![0.0; n];
-            qp.solve(QpSolver::Clarabel, &h, &g, &lo, &up, &mut x_cl).unwrap();
+            qp.solve(QpSolver::Clarabel, &h, &g, &lo, &up, &mut x_cl)
+                .unwrap();
             for i in 0..n {
-                assert!((x_pn[i] - x_cl[i]).abs() < 1e-6, "n={n}: {x_pn:?} vs {x_cl:?}");
+                assert!(
+                    (x_pn[i] - x_cl[i]).abs() < 1e-6,
+                    "n={n}: {x_pn:?} vs {x_cl:?}"
+                );
             }
             assert_eq!(free_pn, qp.free, "free sets differ: {x_pn:?}");
             clamped_seen += free_pn.iter().filter(|f| !**f).count();
@@ -51,7 +57,10 @@ fn projected_newton_and_clarabel_agree_on_random_problems() {
             }
         }
     }
-    assert!(clamped_seen > 50, "the random problems should exercise the bounds ({clamped_seen})");
+    assert!(
+        clamped_seen > 50,
+        "the random problems should exercise the bounds ({clamped_seen})"
+    );
 }
 
 #[test]
@@ -60,9 +69,23 @@ fn bad_problems_are_reported() {
     let mut x = [0.0; 2];
     let h = [1.0, 0.0, 0.0, -1.0];
     assert_eq!(
-        qp.solve(QpSolver::ProjectedNewton, &h, &[0.0, 0.0], &[-1.0, -1.0], &[1.0, 1.0], &mut x),
+        qp.solve(
+            QpSolver::ProjectedNewton,
+            &h,
+            &[0.0, 0.0],
+            &[-1.0, -1.0],
+            &[1.0, 1.0],
+            &mut x
+        ),
         Err(QpError::NotPositiveDefinite)
     );
-    let e = qp.solve(QpSolver::ProjectedNewton, &[1.0, 0.0, 0.0, 1.0], &[0.0; 2], &[0.5, -1.0], &[-0.5, 1.0], &mut x);
+    let e = qp.solve(
+        QpSolver::ProjectedNewton,
+        &[1.0, 0.0, 0.0, 1.0],
+        &[0.0; 2],
+        &[0.5, -1.0],
+        &[-0.5, 1.0],
+        &mut x,
+    );
     assert!(matches!(e, Err(QpError::InvertedBounds { index: 0, .. })));
 }

@@ -25,7 +25,11 @@ pub enum QpError {
     #[error("the QP Hessian is not positive definite on the free set")]
     NotPositiveDefinite,
     #[error("inverted bounds: lower {lower} > upper {upper} at {index}")]
-    InvertedBounds { index: usize, lower: f64, upper: f64 },
+    InvertedBounds {
+        index: usize,
+        lower: f64,
+        upper: f64,
+    },
     #[error("clarabel failed: {0}")]
     Clarabel(String),
 }
@@ -92,7 +96,13 @@ impl BoxQp {
 
     /// Classify variables (clamped: at a bound with the gradient pointing out) and factor H on
     /// the free ones.
-    fn classify_and_factor(&mut self, h: &[f64], x: &[f64], lower: &[f64], upper: &[f64]) -> Result<(), QpError> {
+    fn classify_and_factor(
+        &mut self,
+        h: &[f64],
+        x: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+    ) -> Result<(), QpError> {
         let n = self.n;
         for i in 0..n {
             let at_lower = x[i] <= lower[i] && self.grad[i] > 0.0;
@@ -153,7 +163,14 @@ impl BoxQp {
         }
     }
 
-    fn projected_newton(&mut self, h: &[f64], g: &[f64], lower: &[f64], upper: &[f64], x: &mut [f64]) -> Result<(), QpError> {
+    fn projected_newton(
+        &mut self,
+        h: &[f64],
+        g: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        x: &mut [f64],
+    ) -> Result<(), QpError> {
         let n = self.n;
         for i in 0..n {
             x[i] = x[i].clamp(lower[i], upper[i]);
@@ -168,7 +185,11 @@ impl BoxQp {
             if nf == 0 {
                 break;
             }
-            let grad_norm: f64 = (0..n).filter(|&i| self.free[i]).map(|i| self.grad[i].powi(2)).sum::<f64>().sqrt();
+            let grad_norm: f64 = (0..n)
+                .filter(|&i| self.free[i])
+                .map(|i| self.grad[i].powi(2))
+                .sum::<f64>()
+                .sqrt();
             if grad_norm < GRADIENT_TOLERANCE * (1.0 + value.abs()) {
                 break;
             }
@@ -229,9 +250,17 @@ impl BoxQp {
 }
 
 /// The same QP through clarabel: min ½xᵀHx + gᵀx s.t. [I; −I] x + s = [u; −l], s ≥ 0.
-fn clarabel_box_qp(h: &[f64], g: &[f64], lower: &[f64], upper: &[f64], x: &mut [f64]) -> Result<usize, QpError> {
+fn clarabel_box_qp(
+    h: &[f64],
+    g: &[f64],
+    lower: &[f64],
+    upper: &[f64],
+    x: &mut [f64],
+) -> Result<usize, QpError> {
     use clarabel::algebra::CscMatrix;
-    use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+    use clarabel::solver::{
+        DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+    };
     let n = x.len();
     // Upper triangle of H in CSC.
     let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
@@ -254,13 +283,14 @@ fn clarabel_box_qp(h: &[f64], g: &[f64], lower: &[f64], upper: &[f64], x: &mut [
     b.extend(lower.iter().map(|l| -l));
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
-        .tol_gap_abs(1e-12)
-        .tol_gap_rel(1e-12)
-        .tol_feas(1e-12)
+        .tol_gap_abs(1e-10)
+        .tol_gap_rel(1e-10)
+        .tol_feas(1e-10)
         .build()
         .map_err(|e| QpError::Clarabel(e.to_string()))?;
     let cones = [SupportedConeT::NonnegativeConeT(2 * n)];
-    let mut solver = DefaultSolver::new(&p, g, &a, &b, &cones, settings).map_err(|e| QpError::Clarabel(e.to_string()))?;
+    let mut solver = DefaultSolver::new(&p, g, &a, &b, &cones, settings)
+        .map_err(|e| QpError::Clarabel(e.to_string()))?;
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {

@@ -113,7 +113,8 @@ mod tests {
         let mut a = vec![0.0; 16];
         for j in 0..n {
             for i in 0..n {
-                a[j * n + i] = (0..n).map(|k| m[k * n + i] * m[k * n + j]).sum::<f64>() + if i == j { 1.0 } else { 0.0 };
+                a[j * n + i] = (0..n).map(|k| m[k * n + i] * m[k * n + j]).sum::<f64>()
+                    + if i == j { 1.0 } else { 0.0 };
             }
         }
         let x_true = [1.0, -2.0, 0.5, 3.0];

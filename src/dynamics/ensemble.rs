@@ -225,46 +225,88 @@ impl Ensemble {
         fx: &mut [f64],
         fu: &mut [f64],
     ) {
+        self.mean_jacobians(x, u, 1, next, fx, fu)
+    }
+
+    /// [`Ensemble::mean_jacobian`] at `batch` points at once (one matrix product per layer and
+    /// member for all of them): the linearisation of a whole planned trajectory.
+    pub fn mean_jacobians(
+        &mut self,
+        xs: &[f64],
+        us: &[f64],
+        batch: usize,
+        next: &mut [f64],
+        fx: &mut [f64],
+        fu: &mut [f64],
+    ) {
         let (d, a) = (self.state_dim, self.action_dim);
         let n_in = d + a;
         let n_out = 2 * d;
         let n = self.members.len() as f64;
-        self.encode_batch(x, u, 1);
-        self.scratch.jac.resize(n_out * n_in, 0.0);
-        self.scratch.outputs.resize(n_out, 0.0);
-        next[..d].fill(0.0);
-        fx[..d * d].fill(0.0);
-        fu[..d * a].fill(0.0);
+        self.encode_batch(xs, us, batch);
+        self.scratch.jac.resize(n_out * n_in * batch, 0.0);
+        self.scratch.outputs.resize(n_out * batch, 0.0);
+        next[..d * batch].fill(0.0);
+        fx[..d * d * batch].fill(0.0);
+        fu[..d * a * batch].fill(0.0);
         for member in &mut self.members {
             member.input_jacobian(
                 &self.scratch.inputs,
-                1,
+                batch,
                 &mut self.scratch.outputs,
                 &mut self.scratch.jac,
             );
-            for i in 0..d {
-                next[i] += self.scratch.outputs[i] / n;
-                for j in 0..n_in {
-                    let g = self.scratch.jac[j * n_out + i] / n;
-                    if j < d {
-                        fx[j * d + i] += g;
-                    } else {
-                        fu[(j - d) * d + i] += g;
+            for s in 0..batch {
+                let jac = &self.scratch.jac[s * n_out * n_in..(s + 1) * n_out * n_in];
+                let (fx, fu) = (
+                    &mut fx[s * d * d..(s + 1) * d * d],
+                    &mut fu[s * d * a..(s + 1) * d * a],
+                );
+                for i in 0..d {
+                    next[s * d + i] += self.scratch.outputs[s * n_out + i] / n;
+                    for j in 0..d {
+                        fx[j * d + i] += jac[j * n_out + i] / n;
+                    }
+                    for j in 0..a {
+                        fu[j * d + i] += jac[(d + j) * n_out + i] / n;
                     }
                 }
             }
         }
-        for i in 0..d {
-            let sd = self.output_norm.std[i];
-            next[i] = x[i] + self.output_norm.mean[i] + sd * next[i];
-            for j in 0..n_in {
-                let scale = sd / self.input_norm.std[j];
-                if j < d {
-                    fx[j * d + i] = fx[j * d + i] * scale + if i == j { 1.0 } else { 0.0 };
-                } else {
-                    fu[(j - d) * d + i] *= scale;
+        for s in 0..batch {
+            let (fx, fu) = (
+                &mut fx[s * d * d..(s + 1) * d * d],
+                &mut fu[s * d * a..(s + 1) * d * a],
+            );
+            for i in 0..d {
+                let sd = self.output_norm.std[i];
+                next[s * d + i] = xs[s * d + i] + self.output_norm.mean[i] + sd * next[s * d + i];
+                for j in 0..d {
+                    fx[j * d + i] = fx[j * d + i] * sd / self.input_norm.std[j]
+                        + if i == j { 1.0 } else { 0.0 };
+                }
+                for j in 0..a {
+                    fu[j * d + i] *= sd / self.input_norm.std[d + j];
                 }
             }
+        }
+    }
+
+    /// The ensemble mean μ̄(x, u) alone (what the planner rolls out).
+    pub fn mean_next(&mut self, x: &[f64], u: &[f64], next: &mut [f64]) {
+        let d = self.state_dim;
+        self.encode_batch(x, u, 1);
+        self.scratch.outputs.resize(2 * d, 0.0);
+        let n = self.members.len() as f64;
+        next[..d].fill(0.0);
+        for member in &mut self.members {
+            member.forward(&self.scratch.inputs, 1, &mut self.scratch.outputs);
+            for i in 0..d {
+                next[i] += self.scratch.outputs[i] / n;
+            }
+        }
+        for i in 0..d {
+            next[i] = x[i] + self.output_norm.mean[i] + self.output_norm.std[i] * next[i];
         }
     }
 

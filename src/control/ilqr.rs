@@ -1,0 +1,623 @@
+//! iLQR with box-constrained controls (Tassa, Mansard & Todorov 2014) on a learned model:
+//! the inner optimiser of H-step model-based control (Algorithm 1).
+//!
+//! It minimises the discounted cost J = Σ_{k<H} γ^k c(x_k, u_k) + c_H(x_H) with
+//! c = −r = (x − xᵍ)ᵀQ(x − xᵍ) + uᵀRu (eq 12, READING-NOTES §1) subject to x_{k+1} = f(x_k, u_k)
+//! and l ≤ u_k ≤ u. The terminal cost is either the state term of the running cost (the
+//! traditional baseline) or −γ^H V(x_H) from a value function (eq 13, the paper's H-step
+//! control). Each iteration linearises the model along the nominal trajectory, runs the
+//! backward pass (a box QP per step yields the feed-forward step and the free set for the
+//! feedback gain; Levenberg–Marquardt-style regularisation μ on V_xx, raised when a QP Hessian
+//! is not positive definite) and a forward pass with a backtracking line search on the actual
+//! cost, with clamped controls.
+
+use super::box_qp::{BoxQp, QpError, QpSolver};
+use super::dynamics::Dynamics;
+use super::linalg::{a_b, at_b, at_x, symmetrize};
+use crate::config::Check;
+use crate::error::ConfigError;
+use crate::reward::QuadraticReward;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+use thiserror::Error;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IlqrConfig {
+    pub max_iterations: usize,
+    /// Stop when an accepted step improves the cost by less than this fraction.
+    pub tolerance: f64,
+    /// Regularisation schedule: start, floor (below it μ snaps to 0), ceiling, factor.
+    pub mu_init: f64,
+    pub mu_min: f64,
+    pub mu_max: f64,
+    pub mu_factor: f64,
+    /// Line-search step sizes tried: 1, 1/2, ..., 2^-(n-1).
+    pub line_search_steps: usize,
+    pub qp_solver: QpSolver,
+}
+
+impl IlqrConfig {
+    pub fn validate(&self, c: &Check) -> Result<(), ConfigError> {
+        c.count("max_iterations", self.max_iterations, 1, 10_000)?;
+        c.in_range("tolerance", self.tolerance, 0.0, 1.0)?;
+        c.in_range("mu_init", self.mu_init, 0.0, 1e12)?;
+        c.in_range("mu_min", self.mu_min, 0.0, 1e12)?;
+        c.in_range("mu_max", self.mu_max, self.mu_min, 1e20)?;
+        c.in_range("mu_factor", self.mu_factor, 1.0001, 1e3)?;
+        c.count("line_search_steps", self.line_search_steps, 1, 64)
+    }
+}
+
+#[derive(Debug, Error, PartialEq)]
+pub enum ControlError {
+    #[error("planning horizon must be at least 1 step for iLQR")]
+    EmptyHorizon,
+    #[error("{what}: expected length {expected}, got {got}")]
+    Dimension {
+        what: &'static str,
+        expected: usize,
+        got: usize,
+    },
+    #[error("{what} has a non-finite value at index {index}")]
+    NonFinite { what: &'static str, index: usize },
+    #[error(transparent)]
+    Qp(#[from] QpError),
+    #[error("the control cost R must be positive definite: r_diag[{index}] = {value}")]
+    ControlCostNotPositive { index: usize, value: f64 },
+    #[error("the backward pass failed even at the largest regularisation")]
+    Regularisation,
+}
+
+/// A value function for the terminal state: V(x), ∇V and ∇²V (column-major, negative
+/// semi-definite), to be maximised.
+pub trait TerminalValue {
+    fn value(&mut self, x: &[f64], grad: &mut [f64], hess: &mut [f64]) -> f64;
+}
+
+pub enum Terminal<'a> {
+    /// The state term of the running cost at x_H, discounted (the traditional iLQR baseline).
+    RunningReward,
+    /// −γ^H V(x_H) (eq 13).
+    Value(&'a mut dyn TerminalValue),
+}
+
+/// Where the time of one solve went (seconds).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct IlqrTimings {
+    pub jacobians: f64,
+    pub terminal: f64,
+    pub backward: f64,
+    pub qp: f64,
+    pub forward: f64,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct IlqrStats {
+    pub iterations: usize,
+    pub converged: bool,
+    pub initial_cost: f64,
+    pub cost: f64,
+    pub timings: IlqrTimings,
+}
+
+/// Reusable iLQR workspace for one state/control size; grows with the horizon.
+#[derive(Debug, Clone)]
+pub struct Ilqr {
+    pub config: IlqrConfig,
+    n: usize,
+    m: usize,
+    xs: Vec<f64>,
+    new_xs: Vec<f64>,
+    new_us: Vec<f64>,
+    next: Vec<f64>,
+    fx: Vec<f64>,
+    fu: Vec<f64>,
+    k: Vec<f64>,
+    gain: Vec<f64>,
+    vx: Vec<f64>,
+    vxx: Vec<f64>,
+    qx: Vec<f64>,
+    qu: Vec<f64>,
+    qxx: Vec<f64>,
+    quu: Vec<f64>,
+    qux: Vec<f64>,
+    quu_reg: Vec<f64>,
+    qux_reg: Vec<f64>,
+    reg: Vec<f64>,
+    quu_k: Vec<f64>,
+    term_grad: Vec<f64>,
+    term_hess: Vec<f64>,
+    tmp: Vec<f64>,
+    tmp2: Vec<f64>,
+    lower_k: Vec<f64>,
+    upper_k: Vec<f64>,
+    free_rhs: Vec<f64>,
+    qp: BoxQp,
+    mu: f64,
+}
+
+impl Ilqr {
+    pub fn new(config: IlqrConfig, n: usize, m: usize) -> Self {
+        let z = |len: usize| vec![0.0; len];
+        Ilqr {
+            mu: config.mu_init,
+            config,
+            n,
+            m,
+            xs: Vec::new(),
+            new_xs: Vec::new(),
+            new_us: Vec::new(),
+            next: Vec::new(),
+            fx: Vec::new(),
+            fu: Vec::new(),
+            k: Vec::new(),
+            gain: Vec::new(),
+            vx: z(n),
+            vxx: z(n * n),
+            qx: z(n),
+            qu: z(m),
+            qxx: z(n * n),
+            quu: z(m * m),
+            qux: z(m * n),
+            quu_reg: z(m * m),
+            qux_reg: z(m * n),
+            reg: z(m * n.max(m)),
+            quu_k: z(m),
+            term_grad: z(n),
+            term_hess: z(n * n),
+            tmp: z(n * n),
+            tmp2: z(n * m),
+            lower_k: z(m),
+            upper_k: z(m),
+            free_rhs: z(n.max(m)),
+            qp: BoxQp::new(m),
+        }
+    }
+
+    fn reserve(&mut self, h: usize) {
+        let (n, m) = (self.n, self.m);
+        self.xs.resize((h + 1) * n, 0.0);
+        self.new_xs.resize((h + 1) * n, 0.0);
+        self.new_us.resize(h * m, 0.0);
+        self.next.resize(h * n, 0.0);
+        self.fx.resize(h * n * n, 0.0);
+        self.fu.resize(h * n * m, 0.0);
+        self.k.resize(h * m, 0.0);
+        self.gain.resize(h * m * n, 0.0);
+    }
+
+    /// The planned states x_0..x_H of the last solve.
+    pub fn states(&self, horizon: usize) -> &[f64] {
+        &self.xs[..(horizon + 1) * self.n]
+    }
+
+    /// Optimise the controls `us` (H · m values: the initial guess on entry, the solution on
+    /// exit) from the state `x0`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(
+        &mut self,
+        model: &mut dyn Dynamics,
+        reward: &QuadraticReward,
+        discount: f64,
+        terminal: &mut Terminal,
+        x0: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        us: &mut [f64],
+    ) -> Result<IlqrStats, ControlError> {
+        let (n, m) = (self.n, self.m);
+        check(x0, n, "initial state")?;
+        if lower.len() != m || upper.len() != m {
+            return Err(ControlError::Dimension {
+                what: "control bounds",
+                expected: m,
+                got: lower.len(),
+            });
+        }
+        for i in 0..m {
+            if lower[i] > upper[i] || !lower[i].is_finite() || !upper[i].is_finite() {
+                return Err(QpError::InvertedBounds {
+                    index: i,
+                    lower: lower[i],
+                    upper: upper[i],
+                }
+                .into());
+            }
+            if reward.r_diag[i] <= 0.0 {
+                return Err(ControlError::ControlCostNotPositive {
+                    index: i,
+                    value: reward.r_diag[i],
+                });
+            }
+        }
+        if us.is_empty() || us.len() % m != 0 {
+            return Err(ControlError::EmptyHorizon);
+        }
+        check(us, us.len(), "initial controls")?;
+        let h = us.len() / m;
+        self.reserve(h);
+        for k in 0..h {
+            for j in 0..m {
+                us[k * m + j] = us[k * m + j].clamp(lower[j], upper[j]);
+            }
+        }
+        let mut stats = IlqrStats::default();
+        let t = Instant::now();
+        self.xs[..n].copy_from_slice(x0);
+        let mut cost = self.rollout(model, reward, discount, terminal, us, false);
+        stats.timings.forward += t.elapsed().as_secs_f64();
+        stats.initial_cost = cost;
+        self.mu = self.config.mu_init;
+        for iter in 1..=self.config.max_iterations {
+            stats.iterations = iter;
+            let t = Instant::now();
+            model.linearize(
+                &self.xs[..h * n],
+                us,
+                h,
+                &mut self.next,
+                &mut self.fx,
+                &mut self.fu,
+            );
+            stats.timings.jacobians += t.elapsed().as_secs_f64();
+
+            // Backward pass, raising μ until every QP Hessian is positive definite.
+            let (dv1, dv2) = loop {
+                match self.backward(
+                    reward,
+                    discount,
+                    terminal,
+                    us,
+                    lower,
+                    upper,
+                    h,
+                    &mut stats.timings,
+                ) {
+                    Ok(dv) => break dv,
+                    Err(ControlError::Qp(QpError::NotPositiveDefinite)) => {
+                        self.mu =
+                            (self.mu * self.config.mu_factor).max(self.config.mu_min.max(1e-6));
+                        if self.mu > self.config.mu_max {
+                            return Err(ControlError::Regularisation);
+                        }
+                    }
+                    Err(e) => return Err(e),
+                }
+            };
+
+            // Forward pass with a backtracking line search on the actual cost.
+            let t = Instant::now();
+            let mut accepted = None;
+            let mut alpha = 1.0;
+            for _ in 0..self.config.line_search_steps {
+                let new_cost = self.forward(
+                    model, reward, discount, terminal, us, lower, upper, h, alpha,
+                );
+                let expected = -(alpha * dv1 + alpha * alpha * dv2);
+                let improvement = cost - new_cost;
+                if new_cost.is_finite()
+                    && improvement > 0.0
+                    && (expected <= 0.0 || improvement / expected > 1e-4)
+                {
+                    accepted = Some(new_cost);
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            stats.timings.forward += t.elapsed().as_secs_f64();
+            match accepted {
+                Some(new_cost) => {
+                    us.copy_from_slice(&self.new_us[..h * m]);
+                    std::mem::swap(&mut self.xs, &mut self.new_xs);
+                    let relative = (cost - new_cost) / cost.abs().max(1e-12);
+                    cost = new_cost;
+                    self.mu /= self.config.mu_factor;
+                    if self.mu < self.config.mu_min {
+                        self.mu = 0.0;
+                    }
+                    if relative < self.config.tolerance {
+                        stats.converged = true;
+                        break;
+                    }
+                }
+                None => {
+                    // No improving step: converged if the expected improvement is negligible,
+                    // otherwise regularise more and try again.
+                    if -(dv1 + dv2) <= self.config.tolerance * cost.abs().max(1e-12) {
+                        stats.converged = true;
+                        break;
+                    }
+                    self.mu = (self.mu * self.config.mu_factor).max(self.config.mu_min.max(1e-6));
+                    if self.mu > self.config.mu_max {
+                        break;
+                    }
+                }
+            }
+        }
+        stats.cost = cost;
+        Ok(stats)
+    }
+
+    fn stage_cost(reward: &QuadraticReward, x: &[f64], u: &[f64]) -> f64 {
+        -reward.reward(x, u)
+    }
+
+    /// c_H(x): the discounted state cost, or −γ^H V(x) (derivatives go to the scratch buffers).
+    fn terminal_cost(
+        reward: &QuadraticReward,
+        scale: f64,
+        terminal: &mut Terminal,
+        x: &[f64],
+        grad: &mut [f64],
+        hess: &mut [f64],
+    ) -> f64 {
+        match terminal {
+            Terminal::RunningReward => {
+                scale
+                    * x.iter()
+                        .zip(&reward.goal)
+                        .zip(&reward.q_diag)
+                        .map(|((x, g), q)| q * (x - g) * (x - g))
+                        .sum::<f64>()
+            }
+            Terminal::Value(v) => -scale * v.value(x, grad, hess),
+        }
+    }
+
+    /// Simulate `us` from xs[0] into `xs` (or `new_xs`), returning the cost.
+    fn rollout(
+        &mut self,
+        model: &mut dyn Dynamics,
+        reward: &QuadraticReward,
+        discount: f64,
+        terminal: &mut Terminal,
+        us: &[f64],
+        into_new: bool,
+    ) -> f64 {
+        let (n, m) = (self.n, self.m);
+        let h = us.len() / m;
+        let mut cost = 0.0;
+        let mut scale = 1.0;
+        let mut xs = std::mem::take(if into_new {
+            &mut self.new_xs
+        } else {
+            &mut self.xs
+        });
+        for k in 0..h {
+            let (done, rest) = xs.split_at_mut((k + 1) * n);
+            let x = &done[k * n..];
+            let u = &us[k * m..(k + 1) * m];
+            cost += scale * Self::stage_cost(reward, x, u);
+            model.step(x, u, &mut rest[..n]);
+            scale *= discount;
+        }
+        cost += Self::terminal_cost(
+            reward,
+            scale,
+            terminal,
+            &xs[h * n..(h + 1) * n],
+            &mut self.term_grad,
+            &mut self.term_hess,
+        );
+        if into_new {
+            self.new_xs = xs;
+        } else {
+            self.xs = xs;
+        }
+        cost
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn forward(
+        &mut self,
+        model: &mut dyn Dynamics,
+        reward: &QuadraticReward,
+        discount: f64,
+        terminal: &mut Terminal,
+        us: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        h: usize,
+        alpha: f64,
+    ) -> f64 {
+        let (n, m) = (self.n, self.m);
+        self.new_xs[..n].copy_from_slice(&self.xs[..n]);
+        let mut new_us = std::mem::take(&mut self.new_us);
+        // Controls depend on the new states, so build them while stepping.
+        let mut cost = 0.0;
+        let mut scale = 1.0;
+        for k in 0..h {
+            for j in 0..m {
+                let mut v = us[k * m + j] + alpha * self.k[k * m + j];
+                for i in 0..n {
+                    v += self.gain[k * m * n + i * m + j]
+                        * (self.new_xs[k * n + i] - self.xs[k * n + i]);
+                }
+                new_us[k * m + j] = v.clamp(lower[j], upper[j]);
+            }
+            let (done, rest) = self.new_xs.split_at_mut((k + 1) * n);
+            let x = &done[k * n..];
+            let u = &new_us[k * m..(k + 1) * m];
+            cost += scale * Self::stage_cost(reward, x, u);
+            model.step(x, u, &mut rest[..n]);
+            scale *= discount;
+        }
+        self.new_us = new_us;
+        let x_h = &self.new_xs[h * n..(h + 1) * n];
+        cost + Self::terminal_cost(
+            reward,
+            scale,
+            terminal,
+            x_h,
+            &mut self.term_grad,
+            &mut self.term_hess,
+        )
+    }
+
+    /// The backward pass; returns the expected-improvement coefficients (ΔV₁, ΔV₂).
+    #[allow(clippy::too_many_arguments)]
+    fn backward(
+        &mut self,
+        reward: &QuadraticReward,
+        discount: f64,
+        terminal: &mut Terminal,
+        us: &[f64],
+        lower: &[f64],
+        upper: &[f64],
+        h: usize,
+        timings: &mut IlqrTimings,
+    ) -> Result<(f64, f64), ControlError> {
+        let (n, m) = (self.n, self.m);
+        let t0 = Instant::now();
+        let scale_h = discount.powi(h as i32);
+        // Terminal derivatives into vx, vxx.
+        let x_h = &self.xs[h * n..(h + 1) * n];
+        match terminal {
+            Terminal::RunningReward => {
+                self.vxx.fill(0.0);
+                for i in 0..n {
+                    self.vx[i] = scale_h * 2.0 * reward.q_diag[i] * (x_h[i] - reward.goal[i]);
+                    self.vxx[i * n + i] = scale_h * 2.0 * reward.q_diag[i];
+                }
+            }
+            Terminal::Value(v) => {
+                let t = Instant::now();
+                v.value(x_h, &mut self.vx, &mut self.vxx);
+                // (the value's Hessian is negative semi-definite, so −γ^H ∇²V is PSD)
+                timings.terminal += t.elapsed().as_secs_f64();
+                for i in 0..n {
+                    self.vx[i] *= -scale_h;
+                }
+                for i in 0..n * n {
+                    self.vxx[i] *= -scale_h;
+                }
+            }
+        }
+        let (mut dv1, mut dv2) = (0.0, 0.0);
+        let mut qp_time = 0.0;
+        for k in (0..h).rev() {
+            let scale = discount.powi(k as i32);
+            let x = &self.xs[k * n..(k + 1) * n];
+            let u = &us[k * m..(k + 1) * m];
+            let a = &self.fx[k * n * n..(k + 1) * n * n];
+            let b = &self.fu[k * n * m..(k + 1) * n * m];
+            // Qx = lx + Aᵀ Vx,  Qu = lu + Bᵀ Vx
+            at_x(a, &self.vx, n, n, 0.0, &mut self.qx);
+            at_x(b, &self.vx, n, m, 0.0, &mut self.qu);
+            for i in 0..n {
+                self.qx[i] += scale * 2.0 * reward.q_diag[i] * (x[i] - reward.goal[i]);
+            }
+            for j in 0..m {
+                self.qu[j] += scale * 2.0 * reward.r_diag[j] * u[j];
+            }
+            // Qxx = lxx + Aᵀ Vxx A, Quu = luu + Bᵀ Vxx B, Qux = Bᵀ Vxx A.
+            a_b(&self.vxx, a, n, n, n, 0.0, &mut self.tmp);
+            at_b(a, &self.tmp, n, n, n, 0.0, &mut self.qxx);
+            at_b(b, &self.tmp, n, m, n, 0.0, &mut self.qux);
+            a_b(&self.vxx, b, n, n, m, 0.0, &mut self.tmp2);
+            at_b(b, &self.tmp2, n, m, m, 0.0, &mut self.quu);
+            for i in 0..n {
+                self.qxx[i * n + i] += scale * 2.0 * reward.q_diag[i];
+            }
+            for j in 0..m {
+                self.quu[j * m + j] += scale * 2.0 * reward.r_diag[j];
+            }
+            self.quu_reg.copy_from_slice(&self.quu);
+            self.qux_reg.copy_from_slice(&self.qux);
+            if self.mu > 0.0 {
+                // Tassa's regularisation V_xx + μI: Quu + μ BᵀB and Qux + μ BᵀA.
+                at_b(b, b, n, m, m, 0.0, &mut self.reg[..m * m]);
+                for i in 0..m * m {
+                    self.quu_reg[i] += self.mu * self.reg[i];
+                }
+                at_b(b, a, n, m, n, 0.0, &mut self.reg[..m * n]);
+                for i in 0..m * n {
+                    self.qux_reg[i] += self.mu * self.reg[i];
+                }
+            }
+            symmetrize(&mut self.quu_reg, m);
+            // Feed-forward step by the box QP; warm-started from the last iteration's step.
+            for j in 0..m {
+                self.lower_k[j] = lower[j] - u[j];
+                self.upper_k[j] = upper[j] - u[j];
+            }
+            let t = Instant::now();
+            let kk = &mut self.k[k * m..(k + 1) * m];
+            self.qp.solve(
+                self.config.qp_solver,
+                &self.quu_reg,
+                &self.qu,
+                &self.lower_k,
+                &self.upper_k,
+                kk,
+            )?;
+            qp_time += t.elapsed().as_secs_f64();
+            // Feedback gain on the free set: K_f = −Quu_ff⁻¹ Qux_f; clamped rows are zero.
+            let gain = &mut self.gain[k * m * n..(k + 1) * m * n];
+            gain.fill(0.0);
+            let nf = self.qp.n_free;
+            if nf > 0 {
+                for col in 0..n {
+                    let mut r = 0;
+                    for j in 0..m {
+                        if self.qp.free[j] {
+                            self.free_rhs[r] = self.qux_reg[col * m + j];
+                            r += 1;
+                        }
+                    }
+                    self.qp.solve_free(&mut self.free_rhs[..nf]);
+                    let mut r = 0;
+                    for j in 0..m {
+                        if self.qp.free[j] {
+                            gain[col * m + j] = -self.free_rhs[r];
+                            r += 1;
+                        }
+                    }
+                }
+            }
+            let kk = &self.k[k * m..(k + 1) * m];
+            // Expected improvement and the value update (with the unregularised Q terms).
+            for j in 0..m {
+                dv1 += kk[j] * self.qu[j];
+                for i in 0..m {
+                    dv2 += 0.5 * kk[i] * self.quu[j * m + i] * kk[j];
+                }
+            }
+            // Vx = Qx + Kᵀ Quu k + Kᵀ Qu + Quxᵀ k
+            a_b(&self.quu, kk, m, m, 1, 0.0, &mut self.quu_k);
+            for i in 0..n {
+                let mut v = self.qx[i];
+                for j in 0..m {
+                    v += gain[i * m + j] * (self.quu_k[j] + self.qu[j])
+                        + self.qux[i * m + j] * kk[j];
+                }
+                self.vx[i] = v;
+            }
+            // Vxx = Qxx + Kᵀ Quu K + Kᵀ Qux + Quxᵀ K
+            a_b(&self.quu, gain, m, m, n, 0.0, &mut self.reg[..m * n]);
+            self.vxx.copy_from_slice(&self.qxx);
+            at_b(gain, &self.reg[..m * n], m, n, n, 1.0, &mut self.vxx);
+            at_b(gain, &self.qux, m, n, n, 1.0, &mut self.vxx);
+            at_b(&self.qux, gain, m, n, n, 1.0, &mut self.vxx);
+            symmetrize(&mut self.vxx, n);
+        }
+        timings.qp += qp_time;
+        timings.backward += t0.elapsed().as_secs_f64() - qp_time;
+        Ok((dv1, dv2))
+    }
+}
+
+fn check(v: &[f64], expected: usize, what: &'static str) -> Result<(), ControlError> {
+    if v.len() != expected {
+        return Err(ControlError::Dimension {
+            what,
+            expected,
+            got: v.len(),
+        });
+    }
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(index) => Err(ControlError::NonFinite { what, index }),
+        None => Ok(()),
+    }
+}
