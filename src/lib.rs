@@ -13,6 +13,7 @@ pub mod config;
 pub mod control;
 pub mod dynamics;
 pub mod error;
+pub mod gac;
 pub mod nn;
 pub mod persist;
 pub mod reward;
