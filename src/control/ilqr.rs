@@ -231,7 +231,7 @@ impl Ilqr {
                 });
             }
         }
-        if us.is_empty() || us.len() % m != 0 {
+        if us.is_empty() || !us.len().is_multiple_of(m) {
             return Err(ControlError::EmptyHorizon);
         }
         check(us, us.len(), "initial controls")?;

@@ -194,7 +194,7 @@ impl GuideProblem {
                 }
             };
             let slope = d1 * g1 + d2 * g2;
-            if !(slope < 0.0) {
+            if slope >= 0.0 || slope.is_nan() {
                 break;
             }
             // Projected backtracking (Armijo) line search.
