@@ -9,6 +9,8 @@
 //! * [`rng`] — the one seeded random generator, part of every saved state.
 //! * [`persist`] — versioned, checksummed binary format and atomic file writes.
 
+pub mod actor_critic;
+pub mod agent;
 pub mod config;
 pub mod control;
 pub mod dynamics;

@@ -6,6 +6,7 @@
 //! opaque JSON: it must not depend on how a plant is simulated, and the harness checks those
 //! sections itself with the same strictness (unknown or missing fields name file and field).
 
+use crate::agent::ControllerConfig;
 use crate::config::{parse_json, Check};
 use crate::dynamics::EnsembleConfig;
 use crate::error::ConfigError;
@@ -44,6 +45,7 @@ pub struct TaskConfig {
     pub action: Vec<ActionSpec>,
     pub reward: QuadraticReward,
     pub dynamics: EnsembleConfig,
+    pub controller: ControllerConfig,
     /// Interpreted by the harness's plant only.
     pub plant: serde_json::Value,
     /// Interpreted by the harness's jobs only.
@@ -106,6 +108,8 @@ impl TaskConfig {
             self.action_dim(),
         )?;
         self.dynamics.validate(&check.section("dynamics"))?;
+        self.controller
+            .validate(&check.section("controller"), self.action_dim())?;
         Ok(())
     }
 

@@ -1,9 +1,10 @@
 //! The `limbic` command line: argument parsing and dispatch to the jobs, nothing else.
 
-use crate::jobs::{fit, JobError};
+use crate::jobs::{fit, run as run_job, JobError};
 use crate::plant::{CartPole, Plant};
 use crate::tasks;
 use clap::{Parser, Subcommand};
+use limbic::agent::Method;
 use std::path::PathBuf;
 
 #[derive(Debug, Parser)]
@@ -37,6 +38,25 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Learn to control the plant: ilqr (the baseline), mb (H-step model-based control) or mf
+    /// (mb with H = 0, the model-free GAC policy).
+    Run {
+        #[arg(long, default_value = "cartpole")]
+        task: String,
+        #[arg(long, value_enum, default_value_t = MethodArg::Mb)]
+        method: MethodArg,
+        /// Planning horizon (default: the task file's, 25 for ilqr; 0 for mf).
+        #[arg(long)]
+        horizon: Option<usize>,
+        #[arg(long, default_value_t = 50)]
+        episodes: usize,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long, default_value = "results/run")]
+        out: PathBuf,
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Time the ensemble's hot paths on one core against a large matrix product.
     Bench {
         #[arg(long, default_value = "cartpole")]
@@ -47,6 +67,38 @@ pub enum Command {
     },
     /// List the built-in tasks.
     Tasks,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    Ilqr,
+    Mb,
+    Mf,
+}
+
+/// The controller a method name and optional horizon select for `task`.
+pub fn method_for(
+    task: &limbic::task::TaskConfig,
+    method: MethodArg,
+    horizon: Option<usize>,
+) -> Result<Method, JobError> {
+    let default_mb = task.controller.method.horizon();
+    Ok(match method {
+        MethodArg::Ilqr => Method::Ilqr {
+            horizon: horizon.unwrap_or(task.controller.ilqr_horizon),
+        },
+        MethodArg::Mb => Method::Mb {
+            horizon: horizon.unwrap_or(default_mb),
+        },
+        MethodArg::Mf => match horizon {
+            None | Some(0) => Method::Mb { horizon: 0 },
+            Some(h) => {
+                return Err(JobError::Usage(format!(
+                    "--method mf is H = 0; got --horizon {h}"
+                )))
+            }
+        },
+    })
 }
 
 /// The plant that simulates a task.
@@ -102,6 +154,37 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 r.rollout_rmse[r.rollout_rmse.len() - 1],
             );
             println!("wrote {}/report.json, trajectories.svg, training.svg, rollout_rmse.svg, replay.bin", out.display());
+            Ok(())
+        }
+        Command::Run {
+            task,
+            method,
+            horizon,
+            episodes,
+            seed,
+            out,
+            quiet,
+        } => {
+            let task = tasks::load(&task)?;
+            let method = method_for(&task, method, horizon)?;
+            let mut plant = plant_for(task)?;
+            let options = run_job::RunOptions {
+                method,
+                episodes,
+                seed,
+                quiet,
+            };
+            let r = run_job::run(plant.as_mut(), &options, &out)?;
+            let last = r.episodes.last();
+            println!(
+                "run {} {} (H = {}): first solved episode {}, final return {:.1}; wrote {}/report.json, learning_curve.svg",
+                r.task,
+                r.method,
+                r.horizon,
+                r.first_solved_episode.map_or("none".to_string(), |e| (e + 1).to_string()),
+                last.map_or(f64::NAN, |e| e.total_reward),
+                out.display()
+            );
             Ok(())
         }
         Command::Bench { task, quick } => {

@@ -77,6 +77,10 @@ impl Ensemble {
     pub fn config(&self) -> &EnsembleConfig {
         &self.config
     }
+    /// Epochs of the next `train` calls (the learning loop trains a little every episode).
+    pub fn set_epochs(&mut self, epochs: usize) {
+        self.config.training.epochs = epochs.max(1);
+    }
     pub fn state_dim(&self) -> usize {
         self.state_dim
     }

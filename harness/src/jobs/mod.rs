@@ -1,6 +1,7 @@
 //! The harness's jobs, one module each; the command line only parses arguments and calls them.
 
 pub mod fit;
+pub mod run;
 
 use crate::plant::PlantError;
 use thiserror::Error;
@@ -15,6 +16,8 @@ pub enum JobError {
     Data(#[from] limbic::DataError),
     #[error(transparent)]
     Persist(#[from] limbic::PersistError),
+    #[error(transparent)]
+    Agent(limbic::agent::AgentError),
     #[error("{path}: {source}")]
     Io {
         path: String,

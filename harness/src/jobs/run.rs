@@ -1,0 +1,238 @@
+//! `limbic run`: the learning loop of §V-A. Each episode the agent acts on the plant (with its
+//! documented exploration), stores the transitions, and learns at the episode's end (the
+//! ensemble, then critic and actor). Writes `report.json` and `learning_curve.svg`.
+
+use super::{io_error, JobError};
+use crate::plant::Plant;
+use crate::plot::{Figure, Panel, BLUE, GREY, ORANGE};
+use limbic::agent::{Agent, AgentError, Method};
+use limbic::config::{parse_value, Check};
+use limbic::persist::write_atomic;
+use limbic::Rng;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use std::time::Instant;
+
+impl From<AgentError> for JobError {
+    fn from(e: AgentError) -> Self {
+        JobError::Agent(e)
+    }
+}
+
+/// `experiments.run` of the task file: when an episode counts as solved.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolvedCriterion {
+    /// Name of the observation variable that must stay above `above`...
+    pub observation: String,
+    pub above: f64,
+    /// ... for at least this many consecutive steps ...
+    pub consecutive_steps: usize,
+    /// ... without the plant touching a hard limit (the rail's end) in that stretch.
+    pub without_limit_contact: bool,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSettings {
+    pub solved: SolvedCriterion,
+}
+
+impl RunSettings {
+    pub fn from_task(
+        task: &limbic::task::TaskConfig,
+    ) -> Result<(Self, usize), limbic::ConfigError> {
+        let value = task
+            .experiments
+            .get("run")
+            .cloned()
+            .unwrap_or(serde_json::Value::Null);
+        let s: RunSettings = parse_value(&value, &task.source, "experiments.run")?;
+        let c = Check::new(&task.source).section("experiments.run.solved");
+        let index = task
+            .observation
+            .iter()
+            .position(|v| v.name == s.solved.observation)
+            .ok_or_else(|| {
+                c.fail(
+                    "observation",
+                    format!("no observation named {:?}", s.solved.observation),
+                )
+            })?;
+        c.count(
+            "consecutive_steps",
+            s.solved.consecutive_steps,
+            1,
+            task.episode_steps,
+        )?;
+        Ok((s, index))
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    pub method: Method,
+    pub episodes: usize,
+    pub seed: u64,
+    pub quiet: bool,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct EpisodeReport {
+    pub index: usize,
+    #[serde(rename = "return")]
+    pub total_reward: f64,
+    pub solved: bool,
+    /// Longest stretch meeting the solved criterion, in steps.
+    pub longest_upright: usize,
+    pub mean_horizon: f64,
+    pub decision_us_median: f64,
+    pub decision_us_p99: f64,
+    pub mean_ilqr_iterations: f64,
+    pub learning_seconds: f64,
+    pub critic_loss: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct RunReport {
+    pub task: String,
+    pub method: String,
+    pub horizon: usize,
+    pub seed: u64,
+    pub configuration: serde_json::Value,
+    pub first_solved_episode: Option<usize>,
+    pub episodes: Vec<EpisodeReport>,
+    pub seconds: f64,
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[i]
+}
+
+pub fn run(plant: &mut dyn Plant, options: &RunOptions, out: &Path) -> Result<RunReport, JobError> {
+    let task = plant.task().clone();
+    let (settings, watch) = RunSettings::from_task(&task)?;
+    std::fs::create_dir_all(out).map_err(io_error(out))?;
+    let mut agent = Agent::new(&task, options.method, options.seed)?;
+    let mut seeds = Rng::seed_from_u64(options.seed ^ 0x5EED_0F_E915_0DE5);
+    let (d, steps) = (task.state_dim(), task.episode_steps);
+    let start = Instant::now();
+    let mut episodes = Vec::with_capacity(options.episodes);
+    let mut obs = vec![0.0; d];
+    let mut next = vec![0.0; d];
+    for index in 0..options.episodes {
+        plant.reset(seeds.next_u64());
+        plant.observe(&mut obs);
+        agent.start_episode();
+        let (mut total, mut run, mut longest) = (0.0, 0usize, 0usize);
+        let mut times = Vec::with_capacity(steps);
+        let (mut horizon_sum, mut iterations) = (0.0, 0.0);
+        for _ in 0..steps {
+            let decision = agent.act(&obs, true)?;
+            plant.step(&decision.action)?;
+            plant.observe(&mut next);
+            total += agent.record(&obs, &decision.action, &next, index as u32)?;
+            let ok = next[watch] > settings.solved.above
+                && !(settings.solved.without_limit_contact && plant.touched_limit());
+            run = if ok { run + 1 } else { 0 };
+            longest = longest.max(run);
+            times.push(decision.seconds * 1e6);
+            horizon_sum += decision.horizon as f64;
+            iterations += decision.iterations as f64;
+            obs.copy_from_slice(&next);
+        }
+        let learning = agent.end_episode()?;
+        times.sort_by(f64::total_cmp);
+        let report = EpisodeReport {
+            index,
+            total_reward: total,
+            solved: longest >= settings.solved.consecutive_steps,
+            longest_upright: longest,
+            mean_horizon: horizon_sum / steps as f64,
+            decision_us_median: percentile(&times, 0.5),
+            decision_us_p99: percentile(&times, 0.99),
+            mean_ilqr_iterations: iterations / steps as f64,
+            learning_seconds: learning.seconds,
+            critic_loss: learning.actor_critic.critic_loss,
+        };
+        if !options.quiet {
+            println!(
+                "episode {:>3}/{}  return {:>8.1}  {}  upright {:>3} steps  H {:.1}  decision median {:>7.0} µs  p99 {:>7.0} µs  \
+                 iLQR iterations {:.1}  learning {:.1} s",
+                index + 1,
+                options.episodes,
+                report.total_reward,
+                if report.solved { "solved" } else { "      " },
+                report.longest_upright,
+                report.mean_horizon,
+                report.decision_us_median,
+                report.decision_us_p99,
+                report.mean_ilqr_iterations,
+                report.learning_seconds
+            );
+        }
+        episodes.push(report);
+    }
+    let report = RunReport {
+        task: task.name.clone(),
+        method: options.method.name().to_string(),
+        horizon: options.method.horizon(),
+        seed: options.seed,
+        configuration: serde_json::json!({
+            "controller": task.controller,
+            "dynamics": task.dynamics,
+            "method": options.method,
+            "episodes": options.episodes,
+        }),
+        first_solved_episode: episodes.iter().find(|e| e.solved).map(|e| e.index),
+        episodes,
+        seconds: start.elapsed().as_secs_f64(),
+    };
+    let json = serde_json::to_string_pretty(&report).expect("report serialises");
+    write_atomic(&out.join("report.json"), json.as_bytes())?;
+    learning_curve(&report)
+        .save(&out.join("learning_curve.svg"))
+        .map_err(io_error(out))?;
+    Ok(report)
+}
+
+fn learning_curve(r: &RunReport) -> Figure {
+    let e: Vec<f64> = r.episodes.iter().map(|e| (e.index + 1) as f64).collect();
+    let returns = r.episodes.iter().map(|e| e.total_reward).collect();
+    let solved = r
+        .episodes
+        .iter()
+        .map(|e| if e.solved { e.total_reward } else { f64::NAN })
+        .collect();
+    let median = r
+        .episodes
+        .iter()
+        .map(|e| (e.decision_us_median * 1e-3).max(1e-4).log10())
+        .collect();
+    let p99 = r
+        .episodes
+        .iter()
+        .map(|e| (e.decision_us_p99 * 1e-3).max(1e-4).log10())
+        .collect();
+    Figure::new(
+        &format!(
+            "{} — {} (H = {}), seed {}",
+            r.task, r.method, r.horizon, r.seed
+        ),
+        2,
+    )
+    .panel(
+        Panel::new("learning curve", "episode", "return")
+            .line("return", e.clone(), returns, BLUE, false)
+            .line("solved episodes", e.clone(), solved, ORANGE, false),
+    )
+    .panel(
+        Panel::new("decision time", "episode", "log10 ms")
+            .line("median", e.clone(), median, BLUE, false)
+            .line("p99", e, p99, GREY, true),
+    )
+}

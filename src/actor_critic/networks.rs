@@ -1,0 +1,268 @@
+use super::ActorCriticConfig;
+use crate::dynamics::{Normalizer, ReplayBuffer};
+use crate::nn::{AdamConfig, Mlp, MlpSpec, MlpWorkspace, NativeNetwork, Network};
+use crate::rng::Rng;
+use serde::Serialize;
+
+/// Actor, critic and target critic with the normalisation they share.
+#[derive(Debug, Clone)]
+pub struct ActorCritic {
+    pub config: ActorCriticConfig,
+    n: usize,
+    m: usize,
+    /// Centre and half-width of the action box.
+    centre: Vec<f64>,
+    half: Vec<f64>,
+    pub(crate) critic: NativeNetwork,
+    pub(crate) target: Mlp,
+    target_ws: MlpWorkspace,
+    pub(crate) actor: NativeNetwork,
+    pub(crate) state_norm: Normalizer,
+    scratch: Scratch,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    xn: Vec<f64>,
+    xu: Vec<f64>,
+    xnu: Vec<f64>,
+    r: Vec<f64>,
+    y: Vec<f64>,
+    q: Vec<f64>,
+    jac: Vec<f64>,
+    single: Vec<f64>,
+    out: Vec<f64>,
+    grad: Vec<f64>,
+    hess: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct TrainStats {
+    /// Mean squared Bellman error over the updates (eq 10).
+    pub critic_loss: f64,
+    /// Mean Q(x, μθ(x)) over the actor's batches (the objective of eq 9).
+    pub actor_q: f64,
+    pub updates: usize,
+}
+
+impl ActorCritic {
+    pub fn new(
+        config: ActorCriticConfig,
+        n: usize,
+        lower: &[f64],
+        upper: &[f64],
+        rng: &mut Rng,
+    ) -> Self {
+        let m = lower.len();
+        let mut critic_sizes = vec![n + m];
+        critic_sizes.extend_from_slice(&config.hidden);
+        critic_sizes.push(1);
+        let mut actor_sizes = vec![n];
+        actor_sizes.extend_from_slice(&config.hidden);
+        actor_sizes.push(m);
+        let critic = NativeNetwork::new(
+            MlpSpec::new(critic_sizes, config.activation),
+            AdamConfig::with_learning_rate(config.critic_learning_rate),
+            &mut rng.fork(),
+        );
+        let actor = NativeNetwork::new(
+            MlpSpec::new(actor_sizes, config.activation),
+            AdamConfig::with_learning_rate(config.actor_learning_rate),
+            &mut rng.fork(),
+        );
+        let target = critic.mlp.clone();
+        let target_ws = target.workspace();
+        ActorCritic {
+            n,
+            m,
+            centre: lower
+                .iter()
+                .zip(upper)
+                .map(|(l, u)| 0.5 * (l + u))
+                .collect(),
+            half: lower
+                .iter()
+                .zip(upper)
+                .map(|(l, u)| 0.5 * (u - l))
+                .collect(),
+            critic,
+            target,
+            target_ws,
+            actor,
+            state_norm: Normalizer::identity(n),
+            scratch: Scratch::default(),
+            config,
+        }
+    }
+
+    pub fn guide_variance(&self) -> f64 {
+        self.config.guide_std * self.config.guide_std
+    }
+
+    fn encode_state(&self, x: &[f64], out: &mut [f64]) {
+        self.state_norm.encode_into(x, out)
+    }
+
+    /// μθ(x): the actor's action, inside the box.
+    pub fn policy(&mut self, x: &[f64], u: &mut [f64]) {
+        let (n, m) = (self.n, self.m);
+        let mut xn = std::mem::take(&mut self.scratch.single);
+        xn.resize(n, 0.0);
+        self.encode_state(x, &mut xn);
+        self.scratch.out.resize(m, 0.0);
+        self.actor.forward(&xn, 1, &mut self.scratch.out);
+        for j in 0..m {
+            u[j] = self.centre[j] + self.half[j] * self.scratch.out[j].tanh();
+        }
+        self.scratch.single = xn;
+    }
+
+    /// Q(x, u) with its gradient (n + m) and Hessian ((n + m)², column-major) with respect to
+    /// the raw (x, u), through the normalisation.
+    pub fn q_derivatives(
+        &mut self,
+        x: &[f64],
+        u: &[f64],
+        grad: &mut [f64],
+        hess: &mut [f64],
+    ) -> f64 {
+        let (n, m) = (self.n, self.m);
+        let k = n + m;
+        let mut xu = std::mem::take(&mut self.scratch.single);
+        xu.resize(k, 0.0);
+        self.encode_state(x, &mut xu[..n]);
+        for j in 0..m {
+            xu[n + j] = (u[j] - self.centre[j]) / self.half[j];
+        }
+        let q = self.critic.input_gradient_hessian(&xu, grad, hess);
+        self.scratch.single = xu;
+        let scale = |i: usize| {
+            if i < n {
+                1.0 / self.state_norm.std[i]
+            } else {
+                1.0 / self.half[i - n]
+            }
+        };
+        for i in 0..k {
+            grad[i] *= scale(i);
+            for j in 0..k {
+                hess[j * k + i] *= scale(i) * scale(j);
+            }
+        }
+        q
+    }
+
+    pub fn q_value(&mut self, x: &[f64], u: &[f64]) -> f64 {
+        let k = self.n + self.m;
+        let (mut g, mut h) = (
+            std::mem::take(&mut self.scratch.grad),
+            std::mem::take(&mut self.scratch.hess),
+        );
+        g.resize(k, 0.0);
+        h.resize(k * k, 0.0);
+        let q = self.q_derivatives(x, u, &mut g, &mut h);
+        self.scratch.grad = g;
+        self.scratch.hess = h;
+        q
+    }
+
+    /// `config.updates_per_episode` steps of eq (10) for the critic and eq (9) for the actor on
+    /// minibatches drawn from `data`, each followed by the target critic's Polyak update.
+    pub fn train(&mut self, data: &ReplayBuffer, rng: &mut Rng) -> TrainStats {
+        let (n, m) = (self.n, self.m);
+        let k = n + m;
+        let mut stats = TrainStats::default();
+        if data.is_empty() || self.config.updates_per_episode == 0 {
+            return stats;
+        }
+        let mut states = Vec::with_capacity(data.len() * n);
+        for t in data.iter() {
+            states.extend_from_slice(t.state);
+        }
+        self.state_norm = Normalizer::fit(&states, n);
+        let b = self.config.batch_size.min(data.len());
+        let gamma = self.config.discount;
+        let s = &mut self.scratch;
+        s.xn.resize(b * n, 0.0);
+        s.xu.resize(b * k, 0.0);
+        s.xnu.resize(b * k, 0.0);
+        s.r.resize(b, 0.0);
+        s.y.resize(b, 0.0);
+        s.q.resize(b, 0.0);
+        s.out.resize(b * m, 0.0);
+        s.jac.resize(b * k, 0.0);
+        for _ in 0..self.config.updates_per_episode {
+            let s = &mut self.scratch;
+            for i in 0..b {
+                let t = data.get(rng.below(data.len()));
+                self.state_norm
+                    .encode_into(t.state, &mut s.xu[i * k..i * k + n]);
+                for j in 0..m {
+                    s.xu[i * k + n + j] = (t.action[j] - self.centre[j]) / self.half[j];
+                }
+                self.state_norm
+                    .encode_into(t.next_state, &mut s.xn[i * n..(i + 1) * n]);
+                s.r[i] = t.reward;
+            }
+            // TD target y = r + γ Q_φ′(x′, μθ(x′)) (eq 10, the expectation over πθ at its mean).
+            self.actor.forward(&s.xn, b, &mut s.out);
+            for i in 0..b {
+                s.xnu[i * k..i * k + n].copy_from_slice(&s.xn[i * n..(i + 1) * n]);
+                for j in 0..m {
+                    s.xnu[i * k + n + j] = s.out[i * m + j].tanh();
+                }
+            }
+            let q_next = self.target.forward(&mut self.target_ws, &s.xnu, b);
+            for i in 0..b {
+                s.y[i] = s.r[i] + gamma * q_next[i];
+            }
+            let y = &s.y;
+            stats.critic_loss += self.critic.train_step(&s.xu, b, &mut |q, d| {
+                let mut loss = 0.0;
+                for i in 0..b {
+                    let e = q[i] - y[i];
+                    loss += e * e / b as f64;
+                    d[i] = 2.0 * e / b as f64;
+                }
+                loss
+            });
+            // DPG (eq 9): ascend Q(x, μθ(x)); the actor's outputs pass through tanh.
+            for i in 0..b {
+                s.xn[i * n..(i + 1) * n].copy_from_slice(&s.xu[i * k..i * k + n]);
+            }
+            let (critic, xu, xnu, jac, q) =
+                (&mut self.critic, &s.xu, &mut s.xnu, &mut s.jac, &mut s.q);
+            stats.actor_q -= self.actor.train_step(&s.xn, b, &mut |out, d| {
+                for i in 0..b {
+                    xnu[i * k..i * k + n].copy_from_slice(&xu[i * k..i * k + n]);
+                    for j in 0..m {
+                        xnu[i * k + n + j] = out[i * m + j].tanh();
+                    }
+                }
+                critic.input_jacobian(xnu, b, q, jac);
+                let mut objective = 0.0;
+                for i in 0..b {
+                    objective += q[i] / b as f64;
+                    for j in 0..m {
+                        let t = out[i * m + j].tanh();
+                        d[i * m + j] = -jac[i * k + n + j] * (1.0 - t * t) / b as f64;
+                    }
+                }
+                -objective
+            });
+            let tau = self.config.polyak;
+            for (t, p) in self
+                .target
+                .params_mut()
+                .iter_mut()
+                .zip(self.critic.parameters())
+            {
+                *t = tau * p + (1.0 - tau) * *t;
+            }
+            stats.updates += 1;
+        }
+        stats.critic_loss /= stats.updates as f64;
+        stats.actor_q /= stats.updates as f64;
+        stats
+    }
+}

@@ -1,0 +1,75 @@
+//! The `controller` section of a task file.
+
+use crate::actor_critic::ActorCriticConfig;
+use crate::config::Check;
+use crate::control::IlqrConfig;
+use crate::error::ConfigError;
+use serde::{Deserialize, Serialize};
+
+/// Which controller decides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum Method {
+    /// H-step model-based control (Algorithm 1) with the critic's terminal value; H = 0 is the
+    /// model-free GAC policy (eq 37).
+    Mb { horizon: usize },
+    /// The traditional baseline: iLQR on the learned model, the running reward as terminal cost.
+    Ilqr { horizon: usize },
+}
+
+impl Method {
+    pub fn horizon(&self) -> usize {
+        match *self {
+            Method::Mb { horizon } | Method::Ilqr { horizon } => horizon,
+        }
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Mb { horizon: 0 } => "mf",
+            Method::Mb { .. } => "mb",
+            Method::Ilqr { .. } => "ilqr",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerConfig {
+    pub method: Method,
+    /// Horizon of the `ilqr` baseline (paper: 25).
+    pub ilqr_horizon: usize,
+    /// Largest horizon accepted (bounds the planner's buffers and the emotion's H_max).
+    pub max_horizon: usize,
+    /// Std of the Gaussian noise added to each action while learning (action units).
+    pub exploration_std: f64,
+    /// Episodes acted uniformly at random before the first model exists.
+    pub warmup_episodes: usize,
+    pub replay_capacity: usize,
+    /// Ensemble gradient steps per episode (epochs are chosen to give about this many), and
+    /// the most epochs one episode may use.
+    pub model_steps_per_episode: usize,
+    pub model_max_epochs: usize,
+    pub ilqr: IlqrConfig,
+    pub actor_critic: ActorCriticConfig,
+}
+
+impl ControllerConfig {
+    pub fn validate(&self, c: &Check, action_dim: usize) -> Result<(), ConfigError> {
+        c.count("max_horizon", self.max_horizon, 1, 1000)?;
+        c.count("method.horizon", self.method.horizon(), 0, self.max_horizon)?;
+        c.count("ilqr_horizon", self.ilqr_horizon, 1, self.max_horizon)?;
+        c.non_negative("exploration_std", self.exploration_std)?;
+        c.count("replay_capacity", self.replay_capacity, 1, 100_000_000)?;
+        c.count(
+            "model_steps_per_episode",
+            self.model_steps_per_episode,
+            0,
+            10_000_000,
+        )?;
+        c.count("model_max_epochs", self.model_max_epochs, 1, 1_000_000)?;
+        self.ilqr.validate(&c.section("ilqr"))?;
+        self.actor_critic
+            .validate(&c.section("actor_critic"), action_dim)
+    }
+}

@@ -1,0 +1,308 @@
+//! The learning controller: observation → (later: emotion → horizon) → planner → action →
+//! learning. It owns the model, the actor-critic, the planner and the replay buffer, and it is
+//! what every front (the harness, the FMU) drives.
+
+mod config;
+
+pub use config::{ControllerConfig, Method};
+
+use crate::actor_critic::{ActorCritic, TrainStats};
+use crate::config::Check;
+use crate::control::{ControlError, Ilqr, IlqrTimings, Terminal};
+use crate::dynamics::{Ensemble, EpochStats, ReplayBuffer};
+use crate::error::{check_finite, check_len, ConfigError, DataError};
+use crate::gac::{CriticTerminal, GuideWorkspace};
+use crate::rng::Rng;
+use crate::task::TaskConfig;
+use serde::Serialize;
+use std::time::Instant;
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum AgentError {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error(transparent)]
+    Data(#[from] DataError),
+    #[error(transparent)]
+    Control(#[from] ControlError),
+    #[error("horizon {horizon} exceeds controller.max_horizon {max}")]
+    Horizon { horizon: usize, max: usize },
+}
+
+/// One decision and what it cost.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Decision {
+    pub action: Vec<f64>,
+    pub horizon: usize,
+    pub iterations: usize,
+    /// Wall time of the decision, seconds.
+    pub seconds: f64,
+    pub timings: IlqrTimings,
+    /// Time spent on the critic's terminal value / the H = 0 guide policy, seconds.
+    pub guide_seconds: f64,
+}
+
+/// What learning did at the end of an episode.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct EpisodeLearning {
+    pub model_epochs: Vec<EpochStats>,
+    pub actor_critic: TrainStats,
+    pub seconds: f64,
+}
+
+pub struct Agent {
+    task: TaskConfig,
+    config: ControllerConfig,
+    method: Method,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    pub ensemble: Ensemble,
+    pub actor_critic: ActorCritic,
+    ilqr: Ilqr,
+    guide: GuideWorkspace,
+    pub replay: ReplayBuffer,
+    rng: Rng,
+    /// The previous decision's plan, shifted to warm-start the next one.
+    plan: Vec<f64>,
+    plan_valid: bool,
+    episodes_learned: usize,
+    state: Vec<f64>,
+}
+
+impl Agent {
+    /// An untrained agent for `task` with `method`, every random draw from `seed`.
+    pub fn new(task: &TaskConfig, method: Method, seed: u64) -> Result<Self, AgentError> {
+        let mut config = task.controller.clone();
+        config.method = method;
+        let check = Check::new(&task.source).section("controller");
+        config.validate(&check, task.action_dim())?;
+        if method.horizon() > config.max_horizon {
+            return Err(AgentError::Horizon {
+                horizon: method.horizon(),
+                max: config.max_horizon,
+            });
+        }
+        for (i, &r) in task.reward.r_diag.iter().enumerate() {
+            if r <= 0.0 {
+                return Err(Check::new(&task.source)
+                    .section("reward")
+                    .fail(
+                        &format!("r_diag[{i}]"),
+                        "the planner needs a positive-definite R",
+                    )
+                    .into());
+            }
+        }
+        let (n, m) = (task.state_dim(), task.action_dim());
+        let (lower, upper) = task.action_bounds();
+        let mut rng = Rng::seed_from_u64(seed);
+        let ensemble = Ensemble::new(task.dynamics.clone(), n, m, &mut rng);
+        let actor_critic =
+            ActorCritic::new(config.actor_critic.clone(), n, &lower, &upper, &mut rng);
+        Ok(Agent {
+            ilqr: Ilqr::new(config.ilqr.clone(), n, m),
+            guide: GuideWorkspace::new(n, m),
+            replay: ReplayBuffer::new(n, m, config.replay_capacity),
+            plan: vec![0.0; config.max_horizon * m],
+            plan_valid: false,
+            episodes_learned: 0,
+            state: vec![0.0; n],
+            task: task.clone(),
+            config,
+            method,
+            lower,
+            upper,
+            ensemble,
+            actor_critic,
+            rng,
+        })
+    }
+
+    pub fn method(&self) -> Method {
+        self.method
+    }
+
+    pub fn episodes_learned(&self) -> usize {
+        self.episodes_learned
+    }
+
+    /// Forget the warm start (call at an episode boundary).
+    pub fn start_episode(&mut self) {
+        self.plan_valid = false;
+    }
+
+    fn check_state(&self, x: &[f64]) -> Result<(), DataError> {
+        check_len("observation", x, self.task.state_dim())?;
+        check_finite("observation", x)
+    }
+
+    /// The greedy decision at state x, with the method's horizon.
+    pub fn decide(&mut self, x: &[f64]) -> Result<Decision, AgentError> {
+        self.decide_with_horizon(x, self.method.horizon())
+    }
+
+    /// The greedy decision at state x with horizon `h` (what emotion modulation will call).
+    pub fn decide_with_horizon(&mut self, x: &[f64], h: usize) -> Result<Decision, AgentError> {
+        self.check_state(x)?;
+        if h > self.config.max_horizon {
+            return Err(AgentError::Horizon {
+                horizon: h,
+                max: self.config.max_horizon,
+            });
+        }
+        let t = Instant::now();
+        let m = self.task.action_dim();
+        let mut d = Decision {
+            action: vec![0.0; m],
+            horizon: h,
+            ..Decision::default()
+        };
+        if h == 0 {
+            self.guide.guide_action(
+                &mut self.actor_critic,
+                x,
+                &self.lower,
+                &self.upper,
+                &mut d.action,
+            );
+            d.guide_seconds = t.elapsed().as_secs_f64();
+        } else {
+            self.plan_nominal(x, h);
+            let us = &mut self.plan[..h * m];
+            let stats = match self.method {
+                Method::Ilqr { .. } => self.ilqr.solve(
+                    &mut self.ensemble,
+                    &self.task.reward,
+                    self.config.actor_critic.discount,
+                    &mut Terminal::RunningReward,
+                    x,
+                    &self.lower,
+                    &self.upper,
+                    us,
+                )?,
+                Method::Mb { .. } => {
+                    let mut terminal = CriticTerminal {
+                        ac: &mut self.actor_critic,
+                        ws: &mut self.guide,
+                        lower: &self.lower,
+                        upper: &self.upper,
+                        u_hat: vec![0.0; m],
+                    };
+                    self.ilqr.solve(
+                        &mut self.ensemble,
+                        &self.task.reward,
+                        self.config.actor_critic.discount,
+                        &mut Terminal::Value(&mut terminal),
+                        x,
+                        &self.lower,
+                        &self.upper,
+                        us,
+                    )?
+                }
+            };
+            d.action.copy_from_slice(&us[..m]);
+            d.iterations = stats.iterations;
+            d.timings = stats.timings;
+            d.guide_seconds = stats.timings.terminal;
+            // Shift the plan for the next step; the last control comes from the actor at the
+            // plan's terminal state.
+            us.copy_within(m.., 0);
+            let x_h = self.ilqr.states(h)[h * self.task.state_dim()..].to_vec();
+            let mut last = vec![0.0; m];
+            self.actor_critic.policy(&x_h, &mut last);
+            self.plan[(h - 1) * m..h * m].copy_from_slice(&last);
+            self.plan_valid = true;
+        }
+        d.seconds = t.elapsed().as_secs_f64();
+        Ok(d)
+    }
+
+    /// The nominal controls: the previous plan shifted, or (Algorithm 1's first loop) the
+    /// actor rolled through the learned model.
+    fn plan_nominal(&mut self, x: &[f64], h: usize) {
+        let m = self.task.action_dim();
+        if self.plan_valid {
+            return;
+        }
+        self.state.copy_from_slice(x);
+        let mut next = vec![0.0; x.len()];
+        for k in 0..h {
+            let (lo, hi) = (k * m, (k + 1) * m);
+            self.actor_critic
+                .policy(&self.state, &mut self.plan[lo..hi]);
+            crate::control::Dynamics::step(
+                &mut self.ensemble,
+                &self.state,
+                &self.plan[lo..hi],
+                &mut next,
+            );
+            self.state.copy_from_slice(&next);
+        }
+    }
+
+    /// The action to apply while learning: uniform random during the warm-up episodes, then
+    /// the decision plus N(0, exploration_std²) noise, clamped into the box.
+    pub fn act(&mut self, x: &[f64], explore: bool) -> Result<Decision, AgentError> {
+        self.check_state(x)?;
+        let m = self.task.action_dim();
+        if explore && self.episodes_learned < self.config.warmup_episodes {
+            let action = (0..m)
+                .map(|j| self.rng.uniform_in(self.lower[j], self.upper[j]))
+                .collect();
+            return Ok(Decision {
+                action,
+                ..Decision::default()
+            });
+        }
+        let mut d = self.decide(x)?;
+        if explore {
+            for j in 0..m {
+                let noisy = d.action[j] + self.config.exploration_std * self.rng.normal();
+                d.action[j] = noisy.clamp(self.lower[j], self.upper[j]);
+            }
+        }
+        Ok(d)
+    }
+
+    /// Store a transition; the reward is the task's reward r(x, u).
+    pub fn record(
+        &mut self,
+        x: &[f64],
+        u: &[f64],
+        next: &[f64],
+        episode: u32,
+    ) -> Result<f64, DataError> {
+        let r = self.task.reward.reward(x, u);
+        self.replay.push(x, u, r, next, episode)?;
+        Ok(r)
+    }
+
+    /// Learning at the end of an episode: the ensemble (about `model_steps_per_episode`
+    /// gradient steps), then critic and actor (`actor_critic.updates_per_episode`).
+    pub fn end_episode(&mut self) -> Result<EpisodeLearning, AgentError> {
+        let t = Instant::now();
+        let mut out = EpisodeLearning::default();
+        self.episodes_learned += 1;
+        self.plan_valid = false;
+        if self.replay.len() < 2 {
+            return Ok(out);
+        }
+        let cfg = &self.task.dynamics.training;
+        let n_train = (self.replay.len() as f64 * (1.0 - cfg.holdout_fraction)).max(1.0);
+        let batches_per_epoch = (n_train / cfg.batch_size as f64).ceil().max(1.0);
+        let epochs = ((self.config.model_steps_per_episode as f64 / batches_per_epoch).ceil()
+            as usize)
+            .clamp(1, self.config.model_max_epochs);
+        self.ensemble.set_epochs(epochs);
+        let summary = self
+            .ensemble
+            .train(&self.replay, &mut self.rng, &mut |_| {})?;
+        out.model_epochs = summary.epochs;
+        if !matches!(self.method, Method::Ilqr { .. }) {
+            out.actor_critic = self.actor_critic.train(&self.replay, &mut self.rng);
+        }
+        out.seconds = t.elapsed().as_secs_f64();
+        Ok(out)
+    }
+}
