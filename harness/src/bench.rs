@@ -144,3 +144,117 @@ pub fn print_table(rows: &[BenchRow]) {
         );
     }
 }
+
+/// One row of the decision-latency table.
+pub struct DecisionRow {
+    pub method: String,
+    pub horizon: usize,
+    pub median_us: f64,
+    pub p99_us: f64,
+    pub mean_iterations: f64,
+    /// Mean µs per decision in: model Jacobians, backward pass, QP, forward passes, terminal
+    /// value / guide policy.
+    pub breakdown_us: [f64; 5],
+}
+
+/// Decision latency of an agent that has learned from `episodes` episodes of the plant, over
+/// the states of one further episode, for each horizon.
+pub fn decisions(
+    plant: &mut dyn crate::plant::Plant,
+    horizons: &[usize],
+    episodes: usize,
+) -> Result<Vec<DecisionRow>, crate::jobs::JobError> {
+    use limbic::agent::{Agent, Method};
+    let task = plant.task().clone();
+    let d = task.state_dim();
+    let mut agent = Agent::new(&task, Method::Mb { horizon: 6 }, 0)?;
+    let mut obs = vec![0.0; d];
+    let mut next = vec![0.0; d];
+    let mut states = Vec::new();
+    for ep in 0..=episodes {
+        plant.reset(1000 + ep as u64);
+        plant.observe(&mut obs);
+        agent.start_episode();
+        for _ in 0..task.episode_steps {
+            let u = agent.act(&obs, true)?.action;
+            plant.step(&u)?;
+            plant.observe(&mut next);
+            if ep == episodes {
+                states.push(obs.clone());
+            } else {
+                agent.record(&obs, &u, &next, ep as u32)?;
+            }
+            obs.copy_from_slice(&next);
+        }
+        if ep < episodes {
+            agent.end_episode()?;
+        }
+    }
+    let mut rows = Vec::new();
+    for &h in horizons {
+        agent.start_episode();
+        let (mut times, mut iters, mut parts) = (Vec::new(), 0.0, [0.0; 5]);
+        for x in &states {
+            let dcs = agent.decide_with_horizon(x, h)?;
+            times.push(dcs.seconds * 1e6);
+            iters += dcs.iterations as f64;
+            let t = dcs.timings;
+            for (p, v) in parts.iter_mut().zip([
+                t.jacobians,
+                t.backward,
+                t.qp,
+                t.forward - t.terminal_forward,
+                dcs.guide_seconds,
+            ]) {
+                *p += v * 1e6;
+            }
+        }
+        times.sort_by(f64::total_cmp);
+        let n = states.len() as f64;
+        rows.push(DecisionRow {
+            method: if h == 0 {
+                "mf (GAC)".into()
+            } else {
+                "mb".into()
+            },
+            horizon: h,
+            median_us: times[times.len() / 2],
+            p99_us: times[((times.len() - 1) as f64 * 0.99).round() as usize],
+            mean_iterations: iters / n,
+            breakdown_us: parts.map(|p| p / n),
+        });
+    }
+    Ok(rows)
+}
+
+pub fn print_decisions(rows: &[DecisionRow]) {
+    println!(
+        "{:<10} {:>3} {:>11} {:>11} {:>6} | {:>10} {:>10} {:>8} {:>10} {:>10}",
+        "decision",
+        "H",
+        "median µs",
+        "p99 µs",
+        "iters",
+        "jacobians",
+        "backward",
+        "QP",
+        "forward",
+        "terminal"
+    );
+    for r in rows {
+        let b = r.breakdown_us;
+        println!(
+            "{:<10} {:>3} {:>11.0} {:>11.0} {:>6.2} | {:>10.0} {:>10.0} {:>8.0} {:>10.0} {:>10.0}",
+            r.method,
+            r.horizon,
+            r.median_us,
+            r.p99_us,
+            r.mean_iterations,
+            b[0],
+            b[1],
+            b[2],
+            b[3],
+            b[4]
+        );
+    }
+}

@@ -64,6 +64,12 @@ pub enum Command {
         /// Fewer repetitions.
         #[arg(long)]
         quick: bool,
+        /// Also time decisions for these horizons (after learning from a few episodes).
+        #[arg(long, value_delimiter = ',', default_value = "0,1,2,4,6,25")]
+        horizons: Vec<usize>,
+        /// Episodes the agent learns from before the decision timing (0 skips it).
+        #[arg(long, default_value_t = 3)]
+        learn_episodes: usize,
     },
     /// List the built-in tasks.
     Tasks,
@@ -187,9 +193,23 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             );
             Ok(())
         }
-        Command::Bench { task, quick } => {
+        Command::Bench {
+            task,
+            quick,
+            horizons,
+            learn_episodes,
+        } => {
             let task = tasks::load(&task)?;
             crate::bench::print_table(&crate::bench::run(&task, quick));
+            if learn_episodes > 0 && !horizons.is_empty() {
+                let mut plant = plant_for(task)?;
+                println!();
+                crate::bench::print_decisions(&crate::bench::decisions(
+                    plant.as_mut(),
+                    &horizons,
+                    learn_episodes,
+                )?);
+            }
             Ok(())
         }
         Command::Tasks => {

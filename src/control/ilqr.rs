@@ -89,7 +89,10 @@ pub struct IlqrTimings {
     pub terminal: f64,
     pub backward: f64,
     pub qp: f64,
+    /// Forward passes (rollouts and line search), including their terminal values.
     pub forward: f64,
+    /// The part of `forward` and `terminal` spent evaluating the terminal value in rollouts.
+    pub terminal_forward: f64,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
@@ -135,6 +138,7 @@ pub struct Ilqr {
     free_rhs: Vec<f64>,
     qp: BoxQp,
     mu: f64,
+    timings: IlqrTimings,
 }
 
 impl Ilqr {
@@ -172,6 +176,7 @@ impl Ilqr {
             upper_k: z(m),
             free_rhs: z(n.max(m)),
             qp: BoxQp::new(m),
+            timings: IlqrTimings::default(),
         }
     }
 
@@ -243,6 +248,7 @@ impl Ilqr {
             }
         }
         let mut stats = IlqrStats::default();
+        self.timings = IlqrTimings::default();
         let t = Instant::now();
         self.xs[..n].copy_from_slice(x0);
         let mut cost = self.rollout(model, reward, discount, terminal, us, false);
@@ -336,6 +342,8 @@ impl Ilqr {
             }
         }
         stats.cost = cost;
+        stats.timings.terminal += self.timings.terminal;
+        stats.timings.terminal_forward += self.timings.terminal_forward;
         Ok(stats)
     }
 
@@ -365,6 +373,25 @@ impl Ilqr {
         }
     }
 
+    fn timed_terminal_cost(
+        reward: &QuadraticReward,
+        scale: f64,
+        terminal: &mut Terminal,
+        x: &[f64],
+        grad: &mut [f64],
+        hess: &mut [f64],
+        timings: &mut IlqrTimings,
+    ) -> f64 {
+        let t = Instant::now();
+        let c = Self::terminal_cost(reward, scale, terminal, x, grad, hess);
+        if matches!(terminal, Terminal::Value(_)) {
+            let s = t.elapsed().as_secs_f64();
+            timings.terminal += s;
+            timings.terminal_forward += s;
+        }
+        c
+    }
+
     /// Simulate `us` from xs[0] into `xs` (or `new_xs`), returning the cost.
     fn rollout(
         &mut self,
@@ -392,13 +419,14 @@ impl Ilqr {
             model.step(x, u, &mut rest[..n]);
             scale *= discount;
         }
-        cost += Self::terminal_cost(
+        cost += Self::timed_terminal_cost(
             reward,
             scale,
             terminal,
             &xs[h * n..(h + 1) * n],
             &mut self.term_grad,
             &mut self.term_hess,
+            &mut self.timings,
         );
         if into_new {
             self.new_xs = xs;
@@ -445,13 +473,14 @@ impl Ilqr {
         }
         self.new_us = new_us;
         let x_h = &self.new_xs[h * n..(h + 1) * n];
-        cost + Self::terminal_cost(
+        cost + Self::timed_terminal_cost(
             reward,
             scale,
             terminal,
             x_h,
             &mut self.term_grad,
             &mut self.term_hess,
+            &mut self.timings,
         )
     }
 
