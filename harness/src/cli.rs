@@ -179,6 +179,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 episodes,
                 seed,
                 quiet,
+                stop_when_solved: false,
             };
             let r = run_job::run(plant.as_mut(), &options, &out)?;
             let last = r.episodes.last();

@@ -75,6 +75,8 @@ pub struct RunOptions {
     pub episodes: usize,
     pub seed: u64,
     pub quiet: bool,
+    /// End the run after the first solved episode (regression tests).
+    pub stop_when_solved: bool,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -175,7 +177,11 @@ pub fn run(plant: &mut dyn Plant, options: &RunOptions, out: &Path) -> Result<Ru
                 report.learning_seconds
             );
         }
+        let solved = report.solved;
         episodes.push(report);
+        if solved && options.stop_when_solved {
+            break;
+        }
     }
     let report = RunReport {
         task: task.name.clone(),
