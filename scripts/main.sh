@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The main job on the embedded default configuration: build everything, then collect 20
-# random-policy episodes from the rapier cart-pole, fit the probabilistic ensemble and write
-# results/fit/ (report.json and the SVG figures). Extra arguments go to `limbic fit`.
+# The main job on the embedded default configuration: build everything, then let the default
+# controller (H-step model-based control, H = 6) learn the rapier cart-pole swing-up from
+# scratch for 20 episodes and write results/run/ (report.json, learning_curve.svg).
+# Extra arguments go to `limbic run`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
 cargo build --release --workspace
-target/release/limbic fit --task cartpole --episodes 20 --seed 0 --out results/fit "$@"
+target/release/limbic run --task cartpole --episodes 20 --seed 0 --out results/run "$@"

@@ -57,6 +57,22 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Rerun one of the paper's experiments (figure 7: ilqr and mb with H = 0, 2, 4, 6).
+    Experiment {
+        #[arg(long, default_value = "cartpole")]
+        task: String,
+        #[arg(long)]
+        figure: u32,
+        #[arg(long, default_value_t = 5)]
+        seeds: usize,
+        #[arg(long, default_value_t = 50)]
+        episodes: usize,
+        /// Runs in parallel (each run is single-threaded and deterministic).
+        #[arg(long, default_value_t = 2)]
+        threads: usize,
+        #[arg(long, default_value = "results/experiment")]
+        out: PathBuf,
+    },
     /// Time the ensemble's hot paths on one core against a large matrix product.
     Bench {
         #[arg(long, default_value = "cartpole")]
@@ -190,6 +206,33 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 r.horizon,
                 r.first_solved_episode.map_or("none".to_string(), |e| (e + 1).to_string()),
                 last.map_or(f64::NAN, |e| e.total_reward),
+                out.display()
+            );
+            Ok(())
+        }
+        Command::Experiment {
+            task,
+            figure,
+            seeds,
+            episodes,
+            threads,
+            out,
+        } => {
+            let task = tasks::load(&task)?;
+            if figure != 7 {
+                return Err(JobError::Usage(format!(
+                    "figure {figure} is not implemented (available: 7)"
+                )));
+            }
+            if seeds == 0 || episodes == 0 {
+                return Err(JobError::Usage(
+                    "--seeds and --episodes must be positive".into(),
+                ));
+            }
+            let r = crate::jobs::experiment::run_figure7(&task, seeds, episodes, threads, &out)?;
+            print!("{}", crate::jobs::experiment::table(&r));
+            println!(
+                "wrote {}/figure7.svg, figure7.json, figure7.md and one folder per run",
                 out.display()
             );
             Ok(())

@@ -67,7 +67,11 @@ pub struct Agent {
     plan: Vec<f64>,
     plan_valid: bool,
     episodes_learned: usize,
+    /// Scratch for planning (kept so that decisions do not allocate beyond their result).
     state: Vec<f64>,
+    next_state: Vec<f64>,
+    last_control: Vec<f64>,
+    u_hat: Vec<f64>,
 }
 
 impl Agent {
@@ -108,6 +112,9 @@ impl Agent {
             plan_valid: false,
             episodes_learned: 0,
             state: vec![0.0; n],
+            next_state: vec![0.0; n],
+            last_control: vec![0.0; m],
+            u_hat: vec![0.0; m],
             task: task.clone(),
             config,
             method,
@@ -187,7 +194,7 @@ impl Agent {
                         ws: &mut self.guide,
                         lower: &self.lower,
                         upper: &self.upper,
-                        u_hat: vec![0.0; m],
+                        u_hat: &mut self.u_hat,
                     };
                     self.ilqr.solve(
                         &mut self.ensemble,
@@ -208,10 +215,11 @@ impl Agent {
             // Shift the plan for the next step; the last control comes from the actor at the
             // plan's terminal state.
             us.copy_within(m.., 0);
-            let x_h = self.ilqr.states(h)[h * self.task.state_dim()..].to_vec();
-            let mut last = vec![0.0; m];
-            self.actor_critic.policy(&x_h, &mut last);
-            self.plan[(h - 1) * m..h * m].copy_from_slice(&last);
+            let n = self.task.state_dim();
+            self.state.copy_from_slice(&self.ilqr.states(h)[h * n..]);
+            self.actor_critic
+                .policy(&self.state, &mut self.last_control);
+            self.plan[(h - 1) * m..h * m].copy_from_slice(&self.last_control);
             self.plan_valid = true;
         }
         d.seconds = t.elapsed().as_secs_f64();
@@ -226,7 +234,6 @@ impl Agent {
             return;
         }
         self.state.copy_from_slice(x);
-        let mut next = vec![0.0; x.len()];
         for k in 0..h {
             let (lo, hi) = (k * m, (k + 1) * m);
             self.actor_critic
@@ -235,9 +242,9 @@ impl Agent {
                 &mut self.ensemble,
                 &self.state,
                 &self.plan[lo..hi],
-                &mut next,
+                &mut self.next_state,
             );
-            self.state.copy_from_slice(&next);
+            self.state.copy_from_slice(&self.next_state);
         }
     }
 

@@ -79,7 +79,8 @@ pub struct CriticTerminal<'a> {
     pub ws: &'a mut GuideWorkspace,
     pub lower: &'a [f64],
     pub upper: &'a [f64],
-    pub u_hat: Vec<f64>,
+    /// Receives û_H.
+    pub u_hat: &'a mut [f64],
 }
 
 impl TerminalValue for CriticTerminal<'_> {
@@ -87,10 +88,10 @@ impl TerminalValue for CriticTerminal<'_> {
         let (n, m) = (self.ws.n, self.ws.m);
         let k = n + m;
         self.ws
-            .guide_action(self.ac, x, self.lower, self.upper, &mut self.u_hat);
+            .guide_action(self.ac, x, self.lower, self.upper, self.u_hat);
         let v = self
             .ac
-            .q_derivatives(x, &self.u_hat, &mut self.ws.grad, &mut self.ws.hess);
+            .q_derivatives(x, self.u_hat, &mut self.ws.grad, &mut self.ws.hess);
         grad[..n].copy_from_slice(&self.ws.grad[..n]);
         for j in 0..n {
             for i in 0..n {

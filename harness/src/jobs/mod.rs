@@ -1,5 +1,6 @@
 //! The harness's jobs, one module each; the command line only parses arguments and calls them.
 
+pub mod experiment;
 pub mod fit;
 pub mod run;
 

@@ -120,7 +120,7 @@ pub fn run(plant: &mut dyn Plant, options: &RunOptions, out: &Path) -> Result<Ru
     let (settings, watch) = RunSettings::from_task(&task)?;
     std::fs::create_dir_all(out).map_err(io_error(out))?;
     let mut agent = Agent::new(&task, options.method, options.seed)?;
-    let mut seeds = Rng::seed_from_u64(options.seed ^ 0x5EED_0F_E915_0DE5);
+    let mut seeds = Rng::seed_from_u64(options.seed ^ 0x005E_ED0F_E915_0DE5);
     let (d, steps) = (task.state_dim(), task.episode_steps);
     let start = Instant::now();
     let mut episodes = Vec::with_capacity(options.episodes);

@@ -1,0 +1,239 @@
+//! `limbic experiment --figure 7`: the paper's Fig. 7 — the return per episode of the iLQR
+//! baseline (H = 25) and of H-step control with H ∈ {0, 2, 4, 6}, mean ± std over seeds —
+//! and a table of episodes to first solve, final return and decision time per method.
+//! Runs are independent and deterministic, so they are spread over threads without changing
+//! any result.
+
+use super::run::{run, RunOptions, RunReport};
+use super::{io_error, JobError};
+use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
+use limbic::agent::Method;
+use limbic::persist::write_atomic;
+use limbic::task::TaskConfig;
+use serde::Serialize;
+use std::path::Path;
+use std::sync::Mutex;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct MethodSummary {
+    pub method: String,
+    pub horizon: usize,
+    /// Per seed: the first solved episode (1-based), if any.
+    pub first_solved: Vec<Option<usize>>,
+    /// Mean and std over seeds of the mean return of the last 5 episodes.
+    pub final_return_mean: f64,
+    pub final_return_std: f64,
+    /// Median over all decisions' per-episode medians, and the largest per-episode p99 (µs).
+    pub decision_us_median: f64,
+    pub decision_us_p99: f64,
+    pub return_mean: Vec<f64>,
+    pub return_std: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ExperimentReport {
+    pub figure: u32,
+    pub task: String,
+    pub seeds: usize,
+    pub episodes: usize,
+    pub methods: Vec<MethodSummary>,
+}
+
+pub fn figure7_methods(task: &TaskConfig) -> Vec<Method> {
+    let mut m = vec![Method::Ilqr {
+        horizon: task.controller.ilqr_horizon,
+    }];
+    m.extend([0, 2, 4, 6].map(|h| Method::Mb { horizon: h }));
+    m
+}
+
+fn label(m: &Method) -> String {
+    match m {
+        Method::Ilqr { horizon } => format!("iLQR (H = {horizon})"),
+        Method::Mb { horizon: 0 } => "MF (H = 0, GAC)".into(),
+        Method::Mb { horizon } => format!("MB (H = {horizon})"),
+    }
+}
+
+pub fn run_figure7(
+    task: &TaskConfig,
+    seeds: usize,
+    episodes: usize,
+    threads: usize,
+    out: &Path,
+) -> Result<ExperimentReport, JobError> {
+    std::fs::create_dir_all(out).map_err(io_error(out))?;
+    let methods = figure7_methods(task);
+    let jobs: Vec<(usize, Method, u64)> = methods
+        .iter()
+        .enumerate()
+        .flat_map(|(i, &m)| (0..seeds as u64).map(move |s| (i, m, s)))
+        .collect();
+    let queue = Mutex::new(jobs.into_iter());
+    let results: Mutex<Vec<(usize, u64, RunReport)>> = Mutex::new(Vec::new());
+    let failure: Mutex<Option<JobError>> = Mutex::new(None);
+    std::thread::scope(|scope| {
+        for _ in 0..threads.max(1) {
+            scope.spawn(|| loop {
+                let Some((i, method, seed)) = queue.lock().expect("queue").next() else { break };
+                let dir = out.join(format!("{}_h{}", method.name(), method.horizon())).join(format!("seed{seed}"));
+                let outcome = crate::cli::plant_for(task.clone()).and_then(|mut plant| {
+                    let options = RunOptions {
+                        method,
+                        episodes,
+                        seed,
+                        quiet: true,
+                        stop_when_solved: false,
+                    };
+                    run(plant.as_mut(), &options, &dir)
+                });
+                match outcome {
+                    Ok(r) => {
+                        println!(
+                            "{:<18} seed {seed}: first solved {:>4}, final return {:>8.1}, decision median {:>8.0} µs",
+                            label(&method),
+                            r.first_solved_episode.map_or("—".to_string(), |e| (e + 1).to_string()),
+                            r.episodes.last().map_or(f64::NAN, |e| e.total_reward),
+                            r.episodes.last().map_or(f64::NAN, |e| e.decision_us_median),
+                        );
+                        results.lock().expect("results").push((i, seed, r));
+                    }
+                    Err(e) => {
+                        *failure.lock().expect("failure") = Some(e);
+                        break;
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = failure.into_inner().expect("failure") {
+        return Err(e);
+    }
+    let mut results = results.into_inner().expect("results");
+    results.sort_by_key(|(i, s, _)| (*i, *s));
+    let mut summaries = Vec::new();
+    for (i, method) in methods.iter().enumerate() {
+        let runs: Vec<&RunReport> = results
+            .iter()
+            .filter(|(j, _, _)| *j == i)
+            .map(|(_, _, r)| r)
+            .collect();
+        let mean_std = |v: &[f64]| {
+            let n = v.len() as f64;
+            let m = v.iter().sum::<f64>() / n;
+            (
+                m,
+                (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt(),
+            )
+        };
+        let (mut return_mean, mut return_std) = (Vec::new(), Vec::new());
+        for e in 0..episodes {
+            let v: Vec<f64> = runs.iter().map(|r| r.episodes[e].total_reward).collect();
+            let (m, s) = mean_std(&v);
+            return_mean.push(m);
+            return_std.push(s);
+        }
+        let finals: Vec<f64> = runs
+            .iter()
+            .map(|r| {
+                let tail = &r.episodes[r.episodes.len().saturating_sub(5)..];
+                tail.iter().map(|e| e.total_reward).sum::<f64>() / tail.len() as f64
+            })
+            .collect();
+        let (fm, fs) = mean_std(&finals);
+        // Decision times of the episodes after the random warm-up.
+        let mut medians: Vec<f64> = runs
+            .iter()
+            .flat_map(|r| r.episodes.iter().skip(1).map(|e| e.decision_us_median))
+            .collect();
+        medians.sort_by(f64::total_cmp);
+        let p99 = runs
+            .iter()
+            .flat_map(|r| r.episodes.iter().skip(1).map(|e| e.decision_us_p99))
+            .fold(0.0, f64::max);
+        summaries.push(MethodSummary {
+            method: label(method),
+            horizon: method.horizon(),
+            first_solved: runs
+                .iter()
+                .map(|r| r.first_solved_episode.map(|e| e + 1))
+                .collect(),
+            final_return_mean: fm,
+            final_return_std: fs,
+            decision_us_median: medians.get(medians.len() / 2).copied().unwrap_or(f64::NAN),
+            decision_us_p99: p99,
+            return_mean,
+            return_std,
+        });
+    }
+    let report = ExperimentReport {
+        figure: 7,
+        task: task.name.clone(),
+        seeds,
+        episodes,
+        methods: summaries,
+    };
+    let json = serde_json::to_string_pretty(&report).expect("report serialises");
+    write_atomic(&out.join("figure7.json"), json.as_bytes())?;
+    figure(&report)
+        .save(&out.join("figure7.svg"))
+        .map_err(io_error(out))?;
+    std::fs::write(out.join("figure7.md"), table(&report)).map_err(io_error(out))?;
+    Ok(report)
+}
+
+fn figure(r: &ExperimentReport) -> Figure {
+    let colours = [BLACK, BLUE, GREEN, ORANGE, RED];
+    let e: Vec<f64> = (1..=r.episodes).map(|k| k as f64).collect();
+    let mut p = Panel::new(
+        "return per episode (mean ± std over seeds)",
+        "episode",
+        "return",
+    );
+    for (m, c) in r.methods.iter().zip(colours) {
+        let lo = m
+            .return_mean
+            .iter()
+            .zip(&m.return_std)
+            .map(|(a, s)| a - s)
+            .collect();
+        let hi = m
+            .return_mean
+            .iter()
+            .zip(&m.return_std)
+            .map(|(a, s)| a + s)
+            .collect();
+        p = p.band("", e.clone(), lo, hi, c).line(
+            &m.method,
+            e.clone(),
+            m.return_mean.clone(),
+            c,
+            false,
+        );
+    }
+    Figure::new(&format!("{} — Fig. 7: {} seeds", r.task, r.seeds), 1).panel(p)
+}
+
+/// The Markdown table of the summary.
+pub fn table(r: &ExperimentReport) -> String {
+    let mut s = String::from(
+        "| method | first solved episode per seed | final return (last 5 episodes, mean ± std) | decision median | decision p99 (worst episode) |\n|---|---|---|---:|---:|\n",
+    );
+    for m in &r.methods {
+        let solved: Vec<String> = m
+            .first_solved
+            .iter()
+            .map(|e| e.map_or("—".into(), |e| e.to_string()))
+            .collect();
+        s += &format!(
+            "| {} | {} | {:.1} ± {:.1} | {:.2} ms | {:.2} ms |\n",
+            m.method,
+            solved.join(", "),
+            m.final_return_mean,
+            m.final_return_std,
+            m.decision_us_median * 1e-3,
+            m.decision_us_p99 * 1e-3
+        );
+    }
+    s
+}
