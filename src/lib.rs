@@ -14,6 +14,7 @@ pub mod agent;
 pub mod config;
 pub mod control;
 pub mod dynamics;
+pub mod emotion;
 pub mod error;
 pub mod gac;
 pub mod nn;

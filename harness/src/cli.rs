@@ -57,12 +57,15 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
-    /// Rerun one of the paper's experiments (figure 7: ilqr and mb with H = 0, 2, 4, 6).
+    /// Rerun one of the paper's experiments: `fear-conditioning` (Fig. 5) or `--figure 7`
+    /// (ilqr and mb with H = 0, 2, 4, 6 on the task).
     Experiment {
+        /// `fear-conditioning`, or leave out and give --figure.
+        name: Option<String>,
         #[arg(long, default_value = "cartpole")]
         task: String,
         #[arg(long)]
-        figure: u32,
+        figure: Option<u32>,
         #[arg(long, default_value_t = 5)]
         seeds: usize,
         #[arg(long, default_value_t = 50)]
@@ -211,6 +214,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             Ok(())
         }
         Command::Experiment {
+            name,
             task,
             figure,
             seeds,
@@ -218,12 +222,20 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             threads,
             out,
         } => {
-            let task = tasks::load(&task)?;
-            if figure != 7 {
-                return Err(JobError::Usage(format!(
-                    "figure {figure} is not implemented (available: 7)"
-                )));
+            match (name.as_deref(), figure) {
+                (Some("fear-conditioning"), None) | (None, Some(5)) => {
+                    crate::jobs::experiment::run_fear_conditioning(&out)?;
+                    println!("wrote {}/fear_conditioning.svg and fear_conditioning.json", out.display());
+                    return Ok(());
+                }
+                (None, Some(7)) => {}
+                _ => {
+                    return Err(JobError::Usage(
+                        "choose `limbic experiment fear-conditioning` or `limbic experiment --figure 7`".into(),
+                    ))
+                }
             }
+            let task = tasks::load(&task)?;
             if seeds == 0 || episodes == 0 {
                 return Err(JobError::Usage(
                     "--seeds and --episodes must be positive".into(),

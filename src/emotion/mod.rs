@@ -1,0 +1,7 @@
+//! Emotion processing (paper §IV-B): the amygdala network whose output e = x_CeM will set the
+//! planning horizon.
+
+pub mod amygdala;
+pub mod fear_conditioning;
+
+pub use amygdala::{Amygdala, AmygdalaConfig};
