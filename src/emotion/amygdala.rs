@@ -163,28 +163,28 @@ impl Amygdala {
         let dot = |w: &[f64], x: &[f64], i: usize| -> f64 {
             (0..x.len()).map(|j| w[i * x.len() + j] * relu(x[j])).sum()
         };
-        let mut d = Drives::default();
-        d.la = (0..n)
-            .map(|i| {
-                cfg.f_l
-                    * (0..e.len())
-                        .map(|j| self.w_e_la[i * e.len() + j] * e[j])
-                        .sum::<f64>()
-            })
-            .collect();
-        d.ba = (0..n).map(|i| dot(&self.w_la_ba, &self.la, i)).collect();
-        d.itcd = (0..n)
-            .map(|i| dot(&self.w_la_itcd, &self.la, i) + e_ild)
-            .collect();
-        d.itcv_exc = (0..n)
-            .map(|i| dot(&self.w_ba_itcv, &self.ba, i) + e_ilv)
-            .collect();
-        d.itcv_inh = (0..n)
-            .map(|i| cfg.itcd_to_itcv * relu(self.itcd[i]))
-            .collect();
-        d.cem_exc = dot(&self.w_ba_cem, &self.ba, 0);
-        d.cem_inh = cfg.f_c * dot(&self.w_itcv_cem, &self.itcv, 0);
-        d
+        Drives {
+            la: (0..n)
+                .map(|i| {
+                    cfg.f_l
+                        * (0..e.len())
+                            .map(|j| self.w_e_la[i * e.len() + j] * e[j])
+                            .sum::<f64>()
+                })
+                .collect(),
+            ba: (0..n).map(|i| dot(&self.w_la_ba, &self.la, i)).collect(),
+            itcd: (0..n)
+                .map(|i| dot(&self.w_la_itcd, &self.la, i) + e_ild)
+                .collect(),
+            itcv_exc: (0..n)
+                .map(|i| dot(&self.w_ba_itcv, &self.ba, i) + e_ilv)
+                .collect(),
+            itcv_inh: (0..n)
+                .map(|i| cfg.itcd_to_itcv * relu(self.itcd[i]))
+                .collect(),
+            cem_exc: dot(&self.w_ba_cem, &self.ba, 0),
+            cem_inh: cfg.f_c * dot(&self.w_itcv_cem, &self.itcv, 0),
+        }
     }
 
     /// Advance the activities by Δt under stimulus `e` and IL inputs (eq 38, Table I).
