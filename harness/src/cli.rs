@@ -99,6 +99,7 @@ pub enum MethodArg {
     Ilqr,
     Mb,
     Mf,
+    Emotion,
 }
 
 /// The controller a method name and optional horizon select for `task`.
@@ -114,6 +115,14 @@ pub fn method_for(
         },
         MethodArg::Mb => Method::Mb {
             horizon: horizon.unwrap_or(default_mb),
+        },
+        MethodArg::Emotion => match horizon {
+            None => Method::Emotion,
+            Some(_) => {
+                return Err(JobError::Usage(
+                    "--method emotion sets its own horizon (controller.emotion.h_max)".into(),
+                ))
+            }
         },
         MethodArg::Mf => match horizon {
             None | Some(0) => Method::Mb { horizon: 0 },

@@ -166,6 +166,30 @@ impl ActorCritic {
         q
     }
 
+    /// The squared TD error of eq (46): [Q(x,u) − (r + γ Q′(x′, μθ(x′)))]².
+    pub fn squared_td_error(&mut self, x: &[f64], u: &[f64], r: f64, next: &[f64]) -> f64 {
+        let (n, m) = (self.n, self.m);
+        let k = n + m;
+        let mut xu = std::mem::take(&mut self.scratch.single);
+        xu.resize(k, 0.0);
+        self.encode_state(next, &mut xu[..n]);
+        self.scratch.out.resize(m, 0.0);
+        self.actor.forward(&xu[..n], 1, &mut self.scratch.out);
+        for j in 0..m {
+            xu[n + j] = self.scratch.out[j].tanh();
+        }
+        let q_next = self.target.forward(&mut self.target_ws, &xu, 1)[0];
+        self.encode_state(x, &mut xu[..n]);
+        for j in 0..m {
+            xu[n + j] = (u[j] - self.centre[j]) / self.half[j];
+        }
+        let mut q = [0.0];
+        self.critic.forward(&xu, 1, &mut q);
+        self.scratch.single = xu;
+        let e = q[0] - (r + self.config.discount * q_next);
+        e * e
+    }
+
     /// `config.updates_per_episode` steps of eq (10) for the critic and eq (9) for the actor on
     /// minibatches drawn from `data`, each followed by the target critic's Polyak update.
     pub fn train(&mut self, data: &ReplayBuffer, rng: &mut Rng) -> TrainStats {

@@ -3,6 +3,7 @@
 use crate::actor_critic::ActorCriticConfig;
 use crate::config::Check;
 use crate::control::IlqrConfig;
+use crate::emotion::EmotionConfig;
 use crate::error::ConfigError;
 use serde::{Deserialize, Serialize};
 
@@ -15,12 +16,17 @@ pub enum Method {
     Mb { horizon: usize },
     /// The traditional baseline: iLQR on the learned model, the running reward as terminal cost.
     Ilqr { horizon: usize },
+    /// H-step control whose horizon the amygdala's emotion sets each step (eq 47), up to
+    /// `emotion.h_max`.
+    Emotion,
 }
 
 impl Method {
+    /// The fixed horizon (0 for `Emotion`, whose horizon varies; see `ControllerConfig`).
     pub fn horizon(&self) -> usize {
         match *self {
             Method::Mb { horizon } | Method::Ilqr { horizon } => horizon,
+            Method::Emotion => 0,
         }
     }
 
@@ -29,6 +35,7 @@ impl Method {
             Method::Mb { horizon: 0 } => "mf",
             Method::Mb { .. } => "mb",
             Method::Ilqr { .. } => "ilqr",
+            Method::Emotion => "emotion",
         }
     }
 }
@@ -52,6 +59,7 @@ pub struct ControllerConfig {
     pub model_max_epochs: usize,
     pub ilqr: IlqrConfig,
     pub actor_critic: ActorCriticConfig,
+    pub emotion: EmotionConfig,
 }
 
 impl ControllerConfig {
@@ -69,6 +77,8 @@ impl ControllerConfig {
         )?;
         c.count("model_max_epochs", self.model_max_epochs, 1, 1_000_000)?;
         self.ilqr.validate(&c.section("ilqr"))?;
+        self.emotion
+            .validate(&c.section("emotion"), self.max_horizon)?;
         self.actor_critic
             .validate(&c.section("actor_critic"), action_dim)
     }

@@ -10,6 +10,8 @@ use crate::actor_critic::{ActorCritic, TrainStats};
 use crate::config::Check;
 use crate::control::{ControlError, Ilqr, IlqrTimings, Terminal};
 use crate::dynamics::{Ensemble, EpochStats, ReplayBuffer};
+use crate::emotion::modulation::state_prediction_error;
+use crate::emotion::{EmotionModulator, EmotionReading};
 use crate::error::{check_finite, check_len, ConfigError, DataError};
 use crate::gac::{CriticTerminal, GuideWorkspace};
 use crate::rng::Rng;
@@ -41,6 +43,8 @@ pub struct Decision {
     pub timings: IlqrTimings,
     /// Time spent on the critic's terminal value / the H = 0 guide policy, seconds.
     pub guide_seconds: f64,
+    /// The emotion that set the horizon (`Method::Emotion` only).
+    pub emotion: Option<EmotionReading>,
 }
 
 /// What learning did at the end of an episode.
@@ -48,6 +52,8 @@ pub struct Decision {
 pub struct EpisodeLearning {
     pub model_epochs: Vec<EpochStats>,
     pub actor_critic: TrainStats,
+    /// The episodic reinforcing signal tanh((R − R̄)/scale) (`Method::Emotion` only).
+    pub ers: Option<f64>,
     pub seconds: f64,
 }
 
@@ -62,6 +68,10 @@ pub struct Agent {
     ilqr: Ilqr,
     guide: GuideWorkspace,
     pub replay: ReplayBuffer,
+    pub emotion: Option<EmotionModulator>,
+    episode_return: f64,
+    pred_mean: Vec<f64>,
+    pred_var: Vec<f64>,
     rng: Rng,
     /// The previous decision's plan, shifted to warm-start the next one.
     plan: Vec<f64>,
@@ -104,7 +114,13 @@ impl Agent {
         let ensemble = Ensemble::new(task.dynamics.clone(), n, m, &mut rng);
         let actor_critic =
             ActorCritic::new(config.actor_critic.clone(), n, &lower, &upper, &mut rng);
+        let emotion = matches!(method, Method::Emotion)
+            .then(|| EmotionModulator::new(config.emotion.clone(), &mut rng));
         Ok(Agent {
+            emotion,
+            episode_return: 0.0,
+            pred_mean: vec![0.0; n],
+            pred_var: vec![0.0; n],
             ilqr: Ilqr::new(config.ilqr.clone(), n, m),
             guide: GuideWorkspace::new(n, m),
             replay: ReplayBuffer::new(n, m, config.replay_capacity),
@@ -137,6 +153,7 @@ impl Agent {
     /// Forget the warm start (call at an episode boundary).
     pub fn start_episode(&mut self) {
         self.plan_valid = false;
+        self.episode_return = 0.0;
     }
 
     fn check_state(&self, x: &[f64]) -> Result<(), DataError> {
@@ -144,9 +161,19 @@ impl Agent {
         check_finite("observation", x)
     }
 
-    /// The greedy decision at state x, with the method's horizon.
+    /// The greedy decision at state x, with the method's horizon — for `Method::Emotion`, the
+    /// horizon the emotion sets after one more control period of the amygdala network.
     pub fn decide(&mut self, x: &[f64]) -> Result<Decision, AgentError> {
-        self.decide_with_horizon(x, self.method.horizon())
+        self.check_state(x)?;
+        match self.emotion.as_mut() {
+            Some(em) => {
+                let reading = em.step(self.task.control_dt);
+                let mut d = self.decide_with_horizon(x, reading.horizon)?;
+                d.emotion = Some(reading);
+                Ok(d)
+            }
+            None => self.decide_with_horizon(x, self.method.horizon()),
+        }
     }
 
     /// The greedy decision at state x with horizon `h` (what emotion modulation will call).
@@ -188,7 +215,7 @@ impl Agent {
                     &self.upper,
                     us,
                 )?,
-                Method::Mb { .. } => {
+                Method::Mb { .. } | Method::Emotion => {
                     let mut terminal = CriticTerminal {
                         ac: &mut self.actor_critic,
                         ws: &mut self.guide,
@@ -272,7 +299,8 @@ impl Agent {
         Ok(d)
     }
 
-    /// Store a transition; the reward is the task's reward r(x, u).
+    /// Store a transition; the reward is the task's reward r(x, u). With emotion modulation,
+    /// the transition's SPE (eq 45) and RPE (eq 46) become the network's next inputs.
     pub fn record(
         &mut self,
         x: &[f64],
@@ -282,6 +310,19 @@ impl Agent {
     ) -> Result<f64, DataError> {
         let r = self.task.reward.reward(x, u);
         self.replay.push(x, u, r, next, episode)?;
+        self.episode_return += r;
+        if let Some(em) = self.emotion.as_mut() {
+            self.ensemble
+                .predict(x, u, &mut self.pred_mean, &mut self.pred_var);
+            let spe = state_prediction_error(
+                &self.pred_mean,
+                &self.pred_var,
+                next,
+                em.config.observation_std,
+            );
+            let rpe = self.actor_critic.squared_td_error(x, u, r, next);
+            em.observe_errors(spe, rpe);
+        }
         Ok(r)
     }
 
@@ -292,6 +333,10 @@ impl Agent {
         let mut out = EpisodeLearning::default();
         self.episodes_learned += 1;
         self.plan_valid = false;
+        if let Some(em) = self.emotion.as_mut() {
+            out.ers = Some(em.end_episode(self.episode_return, self.task.control_dt));
+        }
+        self.episode_return = 0.0;
         if self.replay.len() < 2 {
             return Ok(out);
         }

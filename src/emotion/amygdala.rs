@@ -230,3 +230,65 @@ impl Amygdala {
         oja_step(&mut self.w_itcv_cem, &cem, &self.itcv, d_ic, r_minus, rate);
     }
 }
+
+/// Σ_t [post]⁺ [pre]⁺ᵀ over an episode for each learned weight matrix (eq 40).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Coincidences {
+    la_ba: Vec<f64>,
+    la_itcd: Vec<f64>,
+    ba_itcv: Vec<f64>,
+    ba_cem: Vec<f64>,
+    itcv_cem: Vec<f64>,
+}
+
+fn outer_add(sum: &mut [f64], post: &[f64], pre: &[f64]) {
+    let n_pre = pre.len();
+    for (i, &p) in post.iter().enumerate() {
+        let p = relu(p);
+        for (j, &q) in pre.iter().enumerate() {
+            sum[i * n_pre + j] += p * relu(q);
+        }
+    }
+}
+
+impl Coincidences {
+    pub fn zeros(net: &Amygdala) -> Self {
+        Coincidences {
+            la_ba: vec![0.0; net.w_la_ba.len()],
+            la_itcd: vec![0.0; net.w_la_itcd.len()],
+            ba_itcv: vec![0.0; net.w_ba_itcv.len()],
+            ba_cem: vec![0.0; net.w_ba_cem.len()],
+            itcv_cem: vec![0.0; net.w_itcv_cem.len()],
+        }
+    }
+
+    pub fn accumulate(&mut self, net: &Amygdala, _stimulus: &[f64]) {
+        let cem = [net.cem];
+        outer_add(&mut self.la_ba, &net.ba, &net.la);
+        outer_add(&mut self.la_itcd, &net.itcd, &net.la);
+        outer_add(&mut self.ba_itcv, &net.itcv, &net.ba);
+        outer_add(&mut self.ba_cem, &cem, &net.ba);
+        outer_add(&mut self.itcv_cem, &cem, &net.itcv);
+    }
+}
+
+/// eq (40): ΔW = Δt/(τ_W T)(−D W + dR Σ_t [post]⁺[pre]⁺ᵀ − dR² W), with dR⁺ = `ers` for the
+/// paths LA→BA, LA→ITCd, BA→CeM and dR⁻ = −ers for BA→ITCv, ITCv→CeM. A negative dR makes
+/// the Hebbian term anti-Hebbian; weights stay ≥ 0, since Table I fixes the sign of every
+/// connection.
+pub fn oja_episode_update(net: &mut Amygdala, c: &Coincidences, ers: f64, dt: f64, steps: usize) {
+    let cfg = net.config.clone();
+    let rate = dt / (cfg.tau_w * steps as f64);
+    let [_, d_lb, d_li, d_bi, d_bc, d_ic] = cfg.decay;
+    let update = |w: &mut [f64], sum: &[f64], d: f64, r: f64| {
+        for (w, s) in w.iter_mut().zip(sum) {
+            *w += rate * (-d * *w + r * s - r * r * *w);
+            *w = w.max(0.0);
+        }
+    };
+    update(&mut net.w_la_ba, &c.la_ba, d_lb, ers);
+    update(&mut net.w_la_itcd, &c.la_itcd, d_li, ers);
+    update(&mut net.w_ba_cem, &c.ba_cem, d_bc, ers);
+    update(&mut net.w_ba_itcv, &c.ba_itcv, d_bi, -ers);
+    update(&mut net.w_itcv_cem, &c.itcv_cem, d_ic, -ers);
+}

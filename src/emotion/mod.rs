@@ -3,5 +3,7 @@
 
 pub mod amygdala;
 pub mod fear_conditioning;
+pub mod modulation;
 
 pub use amygdala::{Amygdala, AmygdalaConfig};
+pub use modulation::{EmotionConfig, EmotionModulator, EmotionReading};

@@ -52,6 +52,7 @@ fn label(m: &Method) -> String {
         Method::Ilqr { horizon } => format!("iLQR (H = {horizon})"),
         Method::Mb { horizon: 0 } => "MF (H = 0, GAC)".into(),
         Method::Mb { horizon } => format!("MB (H = {horizon})"),
+        Method::Emotion => "emotion-modulated".into(),
     }
 }
 

@@ -93,6 +93,24 @@ pub struct EpisodeReport {
     pub mean_ilqr_iterations: f64,
     pub learning_seconds: f64,
     pub critic_loss: f64,
+    /// Emotion-modulated runs: mean e = x_CeM over the episode, the number of steps planned
+    /// with each horizon 0..=H_max, and the episodic reinforcing signal.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mean_emotion: Option<f64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub horizon_counts: Vec<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ers: Option<f64>,
+}
+
+/// Per-step emotion traces of one episode (written to `traces.json`).
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct EmotionTrace {
+    pub episode: usize,
+    pub emotion: Vec<f64>,
+    pub horizon: Vec<usize>,
+    pub spe: Vec<f64>,
+    pub rpe: Vec<f64>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -124,6 +142,7 @@ pub fn run(plant: &mut dyn Plant, options: &RunOptions, out: &Path) -> Result<Ru
     let (d, steps) = (task.state_dim(), task.episode_steps);
     let start = Instant::now();
     let mut episodes = Vec::with_capacity(options.episodes);
+    let mut traces: Vec<EmotionTrace> = Vec::new();
     let mut obs = vec![0.0; d];
     let mut next = vec![0.0; d];
     for index in 0..options.episodes {
@@ -133,6 +152,10 @@ pub fn run(plant: &mut dyn Plant, options: &RunOptions, out: &Path) -> Result<Ru
         let (mut total, mut run, mut longest) = (0.0, 0usize, 0usize);
         let mut times = Vec::with_capacity(steps);
         let (mut horizon_sum, mut iterations) = (0.0, 0.0);
+        let mut trace = EmotionTrace {
+            episode: index,
+            ..EmotionTrace::default()
+        };
         for _ in 0..steps {
             let decision = agent.act(&obs, true)?;
             plant.step(&decision.action)?;
@@ -144,6 +167,12 @@ pub fn run(plant: &mut dyn Plant, options: &RunOptions, out: &Path) -> Result<Ru
             longest = longest.max(run);
             times.push(decision.seconds * 1e6);
             horizon_sum += decision.horizon as f64;
+            if let Some(e) = decision.emotion {
+                trace.emotion.push(e.emotion);
+                trace.horizon.push(e.horizon);
+                trace.spe.push(e.spe);
+                trace.rpe.push(e.rpe);
+            }
             iterations += decision.iterations as f64;
             obs.copy_from_slice(&next);
         }
@@ -160,7 +189,21 @@ pub fn run(plant: &mut dyn Plant, options: &RunOptions, out: &Path) -> Result<Ru
             mean_ilqr_iterations: iterations / steps as f64,
             learning_seconds: learning.seconds,
             critic_loss: learning.actor_critic.critic_loss,
+            mean_emotion: (!trace.emotion.is_empty())
+                .then(|| trace.emotion.iter().sum::<f64>() / trace.emotion.len() as f64),
+            horizon_counts: if trace.horizon.is_empty() {
+                Vec::new()
+            } else {
+                let h_max = task.controller.emotion.h_max;
+                (0..=h_max)
+                    .map(|h| trace.horizon.iter().filter(|&&x| x == h).count())
+                    .collect()
+            },
+            ers: learning.ers,
         };
+        if !trace.emotion.is_empty() {
+            traces.push(trace);
+        }
         if !options.quiet {
             println!(
                 "episode {:>3}/{}  return {:>8.1}  {}  upright {:>3} steps  H {:.1}  decision median {:>7.0} µs  p99 {:>7.0} µs  \
@@ -203,6 +246,10 @@ pub fn run(plant: &mut dyn Plant, options: &RunOptions, out: &Path) -> Result<Ru
     learning_curve(&report)
         .save(&out.join("learning_curve.svg"))
         .map_err(io_error(out))?;
+    if !traces.is_empty() {
+        let json = serde_json::to_string(&traces).expect("traces serialise");
+        write_atomic(&out.join("traces.json"), json.as_bytes())?;
+    }
     Ok(report)
 }
 

@@ -1,0 +1,174 @@
+//! Emotion modulation of the planning horizon (paper §IV-B, eqs 40–47): the state and reward
+//! prediction errors and the episodic reward drive the amygdala network; its output
+//! e = x_CeM sets the horizon.
+//!
+//! * **SPE (eq 45)** = KL(p(x̂) ‖ p(x)) between the ensemble's moment-matched prediction
+//!   N(μ̂, diag σ̂²) of the state just observed and the observation's own distribution
+//!   N(x, σ_obs² I) (READING-NOTES §6: a configured observation noise). Squashed by
+//!   tanh(SPE / spe_scale) into [0, 1).
+//! * **RPE (eq 46)** = the critic's squared TD error on the last transition, squashed the same
+//!   way by `rpe_scale`.
+//! * **ERS** = tanh((R − R̄)/ers_scale) with the episode return R and the baseline of eq (41).
+//! * **Wiring (READING-NOTES §7).** The squashed SPE is the stimulus E of LA as a rate code:
+//!   every LA cell receives the same scalar through its own weight. The squashed RPE, times
+//!   `rpe_gain`, is E_ILv (E_ILd = 0). So a large SPE excites LA → BA → CeM and raises e,
+//!   while a large RPE excites ITCv, which inhibits CeM and lowers e. At an episode's end the
+//!   weights learn by eq (40) with dR⁺ = ERS and dR⁻ = −dR⁺ (READING-NOTES §8).
+//! * **Horizon (eq 47, READING-NOTES §2).** H = clamp(round(H_max − k·e), 0, H_max). With
+//!   e ∈ [0, B] the default k = H_max / B lets the emotion span every horizon; the paper's
+//!   k = 5e-3 stays reachable through the configuration.
+
+use super::amygdala::{oja_episode_update, Amygdala, AmygdalaConfig, Coincidences};
+use crate::config::Check;
+use crate::error::ConfigError;
+use crate::rng::Rng;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EmotionConfig {
+    pub amygdala: AmygdalaConfig,
+    pub h_max: usize,
+    /// k of eq (47).
+    pub k: f64,
+    /// Integration step of the network within one control period, s.
+    pub network_dt: f64,
+    /// σ_obs of the observation's distribution in the SPE.
+    pub observation_std: f64,
+    pub spe_scale: f64,
+    pub rpe_scale: f64,
+    pub rpe_gain: f64,
+    pub ers_scale: f64,
+    /// α of the moving reward baseline (eq 41).
+    pub baseline_rate: f64,
+}
+
+impl EmotionConfig {
+    pub fn validate(&self, c: &Check, max_horizon: usize) -> Result<(), ConfigError> {
+        c.count("h_max", self.h_max, 1, max_horizon)?;
+        c.non_negative("k", self.k)?;
+        c.in_range("network_dt", self.network_dt, 1e-6, 1.0)?;
+        c.positive("observation_std", self.observation_std)?;
+        c.positive("spe_scale", self.spe_scale)?;
+        c.positive("rpe_scale", self.rpe_scale)?;
+        c.non_negative("rpe_gain", self.rpe_gain)?;
+        c.positive("ers_scale", self.ers_scale)?;
+        c.in_range("baseline_rate", self.baseline_rate, 1e-6, 1.0)?;
+        let a = c.section("amygdala");
+        a.count("cells", self.amygdala.cells, 1, 10_000)?;
+        a.count("inputs", self.amygdala.inputs, 1, 1)?;
+        a.positive("a", self.amygdala.a)?;
+        a.positive("b", self.amygdala.b)?;
+        a.non_negative("c", self.amygdala.c)?;
+        a.positive("tau_x", self.amygdala.tau_x)?;
+        a.positive("tau_w", self.amygdala.tau_w)?;
+        Ok(())
+    }
+}
+
+/// One step's emotional reading.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct EmotionReading {
+    pub spe: f64,
+    pub rpe: f64,
+    pub emotion: f64,
+    pub horizon: usize,
+}
+
+#[derive(Debug, Clone)]
+pub struct EmotionModulator {
+    pub config: EmotionConfig,
+    pub network: Amygdala,
+    coincidences: Coincidences,
+    steps_this_episode: usize,
+    /// R̄ of eq (41); None before the first episode ends.
+    pub baseline: Option<f64>,
+    pending: (f64, f64),
+}
+
+/// KL(N(μ̂, diag σ̂²) ‖ N(x, σ_o² I)).
+pub fn state_prediction_error(
+    pred_mean: &[f64],
+    pred_var: &[f64],
+    observed: &[f64],
+    obs_std: f64,
+) -> f64 {
+    let v0 = obs_std * obs_std;
+    let mut kl = 0.0;
+    for i in 0..observed.len() {
+        let v1 = pred_var[i].max(1e-300);
+        let d = pred_mean[i] - observed[i];
+        kl += 0.5 * (v1 / v0 + d * d / v0 - 1.0 + (v0 / v1).ln());
+    }
+    kl
+}
+
+impl EmotionModulator {
+    pub fn new(config: EmotionConfig, rng: &mut Rng) -> Self {
+        let network = Amygdala::new(config.amygdala.clone(), rng);
+        EmotionModulator {
+            coincidences: Coincidences::zeros(&network),
+            network,
+            config,
+            steps_this_episode: 0,
+            baseline: None,
+            pending: (0.0, 0.0),
+        }
+    }
+
+    /// Remember the prediction errors of the transition just observed (raw SPE and RPE).
+    pub fn observe_errors(&mut self, spe: f64, rpe: f64) {
+        self.pending = (spe, rpe);
+    }
+
+    /// eq (47).
+    pub fn horizon_for(&self, e: f64) -> usize {
+        let h_max = self.config.h_max as f64;
+        (h_max - self.config.k * e).round().clamp(0.0, h_max) as usize
+    }
+
+    /// Drive the network for one control period with the pending errors; returns the reading
+    /// whose horizon the controller should use.
+    pub fn step(&mut self, control_dt: f64) -> EmotionReading {
+        let cfg = &self.config;
+        let spe = (self.pending.0 / cfg.spe_scale).tanh();
+        let rpe = (self.pending.1 / cfg.rpe_scale).tanh();
+        let e_ilv = cfg.rpe_gain * rpe;
+        let substeps = (control_dt / cfg.network_dt).round().max(1.0) as usize;
+        let dt = control_dt / substeps as f64;
+        for _ in 0..substeps {
+            self.network.step(&[spe], 0.0, e_ilv, dt);
+        }
+        self.coincidences.accumulate(&self.network, &[spe]);
+        self.steps_this_episode += 1;
+        let emotion = self.network.cem;
+        EmotionReading {
+            spe,
+            rpe,
+            emotion,
+            horizon: self.horizon_for(emotion),
+        }
+    }
+
+    /// End of an episode with return R: ERS against R̄ (eqs 40–41), the weight update, and a
+    /// fresh accumulation. Returns the ERS.
+    pub fn end_episode(&mut self, episode_return: f64, control_dt: f64) -> f64 {
+        let baseline = self.baseline.unwrap_or(episode_return);
+        let ers = ((episode_return - baseline) / self.config.ers_scale).tanh();
+        if self.steps_this_episode > 0 {
+            oja_episode_update(
+                &mut self.network,
+                &self.coincidences,
+                ers,
+                control_dt,
+                self.steps_this_episode,
+            );
+        }
+        let a = self.config.baseline_rate;
+        self.baseline = Some((1.0 - a) * baseline + a * episode_return);
+        self.coincidences = Coincidences::zeros(&self.network);
+        self.steps_this_episode = 0;
+        self.pending = (0.0, 0.0);
+        ers
+    }
+}
