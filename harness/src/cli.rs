@@ -43,9 +43,10 @@ pub enum Command {
     Run {
         #[arg(long, default_value = "cartpole")]
         task: String,
-        #[arg(long, value_enum, default_value_t = MethodArg::Mb)]
-        method: MethodArg,
-        /// Planning horizon (default: the task file's, 25 for ilqr; 0 for mf).
+        /// Default: the task file's `controller.method` (emotion for the cart-pole).
+        #[arg(long, value_enum)]
+        method: Option<MethodArg>,
+        /// Planning horizon (default: `controller.mb_horizon` for mb, 25 for ilqr; 0 for mf).
         #[arg(long)]
         horizon: Option<usize>,
         #[arg(long, default_value_t = 50)]
@@ -105,10 +106,16 @@ pub enum MethodArg {
 /// The controller a method name and optional horizon select for `task`.
 pub fn method_for(
     task: &limbic::task::TaskConfig,
-    method: MethodArg,
+    method: Option<MethodArg>,
     horizon: Option<usize>,
 ) -> Result<Method, JobError> {
-    let default_mb = task.controller.method.horizon();
+    let default_mb = task.controller.mb_horizon;
+    let Some(method) = method else {
+        return match horizon {
+            None => Ok(task.controller.method),
+            Some(_) => Err(JobError::Usage("--horizon needs --method".into())),
+        };
+    };
     Ok(match method {
         MethodArg::Ilqr => Method::Ilqr {
             horizon: horizon.unwrap_or(task.controller.ilqr_horizon),

@@ -31,3 +31,42 @@ fn mb_with_horizon_6_solves_the_swing_up_within_20_episodes() {
     assert!(last.mean_horizon == 6.0);
     assert!(out.join("report.json").exists() && out.join("learning_curve.svg").exists());
 }
+
+/// The emotion-modulated controller (the default method) learns the swing-up within 20
+/// episodes and really modulates: its mean horizon is below H_max. Measured with seed 0: first
+/// solved episode 11; the mean horizon falls from about 2.7 in episode 2 to 0.5 by episode 15
+/// (long plans while the model is new, habitual H = 0 control once skilled).
+#[test]
+fn the_emotion_modulated_controller_solves_within_20_episodes_and_modulates() {
+    let task = tasks::load("cartpole").unwrap();
+    assert_eq!(
+        task.controller.method,
+        Method::Emotion,
+        "emotion is the default method"
+    );
+    let h_max = task.controller.emotion.h_max as f64;
+    let mut plant = CartPole::new(task).unwrap();
+    let out = std::env::temp_dir().join(format!("limbic-learning-emotion-{}", std::process::id()));
+    let options = RunOptions {
+        method: Method::Emotion,
+        episodes: 20,
+        seed: 0,
+        quiet: false,
+        stop_when_solved: true,
+    };
+    let report = run(&mut plant, &options, &out).unwrap();
+    let first = report.first_solved_episode.map(|e| e + 1);
+    println!("first solved episode: {first:?}");
+    assert!(
+        first.is_some_and(|e| e <= 20),
+        "not solved within 20 episodes"
+    );
+    let learned: Vec<_> = report.episodes.iter().skip(1).collect(); // episode 1 is the random warm-up
+    let mean_h = learned.iter().map(|e| e.mean_horizon).sum::<f64>() / learned.len() as f64;
+    println!("mean horizon {mean_h:.2} of H_max {h_max}");
+    assert!(mean_h < h_max && mean_h > 0.0, "mean horizon {mean_h}");
+    assert!(learned
+        .iter()
+        .all(|e| e.mean_emotion.is_some() && !e.horizon_counts.is_empty()));
+    assert!(out.join("traces.json").exists());
+}

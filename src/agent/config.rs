@@ -43,7 +43,10 @@ impl Method {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
+    /// The method used when none is named.
     pub method: Method,
+    /// The horizon of `mb` when none is named (the paper compares with six-step MB).
+    pub mb_horizon: usize,
     /// Horizon of the `ilqr` baseline (paper: 25).
     pub ilqr_horizon: usize,
     /// Largest horizon accepted (bounds the planner's buffers and the emotion's H_max).
@@ -66,6 +69,7 @@ impl ControllerConfig {
     pub fn validate(&self, c: &Check, action_dim: usize) -> Result<(), ConfigError> {
         c.count("max_horizon", self.max_horizon, 1, 1000)?;
         c.count("method.horizon", self.method.horizon(), 0, self.max_horizon)?;
+        c.count("mb_horizon", self.mb_horizon, 0, self.max_horizon)?;
         c.count("ilqr_horizon", self.ilqr_horizon, 1, self.max_horizon)?;
         c.non_negative("exploration_std", self.exploration_std)?;
         c.count("replay_capacity", self.replay_capacity, 1, 100_000_000)?;
