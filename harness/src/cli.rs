@@ -58,8 +58,8 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
-    /// Rerun one of the paper's experiments: `fear-conditioning` (Fig. 5) or `--figure 7`
-    /// (ilqr and mb with H = 0, 2, 4, 6 on the task).
+    /// Rerun one of the paper's experiments: `fear-conditioning` (Fig. 5), `--figure 7` (ilqr
+    /// and mb with H = 0, 2, 4, 6), `--figure 8` (mf, mb, emotion), `--figure 9` (emotion traces).
     Experiment {
         /// `fear-conditioning`, or leave out and give --figure.
         name: Option<String>,
@@ -244,10 +244,19 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     println!("wrote {}/fear_conditioning.svg and fear_conditioning.json", out.display());
                     return Ok(());
                 }
-                (None, Some(7)) => {}
+                (None, Some(7 | 8)) => {}
+                (None, Some(9)) => {
+                    let task = tasks::load(&task)?;
+                    let shown = crate::jobs::experiment::run_figure9(&task, 0, episodes, &out)?;
+                    println!(
+                        "wrote {}/figure9.svg (episodes {shown:?}), report.json, traces.json",
+                        out.display()
+                    );
+                    return Ok(());
+                }
                 _ => {
                     return Err(JobError::Usage(
-                        "choose `limbic experiment fear-conditioning` or `limbic experiment --figure 7`".into(),
+                        "choose `limbic experiment fear-conditioning` or `limbic experiment --figure 7|8|9`".into(),
                     ))
                 }
             }
@@ -257,11 +266,19 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     "--seeds and --episodes must be positive".into(),
                 ));
             }
-            let r = crate::jobs::experiment::run_figure7(&task, seeds, episodes, threads, &out)?;
+            let r = crate::jobs::experiment::run_figure(
+                &task,
+                figure.unwrap_or(7),
+                seeds,
+                episodes,
+                threads,
+                &out,
+            )?;
             print!("{}", crate::jobs::experiment::table(&r));
             println!(
-                "wrote {}/figure7.svg, figure7.json, figure7.md and one folder per run",
-                out.display()
+                "wrote {0}/figure{1}.svg, figure{1}.json, figure{1}.md and one folder per run",
+                out.display(),
+                figure.unwrap_or(7)
             );
             Ok(())
         }

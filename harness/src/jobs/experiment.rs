@@ -1,6 +1,8 @@
-//! `limbic experiment --figure 7`: the paper's Fig. 7 — the return per episode of the iLQR
-//! baseline (H = 25) and of H-step control with H ∈ {0, 2, 4, 6}, mean ± std over seeds —
-//! and a table of episodes to first solve, final return and decision time per method.
+//! `limbic experiment --figure 7|8|9`: the paper's comparisons. Fig. 7: the return per episode
+//! of the iLQR baseline (H = 25) and of H-step control with H ∈ {0, 2, 4, 6}; Fig. 8: MF,
+//! six-step MB and emotion-modulated control (mean ± std over seeds, and a table of episodes to
+//! first solve, final return and decision time per method); Fig. 9: the emotion and the
+//! horizon over the steps of episodes 6, 26 and 46 of an emotion-modulated run.
 //! Runs are independent and deterministic, so they are spread over threads without changing
 //! any result.
 
@@ -39,12 +41,24 @@ pub struct ExperimentReport {
     pub methods: Vec<MethodSummary>,
 }
 
-pub fn figure7_methods(task: &TaskConfig) -> Vec<Method> {
-    let mut m = vec![Method::Ilqr {
-        horizon: task.controller.ilqr_horizon,
-    }];
-    m.extend([0, 2, 4, 6].map(|h| Method::Mb { horizon: h }));
-    m
+/// The methods a figure compares.
+pub fn figure_methods(task: &TaskConfig, figure: u32) -> Vec<Method> {
+    match figure {
+        7 => {
+            let mut m = vec![Method::Ilqr {
+                horizon: task.controller.ilqr_horizon,
+            }];
+            m.extend([0, 2, 4, 6].map(|h| Method::Mb { horizon: h }));
+            m
+        }
+        _ => vec![
+            Method::Mb { horizon: 0 },
+            Method::Mb {
+                horizon: task.controller.mb_horizon,
+            },
+            Method::Emotion,
+        ],
+    }
 }
 
 fn label(m: &Method) -> String {
@@ -56,15 +70,16 @@ fn label(m: &Method) -> String {
     }
 }
 
-pub fn run_figure7(
+pub fn run_figure(
     task: &TaskConfig,
+    number: u32,
     seeds: usize,
     episodes: usize,
     threads: usize,
     out: &Path,
 ) -> Result<ExperimentReport, JobError> {
     std::fs::create_dir_all(out).map_err(io_error(out))?;
-    let methods = figure7_methods(task);
+    let methods = figure_methods(task, number);
     let jobs: Vec<(usize, Method, u64)> = methods
         .iter()
         .enumerate()
@@ -168,18 +183,19 @@ pub fn run_figure7(
         });
     }
     let report = ExperimentReport {
-        figure: 7,
+        figure: number,
         task: task.name.clone(),
         seeds,
         episodes,
         methods: summaries,
     };
     let json = serde_json::to_string_pretty(&report).expect("report serialises");
-    write_atomic(&out.join("figure7.json"), json.as_bytes())?;
+    write_atomic(&out.join(format!("figure{number}.json")), json.as_bytes())?;
     figure(&report)
-        .save(&out.join("figure7.svg"))
+        .save(&out.join(format!("figure{number}.svg")))
         .map_err(io_error(out))?;
-    std::fs::write(out.join("figure7.md"), table(&report)).map_err(io_error(out))?;
+    std::fs::write(out.join(format!("figure{number}.md")), table(&report))
+        .map_err(io_error(out))?;
     Ok(report)
 }
 
@@ -212,7 +228,11 @@ fn figure(r: &ExperimentReport) -> Figure {
             false,
         );
     }
-    Figure::new(&format!("{} — Fig. 7: {} seeds", r.task, r.seeds), 1).panel(p)
+    Figure::new(
+        &format!("{} — Fig. {}: {} seeds", r.task, r.figure, r.seeds),
+        1,
+    )
+    .panel(p)
 }
 
 /// The Markdown table of the summary.
@@ -286,4 +306,72 @@ pub fn run_fear_conditioning(out: &Path) -> Result<(), JobError> {
         );
     }
     Ok(())
+}
+
+/// Fig. 9: one emotion-modulated run, then e and H over the steps of episodes 6, 26 and 46
+/// (or, in shorter runs, of three episodes spread over it). Returns the episodes shown.
+pub fn run_figure9(
+    task: &TaskConfig,
+    seed: u64,
+    episodes: usize,
+    out: &Path,
+) -> Result<Vec<usize>, JobError> {
+    let mut plant = crate::cli::plant_for(task.clone())?;
+    let options = RunOptions {
+        method: Method::Emotion,
+        episodes,
+        seed,
+        quiet: false,
+        stop_when_solved: false,
+    };
+    let (_, traces) = super::run::run_with_traces(plant.as_mut(), &options, out)?;
+    let wanted: Vec<usize> = if episodes >= 46 {
+        vec![5, 25, 45]
+    } else {
+        vec![episodes / 6, episodes / 2, episodes - 1]
+    };
+    let mut fig = Figure::new(
+        &format!(
+            "{} — Fig. 9: emotion and planning horizon (seed {seed})",
+            task.name
+        ),
+        2,
+    );
+    for &i in &wanted {
+        let Some(t) = traces.iter().find(|t| t.episode == i) else {
+            continue;
+        };
+        let steps: Vec<f64> = (0..t.emotion.len()).map(|k| k as f64).collect();
+        let scaled = |v: &[f64]| v.iter().map(|x| x / 10.0).collect::<Vec<_>>();
+        fig = fig
+            .panel(
+                Panel::new(&format!("episode {}: emotion", i + 1), "step", "e = x_CeM")
+                    .line("e", steps.clone(), t.emotion.clone(), RED, false)
+                    .line(
+                        "squashed SPE / 10",
+                        steps.clone(),
+                        scaled(&t.spe),
+                        BLUE,
+                        true,
+                    )
+                    .line(
+                        "squashed RPE / 10",
+                        steps.clone(),
+                        scaled(&t.rpe),
+                        GREEN,
+                        true,
+                    ),
+            )
+            .panel(
+                Panel::new(&format!("episode {}: horizon", i + 1), "step", "H").line(
+                    "H",
+                    steps,
+                    t.horizon.iter().map(|&h| h as f64).collect(),
+                    BLACK,
+                    false,
+                ),
+            );
+    }
+    fig.save(&out.join("figure9.svg")).map_err(io_error(out))?;
+    Ok(wanted.iter().map(|i| i + 1).collect())
 }

@@ -134,6 +134,15 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 pub fn run(plant: &mut dyn Plant, options: &RunOptions, out: &Path) -> Result<RunReport, JobError> {
+    Ok(run_with_traces(plant, options, out)?.0)
+}
+
+/// [`run`], also returning the per-step emotion traces (empty unless the method is emotion).
+pub fn run_with_traces(
+    plant: &mut dyn Plant,
+    options: &RunOptions,
+    out: &Path,
+) -> Result<(RunReport, Vec<EmotionTrace>), JobError> {
     let task = plant.task().clone();
     let (settings, watch) = RunSettings::from_task(&task)?;
     std::fs::create_dir_all(out).map_err(io_error(out))?;
@@ -250,7 +259,7 @@ pub fn run(plant: &mut dyn Plant, options: &RunOptions, out: &Path) -> Result<Ru
         let json = serde_json::to_string(&traces).expect("traces serialise");
         write_atomic(&out.join("traces.json"), json.as_bytes())?;
     }
-    Ok(report)
+    Ok((report, traces))
 }
 
 fn learning_curve(r: &RunReport) -> Figure {
