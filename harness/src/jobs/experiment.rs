@@ -269,28 +269,31 @@ pub fn run_fear_conditioning(out: &Path) -> Result<(), JobError> {
     ];
     let json = serde_json::to_string(&traces).expect("traces serialise");
     write_atomic(&out.join("fear_conditioning.json"), json.as_bytes())?;
+    // Every 10th sample (10 ms) is plenty for the figure; the JSON keeps all of them.
+    let every = |v: &[f64]| v.iter().step_by(10).copied().collect::<Vec<f64>>();
     let t: Vec<f64> = (0..traces[0].cem.len())
+        .step_by(10)
         .map(|k| k as f64 * traces[0].dt)
         .collect();
     let fig = Figure::new("classical fear conditioning (paper Fig. 5)", 1)
         .panel(Panel::new("conditioned stimulus", "time [s]", "CS").line(
             "",
             t.clone(),
-            traces[0].cs.clone(),
+            every(&traces[0].cs),
             BLACK,
             false,
         ))
         .panel(Panel::new("unconditioned stimulus", "time [s]", "US").line(
             "",
             t.clone(),
-            traces[0].us.clone(),
+            every(&traces[0].us),
             BLACK,
             false,
         ))
         .panel(
             Panel::new("output cell", "time [s]", "x_CeM")
-                .line("E_ILv = 0", t.clone(), traces[0].cem.clone(), BLUE, false)
-                .line("E_ILv = 10", t, traces[1].cem.clone(), RED, false),
+                .line("E_ILv = 0", t.clone(), every(&traces[0].cem), BLUE, false)
+                .line("E_ILv = 10", t, every(&traces[1].cem), RED, false),
         );
     fig.save(&out.join("fear_conditioning.svg"))
         .map_err(io_error(out))?;
