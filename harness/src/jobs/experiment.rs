@@ -41,6 +41,18 @@ pub struct ExperimentReport {
     pub methods: Vec<MethodSummary>,
 }
 
+/// The report of a finished run in `dir` if it was made with this configuration.
+fn previous_run(dir: &Path, task: &TaskConfig, options: &RunOptions) -> Option<RunReport> {
+    let text = std::fs::read_to_string(dir.join("report.json")).ok()?;
+    let r: RunReport = serde_json::from_str(&text).ok()?;
+    let same = r.seed == options.seed
+        && r.episodes.len() == options.episodes
+        && r.configuration["controller"] == serde_json::to_value(&task.controller).ok()?
+        && r.configuration["dynamics"] == serde_json::to_value(&task.dynamics).ok()?
+        && r.configuration["method"] == serde_json::to_value(options.method).ok()?;
+    same.then_some(r)
+}
+
 /// The methods a figure compares.
 pub fn figure_methods(task: &TaskConfig, figure: u32) -> Vec<Method> {
     match figure {
@@ -101,7 +113,13 @@ pub fn run_figure(
                         quiet: true,
                         stop_when_solved: false,
                     };
-                    run(plant.as_mut(), &options, &dir)
+                    // A finished run with the same configuration is reused (resuming an
+                    // interrupted experiment, or sharing runs between figures): runs are
+                    // deterministic, so rerunning it would give the same report.
+                    match previous_run(&dir, task, &options) {
+                        Some(r) => Ok(r),
+                        None => run(plant.as_mut(), &options, &dir),
+                    }
                 });
                 match outcome {
                     Ok(r) => {

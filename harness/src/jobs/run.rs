@@ -79,7 +79,7 @@ pub struct RunOptions {
     pub stop_when_solved: bool,
 }
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct EpisodeReport {
     pub index: usize,
     #[serde(rename = "return")]
@@ -95,11 +95,11 @@ pub struct EpisodeReport {
     pub critic_loss: f64,
     /// Emotion-modulated runs: mean e = x_CeM over the episode, the number of steps planned
     /// with each horizon 0..=H_max, and the episodic reinforcing signal.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mean_emotion: Option<f64>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub horizon_counts: Vec<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ers: Option<f64>,
 }
 
@@ -113,7 +113,7 @@ pub struct EmotionTrace {
     pub rpe: Vec<f64>,
 }
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RunReport {
     pub task: String,
     pub method: String,
