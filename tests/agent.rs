@@ -42,7 +42,10 @@ fn bad_configurations_are_refused() {
     let mut t = task();
     assert!(matches!(
         Agent::new(&t, Method::Mb { horizon: 26 }, 0),
-        Err(AgentError::Config(_))
+        Err(AgentError::Horizon {
+            horizon: 26,
+            max: 25
+        })
     ));
     t.reward.r_diag[0] = 0.0;
     let e = Agent::new(&t, Method::Mb { horizon: 2 }, 0)

@@ -87,10 +87,12 @@ pub struct Agent {
 impl Agent {
     /// An untrained agent for `task` with `method`, every random draw from `seed`.
     pub fn new(task: &TaskConfig, method: Method, seed: u64) -> Result<Self, AgentError> {
+        // The file's configuration is checked as written; the chosen method separately, so
+        // that an error names what the caller passed.
         let mut config = task.controller.clone();
-        config.method = method;
         let check = Check::new(&task.source).section("controller");
         config.validate(&check, task.action_dim())?;
+        config.method = method;
         if method.horizon() > config.max_horizon {
             return Err(AgentError::Horizon {
                 horizon: method.horizon(),
