@@ -219,9 +219,10 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             let r = run_job::run(plant.as_mut(), &options, &out)?;
             let last = r.episodes.last();
             println!(
-                "run {} {} (H = {}): first solved episode {}, final return {:.1}; wrote {}/report.json, learning_curve.svg",
+                "run {} {} ({} = {}): first solved episode {}, final return {:.1}; wrote {}/report.json, learning_curve.svg",
                 r.task,
                 r.method,
+                if r.method == "emotion" { "H_max" } else { "H" },
                 r.horizon,
                 r.first_solved_episode.map_or("none".to_string(), |e| (e + 1).to_string()),
                 last.map_or(f64::NAN, |e| e.total_reward),

@@ -4,7 +4,7 @@
 
 use super::{io_error, JobError};
 use crate::plant::Plant;
-use crate::plot::{Figure, Panel, BLUE, GREY, ORANGE};
+use crate::plot::{Figure, Panel, BLUE, GREY, ORANGE, RED};
 use limbic::agent::{Agent, AgentError, Method};
 use limbic::config::{parse_value, Check};
 use limbic::persist::write_atomic;
@@ -117,6 +117,7 @@ pub struct EmotionTrace {
 pub struct RunReport {
     pub task: String,
     pub method: String,
+    /// The fixed horizon, or H_max for the emotion-modulated controller.
     pub horizon: usize,
     pub seed: u64,
     pub configuration: serde_json::Value,
@@ -238,7 +239,10 @@ pub fn run_with_traces(
     let report = RunReport {
         task: task.name.clone(),
         method: options.method.name().to_string(),
-        horizon: options.method.horizon(),
+        horizon: match options.method {
+            Method::Emotion => task.controller.emotion.h_max,
+            m => m.horizon(),
+        },
         seed: options.seed,
         configuration: serde_json::json!({
             "controller": task.controller,
@@ -280,21 +284,41 @@ fn learning_curve(r: &RunReport) -> Figure {
         .iter()
         .map(|e| (e.decision_us_p99 * 1e-3).max(1e-4).log10())
         .collect();
-    Figure::new(
-        &format!(
-            "{} — {} (H = {}), seed {}",
-            r.task, r.method, r.horizon, r.seed
-        ),
-        2,
-    )
-    .panel(
-        Panel::new("learning curve", "episode", "return")
-            .line("return", e.clone(), returns, BLUE, false)
-            .line("solved episodes", e.clone(), solved, ORANGE, false),
-    )
-    .panel(
-        Panel::new("decision time", "episode", "log10 ms")
-            .line("median", e.clone(), median, BLUE, false)
-            .line("p99", e, p99, GREY, true),
-    )
+    let title = match r.method.as_str() {
+        "emotion" => format!("{} — emotion-modulated, seed {}", r.task, r.seed),
+        m => format!("{} — {} (H = {}), seed {}", r.task, m, r.horizon, r.seed),
+    };
+    let mut fig = Figure::new(&title, 2)
+        .panel(
+            Panel::new("learning curve", "episode", "return")
+                .line("return", e.clone(), returns, BLUE, false)
+                .line("solved episodes", e.clone(), solved, ORANGE, false),
+        )
+        .panel(
+            Panel::new("decision time", "episode", "log10 ms")
+                .line("median", e.clone(), median, BLUE, false)
+                .line("p99", e.clone(), p99, GREY, true),
+        );
+    // Emotion runs: how the horizon and the emotion moved from episode to episode.
+    if r.episodes.iter().any(|ep| ep.mean_emotion.is_some()) {
+        let horizon = r.episodes.iter().map(|ep| ep.mean_horizon).collect();
+        let emotion = r
+            .episodes
+            .iter()
+            .map(|ep| ep.mean_emotion.unwrap_or(f64::NAN))
+            .collect();
+        fig = fig
+            .panel(Panel::new("mean planning horizon", "episode", "H").line(
+                "mean H",
+                e.clone(),
+                horizon,
+                BLUE,
+                false,
+            ))
+            .panel(
+                Panel::new("mean emotion", "episode", "e = x_CeM")
+                    .line("mean e", e, emotion, RED, false),
+            );
+    }
+    fig
 }
