@@ -266,6 +266,15 @@ pub fn run_with_traces(
     Ok((report, traces))
 }
 
+/// log10 of a time in µs as ms; the random warm-up episode (no decisions timed) is left out.
+fn log_ms(us: f64) -> f64 {
+    if us > 0.0 {
+        (us * 1e-3).log10()
+    } else {
+        f64::NAN
+    }
+}
+
 fn learning_curve(r: &RunReport) -> Figure {
     let e: Vec<f64> = r.episodes.iter().map(|e| (e.index + 1) as f64).collect();
     let returns = r.episodes.iter().map(|e| e.total_reward).collect();
@@ -277,12 +286,12 @@ fn learning_curve(r: &RunReport) -> Figure {
     let median = r
         .episodes
         .iter()
-        .map(|e| (e.decision_us_median * 1e-3).max(1e-4).log10())
+        .map(|e| log_ms(e.decision_us_median))
         .collect();
     let p99 = r
         .episodes
         .iter()
-        .map(|e| (e.decision_us_p99 * 1e-3).max(1e-4).log10())
+        .map(|e| log_ms(e.decision_us_p99))
         .collect();
     let title = match r.method.as_str() {
         "emotion" => format!("{} — emotion-modulated, seed {}", r.task, r.seed),
