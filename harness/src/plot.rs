@@ -347,7 +347,32 @@ fn draw_panel(svg: &mut String, p: &Panel, id: usize, ox: f64, oy: f64) {
         }
     }
     let _ = writeln!(svg, "</g>");
-    // Legend, top right inside the panel.
+    // Legend, top right inside the panel, on a translucent white box so data stay readable.
+    let labelled = p
+        .series
+        .iter()
+        .filter(|s| match s {
+            Series::Line { label, .. } | Series::Band { label, .. } => !label.is_empty(),
+        })
+        .count();
+    let widest_label = p
+        .series
+        .iter()
+        .map(|s| match s {
+            Series::Line { label, .. } | Series::Band { label, .. } => label.chars().count(),
+        })
+        .max()
+        .unwrap_or(0) as f64;
+    if labelled > 0 {
+        let _ = writeln!(
+            svg,
+            r##"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="white" fill-opacity="0.8" stroke="#ddd"/>"##,
+            l + pw - 40.0 - 6.5 * widest_label,
+            t + 3.0,
+            36.0 + 6.5 * widest_label,
+            15.0 * labelled as f64 + 4.0
+        );
+    }
     let mut ly = t + 14.0;
     for s in &p.series {
         let (label, color, band) = match s {
@@ -357,10 +382,7 @@ fn draw_panel(svg: &mut String, p: &Panel, id: usize, ox: f64, oy: f64) {
         if label.is_empty() {
             continue;
         }
-        let widest = p.series.iter().map(|s| match s {
-            Series::Line { label, .. } | Series::Band { label, .. } => label.chars().count(),
-        });
-        let lx = l + pw - 34.0 - 6.5 * widest.max().unwrap_or(0) as f64;
+        let lx = l + pw - 34.0 - 6.5 * widest_label;
         if band {
             let _ = writeln!(
                 svg,
