@@ -35,13 +35,17 @@ impl QuadraticReward {
         Ok(())
     }
 
-    pub fn reward(&self, x: &[f64], u: &[f64]) -> f64 {
-        let state: f64 = x
-            .iter()
+    /// (x − xᵍ)ᵀQ(x − xᵍ): the state part of the cost −r (the iLQR baseline's terminal cost).
+    pub fn state_cost(&self, x: &[f64]) -> f64 {
+        x.iter()
             .zip(&self.goal)
             .zip(&self.q_diag)
             .map(|((x, g), q)| q * (x - g) * (x - g))
-            .sum();
+            .sum()
+    }
+
+    pub fn reward(&self, x: &[f64], u: &[f64]) -> f64 {
+        let state = self.state_cost(x);
         let action: f64 = u.iter().zip(&self.r_diag).map(|(u, r)| r * u * u).sum();
         -(state + action)
     }

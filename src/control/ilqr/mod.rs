@@ -253,7 +253,7 @@ impl Ilqr {
         self.timings = IlqrTimings::default();
         let t = Instant::now();
         self.xs[..n].copy_from_slice(x0);
-        let mut cost = self.rollout(model, reward, discount, terminal, us, false);
+        let mut cost = self.rollout(model, reward, discount, terminal, us);
         stats.timings.forward += t.elapsed().as_secs_f64();
         stats.initial_cost = cost;
         self.mu = self.config.mu_init;
@@ -353,28 +353,8 @@ impl Ilqr {
         -reward.reward(x, u)
     }
 
-    /// c_H(x): the discounted state cost, or −γ^H V(x) (derivatives go to the scratch buffers).
-    fn terminal_cost(
-        reward: &QuadraticReward,
-        scale: f64,
-        terminal: &mut Terminal,
-        x: &[f64],
-        grad: &mut [f64],
-        hess: &mut [f64],
-    ) -> f64 {
-        match terminal {
-            Terminal::RunningReward => {
-                scale
-                    * x.iter()
-                        .zip(&reward.goal)
-                        .zip(&reward.q_diag)
-                        .map(|((x, g), q)| q * (x - g) * (x - g))
-                        .sum::<f64>()
-            }
-            Terminal::Value(v) => -scale * v.value(x, grad, hess),
-        }
-    }
-
+    /// c_H(x): the discounted state cost, or −γ^H V(x) (derivatives go to the scratch
+    /// buffers); the time spent in a value function is added to `timings`.
     fn timed_terminal_cost(
         reward: &QuadraticReward,
         scale: f64,
@@ -384,17 +364,20 @@ impl Ilqr {
         hess: &mut [f64],
         timings: &mut IlqrTimings,
     ) -> f64 {
-        let t = Instant::now();
-        let c = Self::terminal_cost(reward, scale, terminal, x, grad, hess);
-        if matches!(terminal, Terminal::Value(_)) {
-            let s = t.elapsed().as_secs_f64();
-            timings.terminal += s;
-            timings.terminal_forward += s;
+        match terminal {
+            Terminal::RunningReward => scale * reward.state_cost(x),
+            Terminal::Value(v) => {
+                let t = Instant::now();
+                let c = -scale * v.value(x, grad, hess);
+                let s = t.elapsed().as_secs_f64();
+                timings.terminal += s;
+                timings.terminal_forward += s;
+                c
+            }
         }
-        c
     }
 
-    /// Simulate `us` from xs[0] into `xs` (or `new_xs`), returning the cost.
+    /// Simulate `us` from xs[0] into `xs`, returning the cost.
     fn rollout(
         &mut self,
         model: &mut dyn Dynamics,
@@ -402,17 +385,12 @@ impl Ilqr {
         discount: f64,
         terminal: &mut Terminal,
         us: &[f64],
-        into_new: bool,
     ) -> f64 {
         let (n, m) = (self.n, self.m);
         let h = us.len() / m;
         let mut cost = 0.0;
         let mut scale = 1.0;
-        let mut xs = std::mem::take(if into_new {
-            &mut self.new_xs
-        } else {
-            &mut self.xs
-        });
+        let mut xs = std::mem::take(&mut self.xs);
         for k in 0..h {
             let (done, rest) = xs.split_at_mut((k + 1) * n);
             let x = &done[k * n..];
@@ -430,11 +408,7 @@ impl Ilqr {
             &mut self.term_hess,
             &mut self.timings,
         );
-        if into_new {
-            self.new_xs = xs;
-        } else {
-            self.xs = xs;
-        }
+        self.xs = xs;
         cost
     }
 
