@@ -69,8 +69,22 @@ impl Writer {
         }
     }
     pub fn str(&mut self, s: &str) {
-        self.u64(s.len() as u64);
-        self.buf.extend_from_slice(s.as_bytes());
+        self.bytes(s.as_bytes());
+    }
+    /// Length-prefixed bytes (a nested sealed blob, for instance).
+    pub fn bytes(&mut self, b: &[u8]) {
+        self.u64(b.len() as u64);
+        self.buf.extend_from_slice(b);
+    }
+    pub fn bool(&mut self, v: bool) {
+        self.buf.push(v as u8);
+    }
+    /// `None` as a 0 byte, `Some(v)` as 1 then v.
+    pub fn opt_f64(&mut self, v: Option<f64>) {
+        self.bool(v.is_some());
+        if let Some(v) = v {
+            self.f64(v);
+        }
     }
 
     /// Wrap the payload in the header and checksum.
@@ -179,9 +193,45 @@ impl<'a> Reader<'a> {
         (0..n).map(|_| self.u32()).collect()
     }
     pub fn str(&mut self) -> Result<String, PersistError> {
-        let n = self.len_prefix(1)?;
-        String::from_utf8(self.take(n)?.to_vec())
+        String::from_utf8(self.bytes()?.to_vec())
             .map_err(|_| PersistError::Corrupt("invalid UTF-8".into()))
+    }
+    pub fn bytes(&mut self) -> Result<&'a [u8], PersistError> {
+        let n = self.len_prefix(1)?;
+        self.take(n)
+    }
+    pub fn bool(&mut self) -> Result<bool, PersistError> {
+        match self.take(1)?[0] {
+            0 => Ok(false),
+            1 => Ok(true),
+            b => Err(PersistError::Corrupt(format!("boolean byte {b}"))),
+        }
+    }
+    pub fn opt_f64(&mut self) -> Result<Option<f64>, PersistError> {
+        Ok(if self.bool()? {
+            Some(self.f64()?)
+        } else {
+            None
+        })
+    }
+    pub fn usize(&mut self) -> Result<usize, PersistError> {
+        usize::try_from(self.u64()?).map_err(|_| PersistError::Corrupt("size".into()))
+    }
+    /// A length-prefixed slice into `dst`, whose length the saved one must match: a snapshot
+    /// restores into an object built from the same configuration, so any other length means the
+    /// bytes belong to another model.
+    pub fn f64s_into(&mut self, what: &str, dst: &mut [f64]) -> Result<(), PersistError> {
+        let n = self.len_prefix(8)?;
+        if n != dst.len() {
+            return Err(PersistError::Corrupt(format!(
+                "{what}: {n} values saved, {} expected by this configuration",
+                dst.len()
+            )));
+        }
+        for d in dst {
+            *d = self.f64()?;
+        }
+        Ok(())
     }
     /// Every payload byte must have been consumed.
     pub fn finish(self) -> Result<(), PersistError> {
@@ -191,6 +241,16 @@ impl<'a> Reader<'a> {
             Err(PersistError::Corrupt("unread payload bytes".into()))
         }
     }
+}
+
+/// Saving and restoring the mutable state of an object that is rebuilt from its configuration
+/// first (weights, optimiser moments, buffers, generator states — not sizes or settings): the
+/// pieces of the FMU state and of checkpoints. `restore` checks every length against the
+/// object it restores into and leaves the object unusable-but-safe on error (callers restore
+/// into a scratch copy and swap it in only when everything succeeded).
+pub trait Snapshot {
+    fn save(&self, w: &mut Writer);
+    fn restore(&mut self, r: &mut Reader<'_>) -> Result<(), PersistError>;
 }
 
 /// Write `bytes` to `path` atomically: a reader sees the old file or the new one, never a mix.

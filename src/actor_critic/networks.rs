@@ -1,6 +1,7 @@
 use super::ActorCriticConfig;
 use crate::dynamics::{Normalizer, ReplayBuffer};
 use crate::nn::{AdamConfig, Mlp, MlpSpec, MlpWorkspace, NativeNetwork, Network};
+use crate::persist::Snapshot;
 use crate::rng::Rng;
 use serde::Serialize;
 
@@ -288,5 +289,23 @@ impl ActorCritic {
         stats.critic_loss /= stats.updates as f64;
         stats.actor_q /= stats.updates as f64;
         stats
+    }
+}
+
+impl Snapshot for ActorCritic {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        self.critic.save(w);
+        self.target.save(w);
+        self.actor.save(w);
+        self.state_norm.save(w);
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        self.critic.restore(r)?;
+        self.target.restore(r)?;
+        self.actor.restore(r)?;
+        self.state_norm.restore(r)
     }
 }

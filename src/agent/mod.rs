@@ -3,6 +3,7 @@
 //! what every front (the harness, the FMU) drives.
 
 mod config;
+mod snapshot;
 
 pub use config::{ControllerConfig, Method};
 
@@ -311,7 +312,30 @@ impl Agent {
         episode: u32,
     ) -> Result<f64, DataError> {
         let r = self.task.reward.reward(x, u);
-        self.replay.push(x, u, r, next, episode)?;
+        self.observe(x, u, r, next, episode, true)?;
+        Ok(r)
+    }
+
+    /// A transition with a reward computed elsewhere (an FMU's reward input). With `store =
+    /// false` (learning off) the transition only feeds the emotion's prediction errors and the
+    /// episode's return; nothing learned changes.
+    pub fn observe(
+        &mut self,
+        x: &[f64],
+        u: &[f64],
+        r: f64,
+        next: &[f64],
+        episode: u32,
+        store: bool,
+    ) -> Result<(), DataError> {
+        self.check_state(x)?;
+        self.check_state(next)?;
+        check_len("action", u, self.task.action_dim())?;
+        check_finite("action", u)?;
+        check_finite("reward", &[r])?;
+        if store {
+            self.replay.push(x, u, r, next, episode)?;
+        }
         self.episode_return += r;
         if let Some(em) = self.emotion.as_mut() {
             self.ensemble
@@ -325,7 +349,12 @@ impl Agent {
             let rpe = self.actor_critic.squared_td_error(x, u, r, next);
             em.observe_errors(spe, rpe);
         }
-        Ok(r)
+        Ok(())
+    }
+
+    /// The return accumulated since the episode started.
+    pub fn episode_return(&self) -> f64 {
+        self.episode_return
     }
 
     /// Learning at the end of an episode: the ensemble (about `model_steps_per_episode`

@@ -322,3 +322,29 @@ impl Ensemble {
         check_finite("model action", u)
     }
 }
+
+impl crate::persist::Snapshot for Ensemble {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        w.u64(self.members.len() as u64);
+        for m in &self.members {
+            m.save(w);
+        }
+        self.input_norm.save(w);
+        self.output_norm.save(w);
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        if r.usize()? != self.members.len() {
+            return Err(crate::error::PersistError::Corrupt(
+                "ensemble member count".into(),
+            ));
+        }
+        for m in &mut self.members {
+            m.restore(r)?;
+        }
+        self.input_norm.restore(r)?;
+        self.output_norm.restore(r)
+    }
+}

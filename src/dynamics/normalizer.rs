@@ -60,3 +60,17 @@ impl Normalizer {
         }
     }
 }
+
+impl crate::persist::Snapshot for Normalizer {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        w.f64s(&self.mean);
+        w.f64s(&self.std);
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        r.f64s_into("normaliser mean", &mut self.mean)?;
+        r.f64s_into("normaliser std", &mut self.std)
+    }
+}

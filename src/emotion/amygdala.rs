@@ -292,3 +292,72 @@ pub fn oja_episode_update(net: &mut Amygdala, c: &Coincidences, ers: f64, dt: f6
     update(&mut net.w_ba_itcv, &c.ba_itcv, d_bi, -ers);
     update(&mut net.w_itcv_cem, &c.itcv_cem, d_ic, -ers);
 }
+
+/// Activities (STM) and weights (LTM); the sizes and constants come from the configuration.
+impl crate::persist::Snapshot for Amygdala {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        for v in [&self.la, &self.ba, &self.itcd, &self.itcv] {
+            w.f64s(v);
+        }
+        w.f64(self.cem);
+        for v in [
+            &self.w_e_la,
+            &self.w_la_ba,
+            &self.w_la_itcd,
+            &self.w_ba_itcv,
+            &self.w_ba_cem,
+            &self.w_itcv_cem,
+        ] {
+            w.f64s(v);
+        }
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        for v in [&mut self.la, &mut self.ba, &mut self.itcd, &mut self.itcv] {
+            r.f64s_into("amygdala activities", v)?;
+        }
+        self.cem = r.f64()?;
+        for v in [
+            &mut self.w_e_la,
+            &mut self.w_la_ba,
+            &mut self.w_la_itcd,
+            &mut self.w_ba_itcv,
+            &mut self.w_ba_cem,
+            &mut self.w_itcv_cem,
+        ] {
+            r.f64s_into("amygdala weights", v)?;
+        }
+        Ok(())
+    }
+}
+
+impl crate::persist::Snapshot for Coincidences {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        for v in [
+            &self.la_ba,
+            &self.la_itcd,
+            &self.ba_itcv,
+            &self.ba_cem,
+            &self.itcv_cem,
+        ] {
+            w.f64s(v);
+        }
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        for v in [
+            &mut self.la_ba,
+            &mut self.la_itcd,
+            &mut self.ba_itcv,
+            &mut self.ba_cem,
+            &mut self.itcv_cem,
+        ] {
+            r.f64s_into("amygdala coincidences", v)?;
+        }
+        Ok(())
+    }
+}

@@ -21,6 +21,7 @@
 use super::amygdala::{oja_episode_update, Amygdala, AmygdalaConfig, Coincidences};
 use crate::config::Check;
 use crate::error::ConfigError;
+use crate::persist::Snapshot;
 use crate::rng::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -170,5 +171,27 @@ impl EmotionModulator {
         self.steps_this_episode = 0;
         self.pending = (0.0, 0.0);
         ers
+    }
+}
+
+impl Snapshot for EmotionModulator {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        self.network.save(w);
+        self.coincidences.save(w);
+        w.u64(self.steps_this_episode as u64);
+        w.opt_f64(self.baseline);
+        w.f64(self.pending.0);
+        w.f64(self.pending.1);
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        self.network.restore(r)?;
+        self.coincidences.restore(r)?;
+        self.steps_this_episode = r.usize()?;
+        self.baseline = r.opt_f64()?;
+        self.pending = (r.f64()?, r.f64()?);
+        Ok(())
     }
 }

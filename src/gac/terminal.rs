@@ -102,3 +102,18 @@ impl TerminalValue for CriticTerminal<'_> {
         v
     }
 }
+
+/// The duals that warm-start the next guide solve; everything else is scratch.
+impl crate::persist::Snapshot for GuideWorkspace {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        w.f64(self.duals.0);
+        w.f64(self.duals.1);
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        self.duals = (r.f64()?, r.f64()?);
+        Ok(())
+    }
+}

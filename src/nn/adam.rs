@@ -106,3 +106,19 @@ mod tests {
         );
     }
 }
+
+impl crate::persist::Snapshot for Adam {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        w.u64(self.step);
+        w.f64s(&self.m);
+        w.f64s(&self.v);
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        self.step = r.u64()?;
+        r.f64s_into("Adam first moments", &mut self.m)?;
+        r.f64s_into("Adam second moments", &mut self.v)
+    }
+}

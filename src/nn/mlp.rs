@@ -274,3 +274,16 @@ impl Mlp {
         }
     }
 }
+
+/// The parameters only: the layer sizes come from the configuration the MLP was built from.
+impl crate::persist::Snapshot for Mlp {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        w.f64s(&self.params);
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        r.f64s_into("network parameters", &mut self.params)
+    }
+}

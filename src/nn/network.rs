@@ -100,3 +100,17 @@ impl Network for NativeNetwork {
         self.mlp.params_mut().copy_from_slice(params);
     }
 }
+
+impl crate::persist::Snapshot for NativeNetwork {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        self.mlp.save(w);
+        self.adam.save(w);
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        self.mlp.restore(r)?;
+        self.adam.restore(r)
+    }
+}

@@ -1,0 +1,58 @@
+//! The agent's part of the FMU state and of checkpoints.
+
+use super::Agent;
+use crate::error::PersistError;
+use crate::persist::{Reader, Snapshot, Writer};
+
+/// Everything an agent has learned or will draw next — weights, optimiser moments, the replay
+/// buffer, the generators, the emotion network, the warm starts and counters — so that a
+/// restored agent continues bit for bit. It restores into an agent built from the same task
+/// and method; a different method or size is refused.
+impl Snapshot for Agent {
+    fn save(&self, w: &mut Writer) {
+        w.str(self.method.name());
+        w.u64(self.task.state_dim() as u64);
+        w.u64(self.task.action_dim() as u64);
+        self.rng.save(w);
+        self.ensemble.save(w);
+        self.actor_critic.save(w);
+        Snapshot::save(&self.replay, w);
+        w.bool(self.emotion.is_some());
+        if let Some(em) = &self.emotion {
+            em.save(w);
+        }
+        self.guide.save(w);
+        w.f64(self.episode_return);
+        w.f64s(&self.plan);
+        w.bool(self.plan_valid);
+        w.u64(self.episodes_learned as u64);
+    }
+
+    fn restore(&mut self, r: &mut Reader<'_>) -> Result<(), PersistError> {
+        let method = r.str()?;
+        if method != self.method.name() {
+            return Err(PersistError::Corrupt(format!(
+                "the state is of a {method:?} controller, this one is {:?}",
+                self.method.name()
+            )));
+        }
+        if (r.usize()?, r.usize()?) != (self.task.state_dim(), self.task.action_dim()) {
+            return Err(PersistError::Corrupt("state or action dimension".into()));
+        }
+        self.rng.restore(r)?;
+        self.ensemble.restore(r)?;
+        self.actor_critic.restore(r)?;
+        Snapshot::restore(&mut self.replay, r)?;
+        match (r.bool()?, self.emotion.as_mut()) {
+            (true, Some(em)) => em.restore(r)?,
+            (false, None) => {}
+            _ => return Err(PersistError::Corrupt("emotion network presence".into())),
+        }
+        self.guide.restore(r)?;
+        self.episode_return = r.f64()?;
+        r.f64s_into("plan", &mut self.plan)?;
+        self.plan_valid = r.bool()?;
+        self.episodes_learned = r.usize()?;
+        Ok(())
+    }
+}
