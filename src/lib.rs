@@ -16,6 +16,8 @@ pub mod control;
 pub mod dynamics;
 pub mod emotion;
 pub mod error;
+pub mod fmi;
+pub mod fmu;
 pub mod gac;
 pub mod nn;
 pub mod persist;

@@ -117,6 +117,25 @@ impl Rng {
     }
 }
 
+impl crate::persist::Snapshot for Rng {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        for &v in &self.s {
+            w.u64(v);
+        }
+        w.opt_f64(self.spare_normal);
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        let s = [r.u64()?, r.u64()?, r.u64()?, r.u64()?];
+        let spare = r.opt_f64()?;
+        *self = Rng::from_state(s, spare)
+            .ok_or_else(|| crate::error::PersistError::Corrupt("generator state".into()))?;
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -170,24 +189,5 @@ mod tests {
         for _ in 0..10 {
             assert_eq!(a.normal().to_bits(), b.normal().to_bits());
         }
-    }
-}
-
-impl crate::persist::Snapshot for Rng {
-    fn save(&self, w: &mut crate::persist::Writer) {
-        for &v in &self.s {
-            w.u64(v);
-        }
-        w.opt_f64(self.spare_normal);
-    }
-    fn restore(
-        &mut self,
-        r: &mut crate::persist::Reader<'_>,
-    ) -> Result<(), crate::error::PersistError> {
-        let s = [r.u64()?, r.u64()?, r.u64()?, r.u64()?];
-        let spare = r.opt_f64()?;
-        *self = Rng::from_state(s, spare)
-            .ok_or_else(|| crate::error::PersistError::Corrupt("generator state".into()))?;
-        Ok(())
     }
 }

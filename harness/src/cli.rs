@@ -19,6 +19,23 @@ pub struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
+pub enum FmuCommand {
+    /// Write DIR/limbic_<task>.fmu (the controller).
+    Build {
+        #[arg(long, default_value = "cartpole")]
+        task: String,
+        #[arg(long, default_value = "results/fmu")]
+        out: PathBuf,
+        /// The controller library (default: liblimbic_fmu.so next to this executable).
+        #[arg(long)]
+        library: Option<PathBuf>,
+        /// A serialised FMU state for resources/initial_state.bin: instances start from it.
+        #[arg(long)]
+        state: Option<PathBuf>,
+    },
+}
+
+#[derive(Debug, Subcommand)]
 pub enum Command {
     /// Collect random-policy episodes and fit the probabilistic ensemble dynamics model.
     Fit {
@@ -57,6 +74,15 @@ pub enum Command {
         out: PathBuf,
         #[arg(long)]
         quiet: bool,
+        /// Call the controller in this process instead of through its FMU (which `limbic run`
+        /// packages into OUT/fmu/ and drives through the FMI 2.0 functions by default).
+        #[arg(long)]
+        in_process: bool,
+    },
+    /// Package FMUs: `limbic fmu build --task cartpole --out DIR`.
+    Fmu {
+        #[command(subcommand)]
+        command: FmuCommand,
     },
     /// Rerun one of the paper's experiments: `fear-conditioning` (Fig. 5), `--figure 7` (ilqr
     /// and mb with H = 0, 2, 4, 6), `--figure 8` (mf, mb, emotion), `--figure 9` (emotion traces).
@@ -205,9 +231,17 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             seed,
             out,
             quiet,
+            in_process,
         } => {
             let task = tasks::load(&task)?;
             let method = method_for(&task, method, horizon)?;
+            let backend = if in_process {
+                run_job::Backend::InProcess
+            } else {
+                let dir = crate::master::cosim::prepare_controller_fmu(&task, &out.join("fmu"))?;
+                println!("controller: {} (FMU)", dir.display());
+                run_job::Backend::Fmu(dir)
+            };
             let mut plant = plant_for(task)?;
             let options = run_job::RunOptions {
                 method,
@@ -215,6 +249,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 seed,
                 quiet,
                 stop_when_solved: false,
+                backend,
             };
             let r = run_job::run(plant.as_mut(), &options, &out)?;
             let last = r.episodes.last();
@@ -228,6 +263,31 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 last.map_or(f64::NAN, |e| e.total_reward),
                 out.display()
             );
+            Ok(())
+        }
+        Command::Fmu {
+            command:
+                FmuCommand::Build {
+                    task,
+                    out,
+                    library,
+                    state,
+                },
+        } => {
+            let task = tasks::load(&task)?;
+            let library = match library {
+                Some(l) => l,
+                None => crate::fmu_build::locate_library(crate::fmu_build::CONTROLLER_LIBRARY)
+                    .map_err(|e| JobError::Fmu(e.to_string()))?,
+            };
+            let state = match state {
+                Some(p) => Some(std::fs::read(&p).map_err(crate::jobs::io_error(&p))?),
+                None => None,
+            };
+            let path =
+                crate::fmu_build::build_controller_fmu(&task, &library, &out, state.as_deref())
+                    .map_err(|e| JobError::Fmu(e.to_string()))?;
+            println!("wrote {}", path.display());
             Ok(())
         }
         Command::Experiment {

@@ -4,7 +4,9 @@
 pub mod bench;
 pub mod cli;
 pub mod episode;
+pub mod fmu_build;
 pub mod jobs;
+pub mod master;
 pub mod plant;
 pub mod plot;
 pub mod tasks;

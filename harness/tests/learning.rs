@@ -18,6 +18,7 @@ fn mb_with_horizon_6_solves_the_swing_up_within_20_episodes() {
         seed: 0,
         quiet: false,
         stop_when_solved: true,
+        backend: limbic_harness::jobs::run::Backend::InProcess,
     };
     let report = run(&mut plant, &options, &out).unwrap();
     let first = report.first_solved_episode.map(|e| e + 1);
@@ -53,6 +54,7 @@ fn the_emotion_modulated_controller_solves_within_20_episodes_and_modulates() {
         seed: 0,
         quiet: false,
         stop_when_solved: true,
+        backend: limbic_harness::jobs::run::Backend::InProcess,
     };
     let report = run(&mut plant, &options, &out).unwrap();
     let first = report.first_solved_episode.map(|e| e + 1);

@@ -149,6 +149,12 @@ impl Agent {
         self.method
     }
 
+    /// The exploration noise's standard deviation (an FMU parameter that may change between
+    /// steps).
+    pub fn set_exploration_std(&mut self, std: f64) {
+        self.config.exploration_std = std;
+    }
+
     pub fn episodes_learned(&self) -> usize {
         self.episodes_learned
     }

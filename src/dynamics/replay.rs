@@ -201,6 +201,25 @@ impl ReplayBuffer {
     }
 }
 
+/// The buffer's own checksummed format, nested; the dimensions must match the configuration.
+impl crate::persist::Snapshot for ReplayBuffer {
+    fn save(&self, w: &mut Writer) {
+        w.bytes(&self.to_bytes());
+    }
+    fn restore(&mut self, r: &mut Reader<'_>) -> Result<(), PersistError> {
+        let restored = ReplayBuffer::from_bytes(r.bytes()?)?;
+        if (restored.state_dim, restored.action_dim, restored.capacity)
+            != (self.state_dim, self.action_dim, self.capacity)
+        {
+            return Err(PersistError::Corrupt(
+                "replay buffer dimensions or capacity differ from the configuration".into(),
+            ));
+        }
+        *self = restored;
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -246,24 +265,5 @@ mod tests {
             .is_err());
         assert!(b.push(&[0.0], &[0.0], 0.0, &[0.0, 0.0], 0).is_err());
         assert!(b.is_empty());
-    }
-}
-
-/// The buffer's own checksummed format, nested; the dimensions must match the configuration.
-impl crate::persist::Snapshot for ReplayBuffer {
-    fn save(&self, w: &mut Writer) {
-        w.bytes(&self.to_bytes());
-    }
-    fn restore(&mut self, r: &mut Reader<'_>) -> Result<(), PersistError> {
-        let restored = ReplayBuffer::from_bytes(r.bytes()?)?;
-        if (restored.state_dim, restored.action_dim, restored.capacity)
-            != (self.state_dim, self.action_dim, self.capacity)
-        {
-            return Err(PersistError::Corrupt(
-                "replay buffer dimensions or capacity differ from the configuration".into(),
-            ));
-        }
-        *self = restored;
-        Ok(())
     }
 }

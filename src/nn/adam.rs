@@ -77,6 +77,22 @@ impl Adam {
     }
 }
 
+impl crate::persist::Snapshot for Adam {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        w.u64(self.step);
+        w.f64s(&self.m);
+        w.f64s(&self.v);
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        self.step = r.u64()?;
+        r.f64s_into("Adam first moments", &mut self.m)?;
+        r.f64s_into("Adam second moments", &mut self.v)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -104,21 +120,5 @@ mod tests {
             (p[0] - 1.0).abs() < 1e-3 && (p[1] + 0.5).abs() < 1e-3,
             "{p:?}"
         );
-    }
-}
-
-impl crate::persist::Snapshot for Adam {
-    fn save(&self, w: &mut crate::persist::Writer) {
-        w.u64(self.step);
-        w.f64s(&self.m);
-        w.f64s(&self.v);
-    }
-    fn restore(
-        &mut self,
-        r: &mut crate::persist::Reader<'_>,
-    ) -> Result<(), crate::error::PersistError> {
-        self.step = r.u64()?;
-        r.f64s_into("Adam first moments", &mut self.m)?;
-        r.f64s_into("Adam second moments", &mut self.v)
     }
 }

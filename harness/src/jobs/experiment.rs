@@ -112,6 +112,7 @@ pub fn run_figure(
                         seed,
                         quiet: true,
                         stop_when_solved: false,
+                        backend: super::run::Backend::InProcess,
                     };
                     // A finished run with the same configuration is reused (resuming an
                     // interrupted experiment, or sharing runs between figures): runs are
@@ -344,6 +345,7 @@ pub fn run_figure9(
         seed,
         quiet: false,
         stop_when_solved: false,
+        backend: super::run::Backend::InProcess,
     };
     let (_, traces) = super::run::run_with_traces(plant.as_mut(), &options, out)?;
     let wanted: Vec<usize> = if episodes >= 46 {

@@ -1,5 +1,6 @@
 //! The harness's jobs, one module each; the command line only parses arguments and calls them.
 
+pub mod controller;
 pub mod experiment;
 pub mod fit;
 pub mod run;
@@ -27,6 +28,8 @@ pub enum JobError {
     },
     #[error("{0}")]
     Usage(String),
+    #[error("FMU: {0}")]
+    Fmu(String),
 }
 
 pub(crate) fn io_error(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> JobError + '_ {

@@ -2,10 +2,12 @@
 //! documented exploration), stores the transitions, and learns at the episode's end (the
 //! ensemble, then critic and actor). Writes `report.json` and `learning_curve.svg`.
 
+use super::controller::{InProcess, LoopController};
 use super::{io_error, JobError};
+use crate::master::cosim::FmuController;
 use crate::plant::Plant;
 use crate::plot::{Figure, Panel, BLUE, GREY, ORANGE, RED};
-use limbic::agent::{Agent, AgentError, Method};
+use limbic::agent::{AgentError, Method};
 use limbic::config::{parse_value, Check};
 use limbic::persist::write_atomic;
 use limbic::Rng;
@@ -69,9 +71,20 @@ impl RunSettings {
     }
 }
 
+/// Where the controller runs.
+#[derive(Debug, Clone, Default)]
+pub enum Backend {
+    /// The agent called in this process.
+    #[default]
+    InProcess,
+    /// The controller FMU, unpacked in this folder, driven through its FMI functions.
+    Fmu(std::path::PathBuf),
+}
+
 #[derive(Debug, Clone)]
 pub struct RunOptions {
     pub method: Method,
+    pub backend: Backend,
     pub episodes: usize,
     pub seed: u64,
     pub quiet: bool,
@@ -147,7 +160,20 @@ pub fn run_with_traces(
     let task = plant.task().clone();
     let (settings, watch) = RunSettings::from_task(&task)?;
     std::fs::create_dir_all(out).map_err(io_error(out))?;
-    let mut agent = Agent::new(&task, options.method, options.seed)?;
+    let mut controller: Box<dyn LoopController> = match &options.backend {
+        Backend::InProcess => Box::new(InProcess::new(&task, options.method, options.seed)?),
+        Backend::Fmu(dir) => {
+            let fmu = crate::master::archive::read_unpacked(dir)
+                .map_err(|e| JobError::Fmu(e.to_string()))?;
+            Box::new(FmuController::new(
+                &fmu,
+                &task,
+                options.method,
+                options.seed,
+                false,
+            )?)
+        }
+    };
     let mut seeds = Rng::seed_from_u64(options.seed ^ 0x005E_ED0F_E915_0DE5);
     let (d, steps) = (task.state_dim(), task.episode_steps);
     let start = Instant::now();
@@ -158,8 +184,7 @@ pub fn run_with_traces(
     for index in 0..options.episodes {
         plant.reset(seeds.next_u64());
         plant.observe(&mut obs);
-        agent.start_episode();
-        let (mut total, mut run, mut longest) = (0.0, 0usize, 0usize);
+        let (mut run, mut longest) = (0usize, 0usize);
         let mut times = Vec::with_capacity(steps);
         let (mut horizon_sum, mut iterations) = (0.0, 0.0);
         let mut trace = EmotionTrace {
@@ -167,26 +192,26 @@ pub fn run_with_traces(
             ..EmotionTrace::default()
         };
         for _ in 0..steps {
-            let decision = agent.act(&obs, true)?;
+            let decision = controller.step(&obs, index as u32)?;
             plant.step(&decision.action)?;
             plant.observe(&mut next);
-            total += agent.record(&obs, &decision.action, &next, index as u32)?;
             let ok = next[watch] > settings.solved.above
                 && !(settings.solved.without_limit_contact && plant.touched_limit());
             run = if ok { run + 1 } else { 0 };
             longest = longest.max(run);
             times.push(decision.seconds * 1e6);
             horizon_sum += decision.horizon as f64;
-            if let Some(e) = decision.emotion {
-                trace.emotion.push(e.emotion);
-                trace.horizon.push(e.horizon);
-                trace.spe.push(e.spe);
-                trace.rpe.push(e.rpe);
+            if let Some((e, spe, rpe)) = decision.emotion {
+                trace.emotion.push(e);
+                trace.horizon.push(decision.horizon);
+                trace.spe.push(spe);
+                trace.rpe.push(rpe);
             }
             iterations += decision.iterations as f64;
             obs.copy_from_slice(&next);
         }
-        let learning = agent.end_episode()?;
+        let learning = controller.end_episode(&obs, index as u32)?;
+        let total = learning.total_reward;
         times.sort_by(f64::total_cmp);
         let report = EpisodeReport {
             index,
@@ -197,8 +222,8 @@ pub fn run_with_traces(
             decision_us_median: percentile(&times, 0.5),
             decision_us_p99: percentile(&times, 0.99),
             mean_ilqr_iterations: iterations / steps as f64,
-            learning_seconds: learning.seconds,
-            critic_loss: learning.actor_critic.critic_loss,
+            learning_seconds: learning.learning_seconds,
+            critic_loss: learning.critic_loss,
             mean_emotion: (!trace.emotion.is_empty())
                 .then(|| trace.emotion.iter().sum::<f64>() / trace.emotion.len() as f64),
             horizon_counts: if trace.horizon.is_empty() {

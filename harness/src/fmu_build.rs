@@ -1,0 +1,203 @@
+//! `limbic fmu build`: package a task's controller as `limbic_<task>.fmu` — the generated
+//! `modelDescription.xml`, the shared library as `binaries/linux64/limbic_<task>.so`, the task
+//! configuration (and optionally a starting state) in `resources/`, and an HTML page of the
+//! variables in `documentation/`.
+
+use limbic::fmi::description::{model_description, xml_escape, Description};
+use limbic::fmi::{Causality, Variable};
+use limbic::fmu::{ControllerFmu, INITIAL_STATE_FILE, TASK_FILE};
+use limbic::task::TaskConfig;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+use zip::write::SimpleFileOptions;
+
+#[derive(Debug, Error)]
+pub enum BuildError {
+    #[error("I/O error on {path}: {source}")]
+    Io {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("writing {path}: {message}")]
+    Zip { path: String, message: String },
+    #[error(
+        "cannot find the controller library {name} next to {exe} or in its parent folder; \
+         build it (`cargo build --release -p limbic-fmu`) or pass --library"
+    )]
+    NoLibrary { name: &'static str, exe: String },
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BuildError {
+    let path = path.display().to_string();
+    move |source| BuildError::Io { path, source }
+}
+
+/// The controller library's file name as cargo builds it.
+pub const CONTROLLER_LIBRARY: &str = "liblimbic_fmu.so";
+
+/// Find `name` next to the running executable, or one folder up (tests run from `deps/`).
+pub fn locate_library(name: &'static str) -> Result<PathBuf, BuildError> {
+    let exe = std::env::current_exe().unwrap_or_default();
+    let mut dir = exe.parent().map(Path::to_path_buf);
+    for _ in 0..2 {
+        let Some(d) = dir else { break };
+        let candidate = d.join(name);
+        if candidate.is_file() {
+            return Ok(candidate);
+        }
+        dir = d.parent().map(Path::to_path_buf);
+    }
+    Err(BuildError::NoLibrary {
+        name,
+        exe: exe.display().to_string(),
+    })
+}
+
+/// `limbic_<task>`.
+pub fn controller_identifier(task: &TaskConfig) -> String {
+    format!("limbic_{}", task.name)
+}
+
+/// The exact text the FMU's `resources/task.json` holds (its GUID is a hash of it).
+pub fn task_text(task: &TaskConfig) -> String {
+    serde_json::to_string_pretty(task).expect("a task configuration serialises")
+}
+
+/// The entries of one FMU archive.
+struct Entries(Vec<(String, Vec<u8>, u32)>);
+
+impl Entries {
+    fn add(&mut self, name: &str, bytes: Vec<u8>, mode: u32) {
+        self.0.push((name.to_string(), bytes, mode));
+    }
+
+    /// Write the archive atomically (a temporary file renamed into place).
+    fn write(self, path: &Path) -> Result<(), BuildError> {
+        let tmp = path.with_extension("fmu.partial");
+        let file = std::fs::File::create(&tmp).map_err(io(&tmp))?;
+        let mut zip = zip::ZipWriter::new(file);
+        let zerr = |e: zip::result::ZipError| BuildError::Zip {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        for (name, bytes, mode) in self.0 {
+            let options = SimpleFileOptions::default()
+                .compression_method(zip::CompressionMethod::Deflated)
+                .unix_permissions(mode);
+            zip.start_file(name, options).map_err(zerr)?;
+            zip.write_all(&bytes).map_err(io(path))?;
+        }
+        let file = zip.finish().map_err(zerr)?;
+        file.sync_all().map_err(io(&tmp))?;
+        std::fs::rename(&tmp, path).map_err(io(path))
+    }
+}
+
+fn documentation(task: &TaskConfig, id: &str, guid: &str, variables: &[Variable]) -> String {
+    let mut rows = String::new();
+    for v in variables {
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{:?}</td><td>{:?}</td><td>{:?}</td>\
+             <td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            xml_escape(&v.name),
+            v.value_reference,
+            v.ty,
+            v.causality,
+            v.variability,
+            xml_escape(&v.start),
+            xml_escape(v.unit.as_deref().unwrap_or("")),
+            xml_escape(&v.description)
+        ));
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>{id}</title></head><body>
+<h1>{id}: the limbic controller for the {name} task</h1>
+<p>{desc}</p>
+<p>GUID <code>{guid}</code>. FMI 2.0 Co-Simulation, one communication step per control period
+({dt} s). Each <code>fmi2DoStep(t, h)</code> reads the observation set for time t, records the
+transition from the previous decision, and outputs the action to apply over [t, t + h]: call the
+controller before the plant in each step. Set <code>episode_end</code> in the step whose
+observation ends an episode: the FMU learns there (this step can take seconds) and outputs no
+action. The FMU state (<code>fmi2GetFMUstate</code>, <code>fmi2SerializeFMUstate</code>) holds
+everything learned.</p>
+<table border="1" cellspacing="0" cellpadding="3">
+<tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>start</th><th>unit</th><th>description</th></tr>
+{rows}</table>
+<p>Log categories: {cats}.</p>
+</body></html>
+"#,
+        name = xml_escape(&task.name),
+        desc = xml_escape(&task.description),
+        dt = task.control_dt,
+        cats = limbic::fmi::logger::CATEGORIES
+            .iter()
+            .map(|(n, _)| format!("<code>{n}</code>"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+/// Write `DIR/limbic_<task>.fmu` around the controller library `library`; `initial_state`
+/// (serialised FMU state bytes) makes instances start from it.
+pub fn build_controller_fmu(
+    task: &TaskConfig,
+    library: &Path,
+    out_dir: &Path,
+    initial_state: Option<&[u8]>,
+) -> Result<PathBuf, BuildError> {
+    let id = controller_identifier(task);
+    let text = task_text(task);
+    let model = ControllerFmu::new(task.clone(), &text);
+    let variables = limbic::fmi::FmuModel::variables(&model).to_vec();
+    let xml = model_description(&Description {
+        model_name: &id,
+        model_identifier: &id,
+        guid: model.guid(),
+        description: &format!(
+            "limbic: emotion-modulated model-based / model-free learning controller for {}",
+            task.description
+        ),
+        step_size: task.control_dt,
+        variables: &variables,
+    });
+    let so = std::fs::read(library).map_err(io(library))?;
+    let mut e = Entries(Vec::new());
+    e.add("modelDescription.xml", xml.into_bytes(), 0o644);
+    e.add(&format!("binaries/linux64/{id}.so"), so, 0o755);
+    e.add(&format!("resources/{TASK_FILE}"), text.into_bytes(), 0o644);
+    if let Some(state) = initial_state {
+        e.add(
+            &format!("resources/{INITIAL_STATE_FILE}"),
+            state.to_vec(),
+            0o644,
+        );
+    }
+    e.add(
+        "documentation/index.html",
+        documentation(task, &id, model.guid(), &variables).into_bytes(),
+        0o644,
+    );
+    std::fs::create_dir_all(out_dir).map_err(io(out_dir))?;
+    let path = out_dir.join(format!("{id}.fmu"));
+    e.write(&path)?;
+    Ok(path)
+}
+
+/// The value references of a controller FMU's observation inputs and action outputs, by the
+/// task's variable names (what a master connects).
+pub fn controller_ports(task: &TaskConfig) -> (Vec<u32>, Vec<u32>) {
+    let vars = limbic::fmu::variables::controller_variables(task);
+    let pick = |prefix: &str, c: Causality| {
+        vars.iter()
+            .filter(|v| v.causality == c && v.name.starts_with(prefix))
+            .map(|v| v.value_reference)
+            .collect::<Vec<_>>()
+    };
+    (
+        pick("observation.", Causality::Input),
+        pick("action.", Causality::Output),
+    )
+}

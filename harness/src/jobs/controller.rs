@@ -1,0 +1,90 @@
+//! What the learning loop drives: the agent in this process, or the same agent behind its FMU
+//! ([`crate::master::cosim::FmuController`]). Both see the same calls in the same order, so a
+//! run gives the same numbers either way.
+
+use super::JobError;
+use limbic::agent::{Agent, Method};
+use limbic::task::TaskConfig;
+
+/// One decision as the loop records it.
+#[derive(Debug, Clone, Default)]
+pub struct StepDecision {
+    pub action: Vec<f64>,
+    pub seconds: f64,
+    pub horizon: usize,
+    pub iterations: usize,
+    /// (e, SPE, RPE) for the emotion-modulated controller.
+    pub emotion: Option<(f64, f64, f64)>,
+}
+
+/// What the end of an episode reports.
+#[derive(Debug, Clone, Default)]
+pub struct EpisodeEnd {
+    pub total_reward: f64,
+    pub learning_seconds: f64,
+    pub critic_loss: f64,
+    pub ers: Option<f64>,
+}
+
+pub trait LoopController {
+    /// Decide at `obs`, first recording the transition from this episode's previous decision.
+    fn step(&mut self, obs: &[f64], episode: u32) -> Result<StepDecision, JobError>;
+    /// The episode ended at `obs`: record the last transition and learn.
+    fn end_episode(&mut self, obs: &[f64], episode: u32) -> Result<EpisodeEnd, JobError>;
+}
+
+/// The agent called directly (`limbic run --in-process`).
+pub struct InProcess {
+    agent: Agent,
+    pending: Option<(Vec<f64>, Vec<f64>)>,
+    total: f64,
+}
+
+impl InProcess {
+    pub fn new(task: &TaskConfig, method: Method, seed: u64) -> Result<Self, JobError> {
+        let mut agent = Agent::new(task, method, seed)?;
+        agent.start_episode();
+        Ok(InProcess {
+            agent,
+            pending: None,
+            total: 0.0,
+        })
+    }
+
+    fn record(&mut self, obs: &[f64], episode: u32) -> Result<(), JobError> {
+        if let Some((x, u)) = self.pending.take() {
+            self.total += self
+                .agent
+                .record(&x, &u, obs, episode)
+                .map_err(limbic::agent::AgentError::from)?;
+        }
+        Ok(())
+    }
+}
+
+impl LoopController for InProcess {
+    fn step(&mut self, obs: &[f64], episode: u32) -> Result<StepDecision, JobError> {
+        self.record(obs, episode)?;
+        let d = self.agent.act(obs, true)?;
+        self.pending = Some((obs.to_vec(), d.action.clone()));
+        Ok(StepDecision {
+            seconds: d.seconds,
+            horizon: d.horizon,
+            iterations: d.iterations,
+            emotion: d.emotion.map(|e| (e.emotion, e.spe, e.rpe)),
+            action: d.action,
+        })
+    }
+
+    fn end_episode(&mut self, obs: &[f64], episode: u32) -> Result<EpisodeEnd, JobError> {
+        self.record(obs, episode)?;
+        let learning = self.agent.end_episode()?;
+        self.agent.start_episode();
+        Ok(EpisodeEnd {
+            total_reward: std::mem::take(&mut self.total),
+            learning_seconds: learning.seconds,
+            critic_loss: learning.actor_critic.critic_loss,
+            ers: learning.ers,
+        })
+    }
+}

@@ -1,0 +1,144 @@
+//! The controller FMU as the learning loop's controller: each step sets the observation,
+//! calls `fmi2DoStep` and reads the action and what the decision cost; the end of an episode is
+//! a step with `episode_end` set, in which the FMU learns.
+
+use super::archive::UnpackedFmu;
+use super::library::Fmi2Library;
+use super::slave::{Slave, SlaveError};
+use crate::jobs::controller::{EpisodeEnd, LoopController, StepDecision};
+use crate::jobs::JobError;
+use limbic::agent::Method;
+use limbic::fmu::variables::{self as v, METHODS};
+use limbic::task::TaskConfig;
+use std::sync::Arc;
+use std::time::Instant;
+
+pub struct FmuController {
+    slave: Slave,
+    observation: Vec<u32>,
+    action: Vec<u32>,
+    emotion: bool,
+    time: f64,
+    dt: f64,
+    buf: Vec<f64>,
+}
+
+impl From<SlaveError> for JobError {
+    fn from(e: SlaveError) -> Self {
+        JobError::Fmu(e.to_string())
+    }
+}
+
+impl FmuController {
+    /// Instantiate `fmu` (unpacked) with `method` and `seed`, and initialise it.
+    pub fn new(
+        fmu: &UnpackedFmu,
+        task: &TaskConfig,
+        method: Method,
+        seed: u64,
+        echo_log: bool,
+    ) -> Result<Self, JobError> {
+        let lib =
+            Fmi2Library::open(&fmu.library_path()).map_err(|e| JobError::Fmu(e.to_string()))?;
+        let mut slave = Slave::instantiate(
+            Arc::new(lib),
+            "controller",
+            &fmu.description.guid,
+            Some(&fmu.resource_uri()),
+            echo_log,
+            echo_log,
+        )?;
+        let code = METHODS
+            .iter()
+            .position(|m| *m == method.name())
+            .unwrap_or(3) as i32;
+        let seed = i32::try_from(seed)
+            .map_err(|_| JobError::Fmu(format!("seed {seed} does not fit the FMU's Integer")))?;
+        let mut params = vec![(v::METHOD, code), (v::SEED, seed)];
+        if let Method::Mb { horizon } = method {
+            params.push((v::HORIZON, horizon as i32));
+        }
+        let (vrs, vals): (Vec<u32>, Vec<i32>) = params.into_iter().unzip();
+        slave.set_integer(&vrs, &vals)?;
+        slave.initialize(0.0)?;
+        let (observation, action) = crate::fmu_build::controller_ports(task);
+        Ok(FmuController {
+            slave,
+            observation,
+            action,
+            emotion: matches!(method, Method::Emotion),
+            time: 0.0,
+            dt: task.control_dt,
+            buf: Vec::new(),
+        })
+    }
+
+    fn advance(&mut self, obs: &[f64], end: bool) -> Result<(), JobError> {
+        self.slave.set_real(&self.observation, obs)?;
+        self.slave.set_boolean(&[v::EPISODE_END], &[end])?;
+        self.slave.do_step(self.time, self.dt)?;
+        self.time += self.dt;
+        Ok(())
+    }
+
+    fn reals(&mut self, vrs: &[u32]) -> Result<Vec<f64>, JobError> {
+        self.buf.resize(vrs.len(), 0.0);
+        self.slave.get_real(vrs, &mut self.buf)?;
+        Ok(self.buf.clone())
+    }
+
+    /// The instance, for saving its state.
+    pub fn slave(&mut self) -> &mut Slave {
+        &mut self.slave
+    }
+}
+
+impl LoopController for FmuController {
+    fn step(&mut self, obs: &[f64], _episode: u32) -> Result<StepDecision, JobError> {
+        self.advance(obs, false)?;
+        let action = self.reals(&self.action.clone())?;
+        let r = self.reals(&[v::DECISION_TIME, v::EMOTION, v::SPE, v::RPE])?;
+        let mut ints = [0i32; 2];
+        self.slave
+            .get_integer(&[v::HORIZON_USED, v::ITERATIONS], &mut ints)?;
+        Ok(StepDecision {
+            action,
+            seconds: r[0],
+            horizon: ints[0] as usize,
+            iterations: ints[1] as usize,
+            emotion: self.emotion.then_some((r[1], r[2], r[3])),
+        })
+    }
+
+    fn end_episode(&mut self, obs: &[f64], _episode: u32) -> Result<EpisodeEnd, JobError> {
+        let t = Instant::now();
+        self.advance(obs, true)?;
+        let learning_seconds = t.elapsed().as_secs_f64();
+        let r = self.reals(&[v::EPISODE_RETURN, v::CRITIC_LOSS, v::ERS])?;
+        Ok(EpisodeEnd {
+            total_reward: r[0],
+            learning_seconds,
+            critic_loss: r[1],
+            ers: self.emotion.then_some(r[2]),
+        })
+    }
+}
+
+/// Package `task`'s controller FMU into `dir` (with the library next to this executable) and
+/// unpack it into `dir/unpacked`; returns the unpacked folder, ready for
+/// [`crate::jobs::run::Backend::Fmu`].
+pub fn prepare_controller_fmu(
+    task: &TaskConfig,
+    dir: &std::path::Path,
+) -> Result<std::path::PathBuf, JobError> {
+    let library = crate::fmu_build::locate_library(crate::fmu_build::CONTROLLER_LIBRARY)
+        .map_err(|e| JobError::Fmu(e.to_string()))?;
+    let fmu = crate::fmu_build::build_controller_fmu(task, &library, dir, None)
+        .map_err(|e| JobError::Fmu(e.to_string()))?;
+    let unpacked = dir.join("unpacked");
+    if unpacked.exists() {
+        std::fs::remove_dir_all(&unpacked).map_err(crate::jobs::io_error(&unpacked))?;
+    }
+    super::archive::unpack(&fmu, &unpacked).map_err(|e| JobError::Fmu(e.to_string()))?;
+    Ok(unpacked)
+}

@@ -1,0 +1,150 @@
+//! `modelDescription.xml` from a variable table: the same table the FMI layer checks calls
+//! against, so the file and the binary cannot disagree about a value reference.
+
+use super::logger::CATEGORIES;
+use super::model::{Causality, VarType, Variability, Variable};
+use std::fmt::Write;
+
+/// What the description says besides the variables.
+pub struct Description<'a> {
+    pub model_name: &'a str,
+    pub model_identifier: &'a str,
+    pub guid: &'a str,
+    pub description: &'a str,
+    pub step_size: f64,
+    pub variables: &'a [Variable],
+}
+
+/// Escape text for an XML attribute value.
+pub fn xml_escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for ch in s.chars() {
+        match ch {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+/// The whole file. Outputs have no direct feed-through (`dependencies=""`): what a step outputs
+/// was computed from the inputs set before it, so a master calls the controller first and the
+/// plant second in each communication step.
+pub fn model_description(d: &Description) -> String {
+    let mut x = String::new();
+    let e = xml_escape;
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" generationTool="limbic {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        e(d.model_name),
+        e(d.guid),
+        e(d.description),
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
+        e(d.model_identifier)
+    );
+    let mut units: Vec<&str> = d
+        .variables
+        .iter()
+        .filter_map(|v| v.unit.as_deref())
+        .collect();
+    units.sort_unstable();
+    units.dedup();
+    if !units.is_empty() {
+        let _ = writeln!(x, "  <UnitDefinitions>");
+        for u in units {
+            let _ = writeln!(x, r#"    <Unit name="{}"/>"#, e(u));
+        }
+        let _ = writeln!(x, "  </UnitDefinitions>");
+    }
+    let _ = writeln!(x, "  <LogCategories>");
+    for (name, description) in CATEGORIES {
+        let _ = writeln!(
+            x,
+            r#"    <Category name="{name}" description="{}"/>"#,
+            e(description)
+        );
+    }
+    let _ = writeln!(x, "  </LogCategories>");
+    let _ = writeln!(
+        x,
+        r#"  <DefaultExperiment startTime="0" stepSize="{}"/>"#,
+        d.step_size
+    );
+    let _ = writeln!(x, "  <ModelVariables>");
+    for (i, v) in d.variables.iter().enumerate() {
+        let initial = match v.causality {
+            Causality::Input => "",
+            _ => r#" initial="exact""#,
+        };
+        let _ = writeln!(
+            x,
+            r#"    <!-- {} --><ScalarVariable name="{}" valueReference="{}" causality="{}" variability="{}"{initial} description="{}">"#,
+            i + 1,
+            e(&v.name),
+            v.value_reference,
+            causality(v.causality),
+            variability(v.variability),
+            e(&v.description)
+        );
+        let mut attrs = format!(r#" start="{}""#, e(&v.start));
+        if let Some(u) = &v.unit {
+            let _ = write!(attrs, r#" unit="{}""#, e(u));
+        }
+        let fmt_bound = |b: f64| match v.ty {
+            VarType::Integer => format!("{}", b as i64),
+            _ => format!("{b:?}"),
+        };
+        if let Some(lo) = v.min {
+            let _ = write!(attrs, r#" min="{}""#, fmt_bound(lo));
+        }
+        if let Some(hi) = v.max {
+            let _ = write!(attrs, r#" max="{}""#, fmt_bound(hi));
+        }
+        let tag = match v.ty {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        };
+        let _ = writeln!(x, "      <{tag}{attrs}/>");
+        let _ = writeln!(x, "    </ScalarVariable>");
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "  <ModelStructure>");
+    let _ = writeln!(x, "    <Outputs>");
+    for (i, v) in d.variables.iter().enumerate() {
+        if v.causality == Causality::Output {
+            let _ = writeln!(x, r#"      <Unknown index="{}" dependencies=""/>"#, i + 1);
+        }
+    }
+    let _ = writeln!(x, "    </Outputs>");
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}

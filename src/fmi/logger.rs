@@ -1,0 +1,121 @@
+//! Messages to the master's logger callback, filtered by the categories the master switched on
+//! (`loggingOn` at instantiation, then `fmi2SetDebugLogging`). Errors and warnings are sent
+//! whenever their category is on, which it is by default even with `loggingOn = false`: a
+//! master that refuses a call must be told why.
+
+use super::types::{CallbackFunctions, ComponentEnvironment, Status};
+use std::ffi::{c_int, CString};
+
+/// The log categories every limbic FMU declares, with their descriptions.
+pub const CATEGORIES: [(&str, &str); 4] = [
+    (
+        "logStatusError",
+        "Why a call returned fmi2Error or fmi2Fatal (on unless switched off)",
+    ),
+    (
+        "logStatusWarning",
+        "Why a call returned fmi2Warning (on unless switched off)",
+    ),
+    (
+        "logEvents",
+        "Episode boundaries, learning and restored states (with loggingOn)",
+    ),
+    (
+        "logFmiCalls",
+        "Every FMI call and its arguments (with loggingOn)",
+    ),
+];
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Category {
+    Error = 0,
+    Warning = 1,
+    Events = 2,
+    Calls = 3,
+}
+
+/// The master's callback and the switches that filter what reaches it.
+pub struct Logger {
+    callbacks: Option<CallbackFunctions>,
+    instance_name: CString,
+    enabled: [bool; 4],
+}
+
+// SAFETY: the callback and its environment pointer belong to the master, which by instantiating
+// promised they can be called for this instance; limbic calls them from whichever thread is
+// making an FMI call on the instance, as the standard allows.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    pub fn new(callbacks: Option<CallbackFunctions>, instance_name: &str, on: bool) -> Self {
+        Logger {
+            callbacks,
+            instance_name: to_c_string(instance_name),
+            enabled: [true, true, on, on],
+        }
+    }
+
+    /// `fmi2SetDebugLogging`: with no categories, every category follows `on` (errors and
+    /// warnings stay on); otherwise just the named ones. Unknown names are returned.
+    pub fn set(&mut self, on: bool, categories: &[String]) -> Vec<String> {
+        if categories.is_empty() {
+            self.enabled = [true, true, on, on];
+            return Vec::new();
+        }
+        let mut unknown = Vec::new();
+        for c in categories {
+            if c == "logAll" {
+                self.enabled = [on; 4];
+            } else if let Some(i) = CATEGORIES.iter().position(|(n, _)| n == c) {
+                self.enabled[i] = on;
+            } else {
+                unknown.push(c.clone());
+            }
+        }
+        unknown
+    }
+
+    pub fn enabled(&self, category: Category) -> bool {
+        self.enabled[category as usize]
+    }
+
+    pub fn log(&self, status: Status, category: Category, message: &str) {
+        if !self.enabled(category) {
+            return;
+        }
+        let Some(CallbackFunctions {
+            logger: Some(logger),
+            component_environment,
+            ..
+        }) = self.callbacks
+        else {
+            return;
+        };
+        let message = to_c_string(&message.replace('%', "%%"));
+        let category = to_c_string(CATEGORIES[category as usize].0);
+        // SAFETY: the master gave this callback for this instance; every string is
+        // NUL-terminated and outlives the call.
+        unsafe {
+            logger(
+                component_environment as ComponentEnvironment,
+                self.instance_name.as_ptr(),
+                status as c_int,
+                category.as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    }
+
+    pub fn error(&self, message: &str) {
+        self.log(Status::Error, Category::Error, message);
+    }
+
+    pub fn event(&self, message: &str) {
+        self.log(Status::Ok, Category::Events, message);
+    }
+}
+
+/// A C string with any interior NUL replaced, so that no message is ever lost to one.
+fn to_c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "\u{FFFD}")).unwrap_or_default()
+}

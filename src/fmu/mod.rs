@@ -1,0 +1,426 @@
+//! The controller as an FMI 2.0 Co-Simulation model: one communication step is one control
+//! period. In each `fmi2DoStep(t, h)` the FMU takes the observation set for time t, records the
+//! transition from its previous decision to it (reward computed from the task or taken from
+//! the `reward` input), and decides the action that the master should apply over [t, t + h].
+//! In a step flagged `episode_end` it records the last transition and learns instead (when
+//! `learning` is on), and the next step starts a new episode. This is exactly the in-process
+//! learning loop (`Agent::act`, `record`, `end_episode`), so an FMU run and an in-process run
+//! with the same seed are identical.
+//!
+//! The shared library is task-agnostic: the task comes from `resources/task.json`, and the
+//! GUID in `modelDescription.xml` is a hash of that file, checked at instantiation.
+
+mod state;
+pub mod variables;
+
+use crate::agent::{Agent, Method};
+use crate::fmi::{FmuError, FmuModel, Logger, Variable};
+use crate::task::TaskConfig;
+use std::path::Path;
+use variables::*;
+
+/// Name of the task configuration inside `resources/`.
+pub const TASK_FILE: &str = "task.json";
+/// Name of an optional starting state (serialised FMU state) inside `resources/`.
+pub const INITIAL_STATE_FILE: &str = "initial_state.bin";
+
+/// The GUID of a controller FMU for the task file `task_text`: FNV-1a (128 bit) of the file,
+/// the variable layout's version and the library's version, written as a UUID.
+pub fn guid(task_text: &str) -> String {
+    const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013B;
+    let mut h: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
+    let salt = concat!(
+        "limbic controller fmu layout 1 ",
+        env!("CARGO_PKG_VERSION"),
+        "\0"
+    );
+    for &b in salt.as_bytes().iter().chain(task_text.as_bytes()) {
+        h ^= b as u128;
+        h = h.wrapping_mul(PRIME);
+    }
+    let s = format!("{h:032x}");
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &s[0..8],
+        &s[8..12],
+        &s[12..16],
+        &s[16..20],
+        &s[20..32]
+    )
+}
+
+/// The parameters; an agent is rebuilt when the ones it was built with change.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Parameters {
+    pub method: i32,
+    pub horizon: i32,
+    pub max_horizon: i32,
+    pub emotion_gain: f64,
+    pub seed: i32,
+    pub exploration_std: f64,
+    pub learning: bool,
+    pub external_reward: bool,
+}
+
+impl Parameters {
+    fn defaults(task: &TaskConfig) -> Self {
+        let c = &task.controller;
+        Parameters {
+            method: METHODS
+                .iter()
+                .position(|m| *m == c.method.name())
+                .unwrap_or(3) as i32,
+            horizon: c.mb_horizon as i32,
+            max_horizon: c.emotion.h_max as i32,
+            emotion_gain: c.emotion.k,
+            seed: 0,
+            exploration_std: c.exploration_std,
+            learning: true,
+            external_reward: false,
+        }
+    }
+
+    /// The ones that shape the agent (the tunable ones take effect at any step).
+    fn structural(&self) -> (i32, i32, i32, u64, i32) {
+        (
+            self.method,
+            self.horizon,
+            self.max_horizon,
+            self.emotion_gain.to_bits(),
+            self.seed,
+        )
+    }
+
+    fn method(&self, task: &TaskConfig) -> Method {
+        match self.method {
+            0 => Method::Mb { horizon: 0 },
+            1 => Method::Mb {
+                horizon: self.horizon as usize,
+            },
+            2 => Method::Ilqr {
+                horizon: task.controller.ilqr_horizon,
+            },
+            _ => Method::Emotion,
+        }
+    }
+}
+
+/// An untrained agent for `task` with the FMU's parameters.
+fn build_agent(task: &TaskConfig, params: &Parameters) -> Result<Agent, FmuError> {
+    let mut task = task.clone();
+    task.controller.emotion.h_max = params.max_horizon as usize;
+    task.controller.emotion.k = params.emotion_gain;
+    let method = params.method(&task);
+    Agent::new(&task, method, params.seed as u64)
+        .map_err(|e| FmuError::new(format!("cannot build the controller: {e}")))
+}
+
+/// What the last step produced.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Outputs {
+    pub action: Vec<f64>,
+    pub decision_time: f64,
+    pub emotion: f64,
+    pub spe: f64,
+    pub rpe: f64,
+    pub episode_return: f64,
+    pub reward_last: f64,
+    pub critic_loss: f64,
+    pub ers: f64,
+    pub horizon_used: i32,
+    pub iterations: i32,
+    pub episodes: i32,
+    pub steps: i32,
+}
+
+pub struct ControllerFmu {
+    task: TaskConfig,
+    guid: String,
+    variables: Vec<Variable>,
+    params: Parameters,
+    observation: Vec<f64>,
+    reward_in: f64,
+    episode_end: bool,
+    out: Outputs,
+    /// The agent and the parameters it was built with.
+    agent: Option<(Agent, Parameters)>,
+    /// The last decision's observation and action, waiting for the next observation.
+    pending: Option<(Vec<f64>, Vec<f64>)>,
+    /// The state to return to on `fmi2Reset` (from `resources/initial_state.bin`, if any).
+    initial_state: Option<Vec<u8>>,
+}
+
+impl ControllerFmu {
+    /// A model for `task` (whose file text is `task_text`), as `fmi2Instantiate` builds it.
+    pub fn new(task: TaskConfig, task_text: &str) -> Self {
+        let n = task.state_dim();
+        let m = task.action_dim();
+        ControllerFmu {
+            guid: guid(task_text),
+            variables: controller_variables(&task),
+            params: Parameters::defaults(&task),
+            observation: vec![0.0; n],
+            reward_in: 0.0,
+            episode_end: false,
+            out: Outputs {
+                action: vec![0.0; m],
+                ..Outputs::default()
+            },
+            agent: None,
+            pending: None,
+            initial_state: None,
+            task,
+        }
+    }
+
+    pub fn guid(&self) -> &str {
+        &self.guid
+    }
+
+    fn apply(&mut self, d: state::Decoded) {
+        self.params = d.params;
+        self.observation = d.observation;
+        self.reward_in = d.reward_in;
+        self.episode_end = d.episode_end;
+        self.out = d.out;
+        self.agent = d.agent;
+        self.pending = d.pending;
+    }
+
+    /// Build the agent if there is none or a structural parameter changed since.
+    fn ensure_agent(&mut self, log: &Logger) -> Result<(), FmuError> {
+        let key = self.params.structural();
+        if self
+            .agent
+            .as_ref()
+            .is_some_and(|(_, built)| built.structural() == key)
+        {
+            return Ok(());
+        }
+        if self.agent.is_some() {
+            log.event("a fixed parameter changed: starting an untrained controller");
+        }
+        let mut agent = build_agent(&self.task, &self.params)?;
+        agent.start_episode();
+        self.agent = Some((agent, self.params));
+        self.pending = None;
+        Ok(())
+    }
+
+    fn step(&mut self, log: &Logger) -> Result<(), FmuError> {
+        self.ensure_agent(log)?;
+        let (params, reward_in) = (self.params, self.reward_in);
+        let episode = self.out.episodes as u32;
+        let (agent, _) = self.agent.as_mut().expect("ensured above");
+        agent.set_exploration_std(params.exploration_std);
+        if let Some((x, u)) = self.pending.take() {
+            let r = if params.external_reward {
+                reward_in
+            } else {
+                self.task.reward.reward(&x, &u)
+            };
+            agent
+                .observe(&x, &u, r, &self.observation, episode, params.learning)
+                .map_err(|e| FmuError::new(e.to_string()))?;
+            self.out.reward_last = r;
+        }
+        self.out.episode_return = agent.episode_return();
+        if self.episode_end {
+            let ret = agent.episode_return();
+            if params.learning {
+                let l = agent
+                    .end_episode()
+                    .map_err(|e| FmuError::new(format!("learning failed: {e}")))?;
+                self.out.critic_loss = l.actor_critic.critic_loss;
+                self.out.ers = l.ers.unwrap_or(0.0);
+                log.event(&format!(
+                    "episode {} ended: return {ret:.3}, {} steps; learned in {:.2} s",
+                    episode + 1,
+                    self.out.steps,
+                    l.seconds
+                ));
+            } else {
+                log.event(&format!(
+                    "episode {} ended: return {ret:.3}, {} steps (learning off)",
+                    episode + 1,
+                    self.out.steps
+                ));
+            }
+            agent.start_episode();
+            self.out.episodes += 1;
+            self.out.steps = 0;
+            self.out.action.iter_mut().for_each(|a| *a = 0.0);
+            self.out.horizon_used = 0;
+            self.out.iterations = 0;
+            self.out.decision_time = 0.0;
+            return Ok(());
+        }
+        let d = if params.learning {
+            agent.act(&self.observation, true)
+        } else {
+            agent.decide(&self.observation)
+        }
+        .map_err(|e| FmuError::new(e.to_string()))?;
+        self.out.action.copy_from_slice(&d.action);
+        self.out.decision_time = d.seconds;
+        self.out.horizon_used = d.horizon as i32;
+        self.out.iterations = d.iterations as i32;
+        if let Some(e) = d.emotion {
+            (self.out.emotion, self.out.spe, self.out.rpe) = (e.emotion, e.spe, e.rpe);
+        }
+        self.out.steps += 1;
+        self.pending = Some((self.observation.clone(), d.action));
+        Ok(())
+    }
+}
+
+impl FmuModel for ControllerFmu {
+    fn instantiate(resources: Option<&Path>, guid: &str, log: &Logger) -> Result<Self, FmuError> {
+        let dir = resources.ok_or_else(|| {
+            FmuError::new("no fmuResourceLocation: the task configuration is in resources/")
+        })?;
+        let path = dir.join(TASK_FILE);
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| FmuError::new(format!("cannot read {}: {e}", path.display())))?;
+        let task = TaskConfig::from_json(&text, &path.display().to_string())
+            .map_err(|e| FmuError::new(e.to_string()))?;
+        let mut model = ControllerFmu::new(task, &text);
+        if model.guid != guid {
+            return Err(FmuError::new(format!(
+                "fmuGUID {guid} does not match this FMU's {} (modelDescription.xml and \
+                 resources/{TASK_FILE} are from different builds)",
+                model.guid
+            )));
+        }
+        let initial = dir.join(INITIAL_STATE_FILE);
+        if initial.exists() {
+            let bytes = std::fs::read(&initial)
+                .map_err(|e| FmuError::new(format!("cannot read {}: {e}", initial.display())))?;
+            model.restore_state(&bytes, log)?;
+            log.event(&format!("started from {}", initial.display()));
+            model.initial_state = Some(bytes);
+        }
+        Ok(model)
+    }
+
+    fn variables(&self) -> &[Variable] {
+        &self.variables
+    }
+
+    fn exit_initialization(&mut self, log: &Logger) -> Result<(), FmuError> {
+        self.ensure_agent(log)
+    }
+
+    fn get_real(&self, vr: u32) -> f64 {
+        let (n, m) = (self.observation.len() as u32, self.out.action.len() as u32);
+        match vr {
+            v if (OBSERVATION..OBSERVATION + n).contains(&v) => {
+                self.observation[(v - OBSERVATION) as usize]
+            }
+            v if (ACTION..ACTION + m).contains(&v) => self.out.action[(v - ACTION) as usize],
+            REWARD_IN => self.reward_in,
+            DECISION_TIME => self.out.decision_time,
+            EMOTION => self.out.emotion,
+            SPE => self.out.spe,
+            RPE => self.out.rpe,
+            EPISODE_RETURN => self.out.episode_return,
+            REWARD_OUT => self.out.reward_last,
+            CRITIC_LOSS => self.out.critic_loss,
+            ERS => self.out.ers,
+            EXPLORATION_STD => self.params.exploration_std,
+            EMOTION_GAIN => self.params.emotion_gain,
+            _ => f64::NAN,
+        }
+    }
+
+    fn get_integer(&self, vr: u32) -> i32 {
+        match vr {
+            METHOD => self.params.method,
+            HORIZON => self.params.horizon,
+            MAX_HORIZON => self.params.max_horizon,
+            SEED => self.params.seed,
+            HORIZON_USED => self.out.horizon_used,
+            ITERATIONS => self.out.iterations,
+            EPISODES => self.out.episodes,
+            STEPS => self.out.steps,
+            _ => 0,
+        }
+    }
+
+    fn get_boolean(&self, vr: u32) -> bool {
+        match vr {
+            EPISODE_END => self.episode_end,
+            LEARNING => self.params.learning,
+            EXTERNAL_REWARD => self.params.external_reward,
+            _ => false,
+        }
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmuError> {
+        let n = self.observation.len() as u32;
+        match vr {
+            v if (OBSERVATION..OBSERVATION + n).contains(&v) => {
+                self.observation[(v - OBSERVATION) as usize] = value
+            }
+            REWARD_IN => self.reward_in = value,
+            EXPLORATION_STD => self.params.exploration_std = value,
+            EMOTION_GAIN => self.params.emotion_gain = value,
+            _ => return Err(FmuError::new(format!("Real {vr} cannot be set"))),
+        }
+        Ok(())
+    }
+
+    fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), FmuError> {
+        match vr {
+            METHOD => self.params.method = value,
+            HORIZON => self.params.horizon = value,
+            MAX_HORIZON => self.params.max_horizon = value,
+            SEED => self.params.seed = value,
+            _ => return Err(FmuError::new(format!("Integer {vr} cannot be set"))),
+        }
+        Ok(())
+    }
+
+    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), FmuError> {
+        match vr {
+            EPISODE_END => self.episode_end = value,
+            LEARNING => self.params.learning = value,
+            EXTERNAL_REWARD => self.params.external_reward = value,
+            _ => return Err(FmuError::new(format!("Boolean {vr} cannot be set"))),
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, _time: f64, _step: f64, log: &Logger) -> Result<(), FmuError> {
+        self.step(log)
+    }
+
+    fn reset(&mut self) -> Result<(), FmuError> {
+        let initial = self.initial_state.take();
+        let fresh = ControllerFmu {
+            initial_state: None,
+            ..ControllerFmu::new(self.task.clone(), "")
+        };
+        let guid = std::mem::take(&mut self.guid);
+        *self = ControllerFmu { guid, ..fresh };
+        if let Some(bytes) = initial {
+            self.apply(state::decode(self, &bytes)?);
+            self.initial_state = Some(bytes);
+        }
+        Ok(())
+    }
+
+    fn save_state(&self) -> Vec<u8> {
+        state::encode(self)
+    }
+
+    fn check_state(&self, bytes: &[u8]) -> Result<(), FmuError> {
+        state::decode(self, bytes).map(|_| ())
+    }
+
+    fn restore_state(&mut self, bytes: &[u8], _log: &Logger) -> Result<(), FmuError> {
+        let decoded = state::decode(self, bytes)?;
+        self.apply(decoded);
+        Ok(())
+    }
+}

@@ -1,0 +1,152 @@
+//! The controller FMU's state as bytes: parameters, inputs, outputs, the pending transition and
+//! the whole agent ([`Snapshot`]), sealed with a magic, a version and a CRC-32, and tagged with
+//! the GUID so that a state only restores into an FMU of the same task.
+
+use super::{build_agent, ControllerFmu, Outputs, Parameters};
+use crate::agent::Agent;
+use crate::fmi::FmuError;
+use crate::persist::{Reader, Snapshot, Writer};
+
+const MAGIC: &[u8; 8] = b"LMBCFMUS";
+const VERSION: u32 = 1;
+
+/// A state decoded and checked, ready to swap in.
+pub(super) struct Decoded {
+    pub(super) params: Parameters,
+    pub(super) observation: Vec<f64>,
+    pub(super) reward_in: f64,
+    pub(super) episode_end: bool,
+    pub(super) out: Outputs,
+    pub(super) agent: Option<(Agent, Parameters)>,
+    pub(super) pending: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+fn write_params(w: &mut Writer, p: &Parameters) {
+    for v in [p.method, p.horizon, p.max_horizon, p.seed] {
+        w.u32(v as u32);
+    }
+    w.f64(p.emotion_gain);
+    w.f64(p.exploration_std);
+    w.bool(p.learning);
+    w.bool(p.external_reward);
+}
+
+fn read_params(r: &mut Reader) -> Result<Parameters, crate::PersistError> {
+    Ok(Parameters {
+        method: r.u32()? as i32,
+        horizon: r.u32()? as i32,
+        max_horizon: r.u32()? as i32,
+        seed: r.u32()? as i32,
+        emotion_gain: r.f64()?,
+        exploration_std: r.f64()?,
+        learning: r.bool()?,
+        external_reward: r.bool()?,
+    })
+}
+
+pub(super) fn encode(m: &ControllerFmu) -> Vec<u8> {
+    let mut w = Writer::new();
+    w.str(&m.guid);
+    write_params(&mut w, &m.params);
+    w.f64s(&m.observation);
+    w.f64(m.reward_in);
+    w.bool(m.episode_end);
+    let o = &m.out;
+    w.f64s(&o.action);
+    for v in [
+        o.decision_time,
+        o.emotion,
+        o.spe,
+        o.rpe,
+        o.episode_return,
+        o.reward_last,
+        o.critic_loss,
+        o.ers,
+    ] {
+        w.f64(v);
+    }
+    for v in [o.horizon_used, o.iterations, o.episodes, o.steps] {
+        w.u32(v as u32);
+    }
+    w.bool(m.pending.is_some());
+    if let Some((x, u)) = &m.pending {
+        w.f64s(x);
+        w.f64s(u);
+    }
+    // The agent with the parameters it was built with (they may differ from the current ones
+    // if a parameter was set after the last step).
+    w.bool(m.agent.is_some());
+    if let Some((agent, built_with)) = &m.agent {
+        write_params(&mut w, built_with);
+        agent.save(&mut w);
+    }
+    w.seal(MAGIC, VERSION)
+}
+
+pub(super) fn decode(m: &ControllerFmu, bytes: &[u8]) -> Result<Decoded, FmuError> {
+    let bad = |e: crate::PersistError| FmuError::new(format!("FMU state refused: {e}"));
+    let mut r = Reader::open(bytes, MAGIC, "controller FMU state", VERSION).map_err(bad)?;
+    let guid = r.str().map_err(bad)?;
+    if guid != m.guid {
+        return Err(FmuError::new(format!(
+            "FMU state refused: it belongs to FMU {guid}, this is {}",
+            m.guid
+        )));
+    }
+    let params = read_params(&mut r).map_err(bad)?;
+    let mut observation = vec![0.0; m.observation.len()];
+    r.f64s_into("observation", &mut observation).map_err(bad)?;
+    let reward_in = r.f64().map_err(bad)?;
+    let episode_end = r.bool().map_err(bad)?;
+    let mut out = Outputs {
+        action: vec![0.0; m.out.action.len()],
+        ..Outputs::default()
+    };
+    r.f64s_into("action", &mut out.action).map_err(bad)?;
+    let mut reals = [0.0; 8];
+    for v in &mut reals {
+        *v = r.f64().map_err(bad)?;
+    }
+    [
+        out.decision_time,
+        out.emotion,
+        out.spe,
+        out.rpe,
+        out.episode_return,
+        out.reward_last,
+        out.critic_loss,
+        out.ers,
+    ] = reals;
+    let mut ints = [0i32; 4];
+    for v in &mut ints {
+        *v = r.u32().map_err(bad)? as i32;
+    }
+    [out.horizon_used, out.iterations, out.episodes, out.steps] = ints;
+    let pending = if r.bool().map_err(bad)? {
+        let mut x = vec![0.0; m.observation.len()];
+        let mut u = vec![0.0; m.out.action.len()];
+        r.f64s_into("pending observation", &mut x).map_err(bad)?;
+        r.f64s_into("pending action", &mut u).map_err(bad)?;
+        Some((x, u))
+    } else {
+        None
+    };
+    let agent = if r.bool().map_err(bad)? {
+        let built_with = read_params(&mut r).map_err(bad)?;
+        let mut agent = build_agent(&m.task, &built_with)?;
+        agent.restore(&mut r).map_err(bad)?;
+        Some((agent, built_with))
+    } else {
+        None
+    };
+    r.finish().map_err(bad)?;
+    Ok(Decoded {
+        params,
+        observation,
+        reward_in,
+        episode_end,
+        out,
+        agent,
+        pending,
+    })
+}
