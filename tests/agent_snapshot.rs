@@ -41,13 +41,13 @@ fn world(x: &[f64], u: &[f64]) -> Vec<f64> {
 fn drive(agent: &mut Agent, x: &mut Vec<f64>, steps: usize, t0: usize) -> Vec<u64> {
     let mut bits = Vec::new();
     for t in t0..t0 + steps {
-        if t % 12 == 0 && t > 0 {
+        if t % 30 == 0 && t > 0 {
             agent.end_episode().unwrap();
             agent.start_episode();
         }
         let d = agent.act(x, true).unwrap();
         let next = world(x, &d.action);
-        agent.record(x, &d.action, &next, (t / 12) as u32).unwrap();
+        agent.record(x, &d.action, &next, (t / 30) as u32).unwrap();
         bits.push(d.action[0].to_bits());
         bits.push(d.horizon as u64);
         if let Some(e) = d.emotion {
@@ -83,14 +83,14 @@ fn restored_agents_continue_bit_for_bit() {
         agent.start_episode();
         // Two learned episodes and half of a third: weights, moments, buffer, warm start and
         // the emotion network's activities all differ from a fresh agent's.
-        drive(&mut agent, &mut x, 30, 0);
+        drive(&mut agent, &mut x, 75, 0);
         let bytes = save(&agent);
         let mut x_copy = x.clone();
-        let expected = drive(&mut agent, &mut x, 20, 30);
+        let expected = drive(&mut agent, &mut x, 20, 75);
 
         let mut restored = Agent::new(&task, method, 999).unwrap();
         restore(&mut restored, &bytes).unwrap();
-        let got = drive(&mut restored, &mut x_copy, 20, 30);
+        let got = drive(&mut restored, &mut x_copy, 20, 75);
         assert_eq!(got, expected, "{method:?}: restored agent diverged");
         assert_eq!(
             save(&restored),

@@ -22,6 +22,7 @@ impl Snapshot for Agent {
             em.save(w);
         }
         self.guide.save(w);
+        self.ilqr.save(w);
         w.f64(self.episode_return);
         w.f64s(&self.plan);
         w.bool(self.plan_valid);
@@ -49,6 +50,7 @@ impl Snapshot for Agent {
             _ => return Err(PersistError::Corrupt("emotion network presence".into())),
         }
         self.guide.restore(r)?;
+        self.ilqr.restore(r)?;
         self.episode_return = r.f64()?;
         r.f64s_into("plan", &mut self.plan)?;
         self.plan_valid = r.bool()?;

@@ -474,3 +474,25 @@ fn check(v: &[f64], expected: usize, what: &'static str) -> Result<(), ControlEr
         None => Ok(()),
     }
 }
+
+/// The feed-forward steps k of the last solve: the box QP of the next solve's first backward
+/// pass starts from them (a warm start across decisions), so they are part of a saved state.
+/// Everything else is rebuilt by each solve.
+impl crate::persist::Snapshot for Ilqr {
+    fn save(&self, w: &mut crate::persist::Writer) {
+        w.f64s(&self.k);
+    }
+    fn restore(
+        &mut self,
+        r: &mut crate::persist::Reader<'_>,
+    ) -> Result<(), crate::error::PersistError> {
+        let k = r.f64s()?;
+        if !k.len().is_multiple_of(self.m.max(1)) {
+            return Err(crate::error::PersistError::Corrupt(
+                "iLQR warm start of an impossible length".into(),
+            ));
+        }
+        self.k = k;
+        Ok(())
+    }
+}

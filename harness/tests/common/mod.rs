@@ -1,0 +1,99 @@
+//! Shared by the FMU tests: a small cart-pole task (learning in milliseconds), its packaged and
+//! unpacked controller FMU, and a simple plant to close the loop with.
+#![allow(dead_code)]
+
+use limbic::task::TaskConfig;
+use limbic_harness::master::{Fmi2Library, Slave, UnpackedFmu};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+pub fn small_task() -> TaskConfig {
+    let mut t = limbic_harness::tasks::load("cartpole").unwrap();
+    t.dynamics.hidden = vec![24, 24];
+    t.controller.actor_critic.hidden = vec![16, 16];
+    t.controller.actor_critic.updates_per_episode = 20;
+    t.controller.model_steps_per_episode = 20;
+    t.controller.emotion.h_max = 3;
+    t.controller.mb_horizon = 2;
+    t.episode_steps = 30;
+    t
+}
+
+/// Build and unpack `task`'s controller FMU under the test's own temporary folder.
+pub fn unpacked(task: &TaskConfig, name: &str) -> UnpackedFmu {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    let unpacked = limbic_harness::master::cosim::prepare_controller_fmu(task, &dir).unwrap();
+    limbic_harness::master::archive::read_unpacked(&unpacked).unwrap()
+}
+
+pub fn library(fmu: &UnpackedFmu) -> Arc<Fmi2Library> {
+    Arc::new(Fmi2Library::open(&fmu.library_path()).unwrap())
+}
+
+pub fn slave(lib: &Arc<Fmi2Library>, fmu: &UnpackedFmu) -> Slave {
+    Slave::instantiate(
+        lib.clone(),
+        "test",
+        &fmu.description.guid,
+        Some(&fmu.resource_uri()),
+        true,
+        false,
+    )
+    .unwrap()
+}
+
+/// A damped, driven pendulum on the cart-pole's observation layout (closed form, no engine).
+pub fn world(x: &[f64], u: f64) -> Vec<f64> {
+    let (th, w) = (x[4].atan2(x[3]), x[2]);
+    let w2 = 0.98 * w + 0.05 * (9.8 * th.sin() + 3.0 * u);
+    let th2 = th + 0.05 * w2;
+    vec![
+        x[0] + 0.05 * x[1],
+        0.9 * x[1] + 0.1 * u,
+        w2,
+        th2.cos(),
+        th2.sin(),
+    ]
+}
+
+pub const HANGING: [f64; 5] = [0.0, 0.0, 0.0, -1.0, 0.0];
+
+/// Drive `slave` in closed loop with [`world`] for `steps` steps, ending an episode every
+/// `episode` steps; returns every output bit (actions, horizons, emotion, returns).
+pub fn drive(
+    slave: &mut Slave,
+    x: &mut Vec<f64>,
+    t0: usize,
+    steps: usize,
+    episode: usize,
+) -> Vec<u64> {
+    use limbic::fmu::variables as v;
+    let mut bits = Vec::new();
+    let obs: Vec<u32> = (0..5).collect();
+    for t in t0..t0 + steps {
+        let end = t % episode == episode - 1;
+        slave.set_real(&obs, x).unwrap();
+        slave.set_boolean(&[v::EPISODE_END], &[end]).unwrap();
+        slave.do_step(t as f64 * 0.05, 0.05).unwrap();
+        let mut out = [0.0; 5];
+        slave
+            .get_real(
+                &[v::ACTION, v::EMOTION, v::SPE, v::EPISODE_RETURN, v::RPE],
+                &mut out,
+            )
+            .unwrap();
+        let mut h = [0i32; 2];
+        slave
+            .get_integer(&[v::HORIZON_USED, v::EPISODES], &mut h)
+            .unwrap();
+        bits.extend(out.iter().map(|o| o.to_bits()));
+        bits.extend(h.iter().map(|&i| i as u64));
+        *x = if end {
+            HANGING.to_vec()
+        } else {
+            world(x, out[0])
+        };
+    }
+    bits
+}
