@@ -13,7 +13,7 @@
  *                   303 rpe, 304 episode_return, 305 reward_last, 306 critic_loss, 307 ers
  *   Integer outputs 600 horizon_used, 601 iterations, 602 episodes, 603 steps
  *   Parameters      500 method (0 mf, 1 mb, 2 ilqr, 3 emotion), 501 horizon, 502 max_horizon,
- *                   503 seed, 400 exploration_std, 401 emotion_gain, 800 learning,
+ *                   503 seed, 504 ilqr_horizon, 400 exploration_std, 401 emotion_gain, 800 learning,
  *                   801 external_reward
  *
  * Each fmi2DoStep(t, h) reads the observation set for time t and outputs the action to apply
@@ -172,6 +172,7 @@ enum {
     LIMBIC_VR_HORIZON = 501,
     LIMBIC_VR_MAX_HORIZON = 502,
     LIMBIC_VR_SEED = 503,
+    LIMBIC_VR_ILQR_HORIZON = 504,
     LIMBIC_VR_HORIZON_USED = 600,
     LIMBIC_VR_ITERATIONS = 601,
     LIMBIC_VR_EPISODES = 602,

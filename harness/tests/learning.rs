@@ -1,9 +1,23 @@
-//! The seeded learning test of the H-step controller on the rapier cart-pole.
+//! The seeded learning tests on the rapier cart-pole, with the controller driven through its
+//! FMU (packaged and loaded as `limbic run` does).
 
 use limbic::agent::Method;
-use limbic_harness::jobs::run::{run, RunOptions};
+use limbic_harness::jobs::run::{run, Backend, RunOptions};
 use limbic_harness::plant::CartPole;
 use limbic_harness::tasks;
+use std::path::PathBuf;
+
+/// The task's controller FMU, packaged and unpacked under `out`.
+fn fmu_backend(out: &std::path::Path) -> Backend {
+    let task = tasks::load("cartpole").unwrap();
+    Backend::Fmu(
+        limbic_harness::master::cosim::prepare_controller_fmu(&task, &out.join("fmu")).unwrap(),
+    )
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name)
+}
 
 /// `mb` with H = 6 learns the swing-up from scratch within 20 episodes. Measured with seed 0
 /// and the default configuration: the first solved episode is the 4th (episode 1 is the
@@ -11,14 +25,14 @@ use limbic_harness::tasks;
 #[test]
 fn mb_with_horizon_6_solves_the_swing_up_within_20_episodes() {
     let mut plant = CartPole::new(tasks::load("cartpole").unwrap()).unwrap();
-    let out = std::env::temp_dir().join(format!("limbic-learning-{}", std::process::id()));
+    let out = out_dir("learning-mb6");
     let options = RunOptions {
         method: Method::Mb { horizon: 6 },
         episodes: 20,
         seed: 0,
         quiet: false,
         stop_when_solved: true,
-        backend: limbic_harness::jobs::run::Backend::InProcess,
+        backend: fmu_backend(&out),
     };
     let report = run(&mut plant, &options, &out).unwrap();
     let first = report.first_solved_episode.map(|e| e + 1);
@@ -47,14 +61,14 @@ fn the_emotion_modulated_controller_solves_within_20_episodes_and_modulates() {
     );
     let h_max = task.controller.emotion.h_max as f64;
     let mut plant = CartPole::new(task).unwrap();
-    let out = std::env::temp_dir().join(format!("limbic-learning-emotion-{}", std::process::id()));
+    let out = out_dir("learning-emotion");
     let options = RunOptions {
         method: Method::Emotion,
         episodes: 20,
         seed: 0,
         quiet: false,
         stop_when_solved: true,
-        backend: limbic_harness::jobs::run::Backend::InProcess,
+        backend: fmu_backend(&out),
     };
     let report = run(&mut plant, &options, &out).unwrap();
     let first = report.first_solved_episode.map(|e| e + 1);

@@ -54,6 +54,7 @@ pub fn guid(task_text: &str) -> String {
 pub struct Parameters {
     pub method: i32,
     pub horizon: i32,
+    pub ilqr_horizon: i32,
     pub max_horizon: i32,
     pub emotion_gain: f64,
     pub seed: i32,
@@ -71,6 +72,7 @@ impl Parameters {
                 .position(|m| *m == c.method.name())
                 .unwrap_or(3) as i32,
             horizon: c.mb_horizon as i32,
+            ilqr_horizon: c.ilqr_horizon as i32,
             max_horizon: c.emotion.h_max as i32,
             emotion_gain: c.emotion.k,
             seed: 0,
@@ -81,24 +83,25 @@ impl Parameters {
     }
 
     /// The ones that shape the agent (the tunable ones take effect at any step).
-    fn structural(&self) -> (i32, i32, i32, u64, i32) {
+    fn structural(&self) -> (i32, i32, i32, i32, u64, i32) {
         (
             self.method,
             self.horizon,
+            self.ilqr_horizon,
             self.max_horizon,
             self.emotion_gain.to_bits(),
             self.seed,
         )
     }
 
-    fn method(&self, task: &TaskConfig) -> Method {
+    fn method(&self) -> Method {
         match self.method {
             0 => Method::Mb { horizon: 0 },
             1 => Method::Mb {
                 horizon: self.horizon as usize,
             },
             2 => Method::Ilqr {
-                horizon: task.controller.ilqr_horizon,
+                horizon: self.ilqr_horizon as usize,
             },
             _ => Method::Emotion,
         }
@@ -110,7 +113,7 @@ fn build_agent(task: &TaskConfig, params: &Parameters) -> Result<Agent, FmuError
     let mut task = task.clone();
     task.controller.emotion.h_max = params.max_horizon as usize;
     task.controller.emotion.k = params.emotion_gain;
-    let method = params.method(&task);
+    let method = params.method();
     Agent::new(&task, method, params.seed as u64)
         .map_err(|e| FmuError::new(format!("cannot build the controller: {e}")))
 }
@@ -337,6 +340,7 @@ impl FmuModel for ControllerFmu {
         match vr {
             METHOD => self.params.method,
             HORIZON => self.params.horizon,
+            ILQR_HORIZON => self.params.ilqr_horizon,
             MAX_HORIZON => self.params.max_horizon,
             SEED => self.params.seed,
             HORIZON_USED => self.out.horizon_used,
@@ -374,6 +378,7 @@ impl FmuModel for ControllerFmu {
         match vr {
             METHOD => self.params.method = value,
             HORIZON => self.params.horizon = value,
+            ILQR_HORIZON => self.params.ilqr_horizon = value,
             MAX_HORIZON => self.params.max_horizon = value,
             SEED => self.params.seed = value,
             _ => return Err(FmuError::new(format!("Integer {vr} cannot be set"))),

@@ -22,7 +22,7 @@ pub(super) struct Decoded {
 }
 
 fn write_params(w: &mut Writer, p: &Parameters) {
-    for v in [p.method, p.horizon, p.max_horizon, p.seed] {
+    for v in [p.method, p.horizon, p.ilqr_horizon, p.max_horizon, p.seed] {
         w.u32(v as u32);
     }
     w.f64(p.emotion_gain);
@@ -35,6 +35,7 @@ fn read_params(r: &mut Reader) -> Result<Parameters, crate::PersistError> {
     Ok(Parameters {
         method: r.u32()? as i32,
         horizon: r.u32()? as i32,
+        ilqr_horizon: r.u32()? as i32,
         max_horizon: r.u32()? as i32,
         seed: r.u32()? as i32,
         emotion_gain: r.f64()?,

@@ -23,6 +23,7 @@ pub const METHOD: u32 = 500;
 pub const HORIZON: u32 = 501;
 pub const MAX_HORIZON: u32 = 502;
 pub const SEED: u32 = 503;
+pub const ILQR_HORIZON: u32 = 504;
 pub const HORIZON_USED: u32 = 600;
 pub const ITERATIONS: u32 = 601;
 pub const EPISODES: u32 = 602;
@@ -197,7 +198,7 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
         Parameter,
         Fixed,
         "Controller: 0 = mf (model-free GAC policy, H = 0), 1 = mb (H-step model-based with \
-         the horizon parameter), 2 = ilqr (H = controller.ilqr_horizon, no terminal value), \
+         the horizon parameter), 2 = ilqr (H = ilqr_horizon, no terminal value), \
          3 = emotion (the amygdala sets H up to max_horizon)",
         None,
         method_code.to_string(),
@@ -213,6 +214,17 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
         None,
         c.mb_horizon.to_string(),
         (Some(0.0), Some(c.max_horizon as f64)),
+    );
+    b.add(
+        "ilqr_horizon",
+        ILQR_HORIZON,
+        Integer,
+        Parameter,
+        Fixed,
+        "Horizon of method ilqr (the paper's baseline uses 25)",
+        None,
+        c.ilqr_horizon.to_string(),
+        (Some(1.0), Some(c.max_horizon as f64)),
     );
     b.add(
         "max_horizon",

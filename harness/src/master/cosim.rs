@@ -18,6 +18,8 @@ pub struct FmuController {
     observation: Vec<u32>,
     action: Vec<u32>,
     emotion: bool,
+    /// Episodes acted at random before learning starts (no decision, no emotion reading).
+    warmup_episodes: i32,
     time: f64,
     dt: f64,
     buf: Vec<f64>,
@@ -55,8 +57,10 @@ impl FmuController {
         let seed = i32::try_from(seed)
             .map_err(|_| JobError::Fmu(format!("seed {seed} does not fit the FMU's Integer")))?;
         let mut params = vec![(v::METHOD, code), (v::SEED, seed)];
-        if let Method::Mb { horizon } = method {
-            params.push((v::HORIZON, horizon as i32));
+        match method {
+            Method::Mb { horizon } => params.push((v::HORIZON, horizon as i32)),
+            Method::Ilqr { horizon } => params.push((v::ILQR_HORIZON, horizon as i32)),
+            Method::Emotion => {}
         }
         let (vrs, vals): (Vec<u32>, Vec<i32>) = params.into_iter().unzip();
         slave.set_integer(&vrs, &vals)?;
@@ -67,6 +71,7 @@ impl FmuController {
             observation,
             action,
             emotion: matches!(method, Method::Emotion),
+            warmup_episodes: task.controller.warmup_episodes as i32,
             time: 0.0,
             dt: task.control_dt,
             buf: Vec::new(),
@@ -98,15 +103,16 @@ impl LoopController for FmuController {
         self.advance(obs, false)?;
         let action = self.reals(&self.action.clone())?;
         let r = self.reals(&[v::DECISION_TIME, v::EMOTION, v::SPE, v::RPE])?;
-        let mut ints = [0i32; 2];
+        let mut ints = [0i32; 3];
         self.slave
-            .get_integer(&[v::HORIZON_USED, v::ITERATIONS], &mut ints)?;
+            .get_integer(&[v::HORIZON_USED, v::ITERATIONS, v::EPISODES], &mut ints)?;
+        let decided = ints[2] >= self.warmup_episodes;
         Ok(StepDecision {
             action,
             seconds: r[0],
             horizon: ints[0] as usize,
             iterations: ints[1] as usize,
-            emotion: self.emotion.then_some((r[1], r[2], r[3])),
+            emotion: (self.emotion && decided).then_some((r[1], r[2], r[3])),
         })
     }
 
