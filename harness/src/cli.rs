@@ -20,7 +20,8 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum FmuCommand {
-    /// Write DIR/limbic_<task>.fmu (the controller).
+    /// Write DIR/limbic_<task>.fmu (the controller) and DIR/limbic_<task>_plant.fmu (the
+    /// rapier plant, from liblimbic_plant_fmu.so beside the controller library).
     Build {
         #[arg(long, default_value = "cartpole")]
         task: String,
@@ -284,9 +285,14 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 Some(p) => Some(std::fs::read(&p).map_err(crate::jobs::io_error(&p))?),
                 None => None,
             };
+            let fmu_err = |e: crate::fmu_build::BuildError| JobError::Fmu(e.to_string());
             let path =
                 crate::fmu_build::build_controller_fmu(&task, &library, &out, state.as_deref())
-                    .map_err(|e| JobError::Fmu(e.to_string()))?;
+                    .map_err(fmu_err)?;
+            println!("wrote {}", path.display());
+            let plant_library = library.with_file_name(crate::fmu_build::PLANT_LIBRARY);
+            let path =
+                crate::fmu_build::build_plant_fmu(&task, &plant_library, &out).map_err(fmu_err)?;
             println!("wrote {}", path.display());
             Ok(())
         }

@@ -36,6 +36,8 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BuildError {
 
 /// The controller library's file name as cargo builds it.
 pub const CONTROLLER_LIBRARY: &str = "liblimbic_fmu.so";
+/// The cart-pole plant library's file name as cargo builds it.
+pub const PLANT_LIBRARY: &str = "liblimbic_plant_fmu.so";
 
 /// Find `name` next to the running executable, or one folder up (tests run from `deps/`).
 pub fn locate_library(name: &'static str) -> Result<PathBuf, BuildError> {
@@ -162,6 +164,7 @@ pub fn build_controller_fmu(
         ),
         step_size: task.control_dt,
         variables: &variables,
+        has_state: true,
     });
     let so = std::fs::read(library).map_err(io(library))?;
     let mut e = Entries(Vec::new());
@@ -200,4 +203,44 @@ pub fn controller_ports(task: &TaskConfig) -> (Vec<u32>, Vec<u32>) {
         pick("observation.", Causality::Input),
         pick("action.", Causality::Output),
     )
+}
+
+/// `<task>_plant`'s identifier: `limbic_<task>_plant`.
+pub fn plant_identifier(task: &TaskConfig) -> String {
+    format!("limbic_{}_plant", task.name)
+}
+
+/// Write `DIR/limbic_<task>_plant.fmu` (the rapier cart-pole) around the plant library.
+pub fn build_plant_fmu(
+    task: &TaskConfig,
+    library: &Path,
+    out_dir: &Path,
+) -> Result<PathBuf, BuildError> {
+    let id = plant_identifier(task);
+    let text = task_text(task);
+    let guid = crate::plant_fmu::plant_guid(&text);
+    let variables = crate::plant_fmu::plant_variables(task);
+    let xml = model_description(&Description {
+        model_name: &id,
+        model_identifier: &id,
+        guid: &guid,
+        description: &format!("limbic's rapier plant for {}", task.description),
+        step_size: task.control_dt,
+        variables: &variables,
+        has_state: false,
+    });
+    let so = std::fs::read(library).map_err(io(library))?;
+    let mut e = Entries(Vec::new());
+    e.add("modelDescription.xml", xml.into_bytes(), 0o644);
+    e.add(&format!("binaries/linux64/{id}.so"), so, 0o755);
+    e.add(&format!("resources/{TASK_FILE}"), text.into_bytes(), 0o644);
+    e.add(
+        "documentation/index.html",
+        documentation(task, &id, &guid, &variables).into_bytes(),
+        0o644,
+    );
+    std::fs::create_dir_all(out_dir).map_err(io(out_dir))?;
+    let path = out_dir.join(format!("{id}.fmu"));
+    e.write(&path)?;
+    Ok(path)
 }

@@ -8,5 +8,6 @@ pub mod fmu_build;
 pub mod jobs;
 pub mod master;
 pub mod plant;
+pub mod plant_fmu;
 pub mod plot;
 pub mod tasks;

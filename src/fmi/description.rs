@@ -5,6 +5,36 @@ use super::logger::CATEGORIES;
 use super::model::{Causality, VarType, Variability, Variable};
 use std::fmt::Write;
 
+/// A GUID for an FMU of kind `salt` made from `text` (its configuration): FNV-1a (128 bit) of
+/// the salt, the library's version and the text, written as a UUID. The same text always
+/// gives the same GUID, so an FMU can check at instantiation that its description and its
+/// resources belong together.
+pub fn guid(salt: &str, text: &str) -> String {
+    const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013B;
+    let mut h: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
+    let version = env!("CARGO_PKG_VERSION");
+    for &b in salt
+        .as_bytes()
+        .iter()
+        .chain(b" ")
+        .chain(version.as_bytes())
+        .chain(b"\0")
+        .chain(text.as_bytes())
+    {
+        h ^= b as u128;
+        h = h.wrapping_mul(PRIME);
+    }
+    let s = format!("{h:032x}");
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &s[0..8],
+        &s[8..12],
+        &s[12..16],
+        &s[16..20],
+        &s[20..32]
+    )
+}
+
 /// What the description says besides the variables.
 pub struct Description<'a> {
     pub model_name: &'a str,
@@ -13,6 +43,8 @@ pub struct Description<'a> {
     pub description: &'a str,
     pub step_size: f64,
     pub variables: &'a [Variable],
+    /// `canGetAndSetFMUstate` and `canSerializeFMUstate`.
+    pub has_state: bool,
 }
 
 /// Escape text for an XML attribute value.
@@ -65,8 +97,9 @@ pub fn model_description(d: &Description) -> String {
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
-        e(d.model_identifier)
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="{state}" canSerializeFMUstate="{state}" providesDirectionalDerivative="false"/>"#,
+        e(d.model_identifier),
+        state = d.has_state
     );
     let mut units: Vec<&str> = d
         .variables

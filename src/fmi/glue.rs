@@ -556,6 +556,16 @@ pub fn no_status<M, T>(_: &Instance<M>, _: c_int) -> Option<T> {
     None
 }
 
+fn state_offered<M: FmuModel>(inst: &Instance<M>) -> Result<(), FmuError> {
+    if inst.model.has_state() {
+        Ok(())
+    } else {
+        Err(FmuError::new(
+            "the FMU state functions are not supported by this FMU (canGetAndSetFMUstate=\"false\")",
+        ))
+    }
+}
+
 unsafe fn saved<'a>(p: FmuStatePtr) -> Result<&'a mut SavedState, FmuError> {
     if p.is_null() || !(p as usize).is_multiple_of(std::mem::align_of::<SavedState>()) {
         return Err(FmuError::new("FMUstate is not a state of this FMU"));
@@ -571,6 +581,7 @@ unsafe fn saved<'a>(p: FmuStatePtr) -> Result<&'a mut SavedState, FmuError> {
 
 pub unsafe fn get_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) -> Status {
     with::<M>(c, Call::FmuState, |inst| {
+        state_offered(inst)?;
         if state.is_null() {
             return Err(FmuError::new("FMUstate is a null pointer"));
         }
@@ -596,6 +607,7 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) 
 /// taken in (the standard's way out of an error), else it keeps its state.
 pub unsafe fn set_fmu_state<M: FmuModel>(c: Component, state: FmuStatePtr) -> Status {
     with::<M>(c, Call::FmuState, |inst| {
+        state_offered(inst)?;
         let s = saved(state)?;
         inst.model.restore_state(&s.bytes, &inst.log)?;
         if inst.state == State::Error {
@@ -609,7 +621,8 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: Component, state: FmuStatePtr) -> St
 }
 
 pub unsafe fn free_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) -> Status {
-    with::<M>(c, Call::FmuState, |_| {
+    with::<M>(c, Call::FmuState, |inst| {
+        state_offered(inst)?;
         if state.is_null() {
             return Err(FmuError::new("FMUstate is a null pointer"));
         }
@@ -629,7 +642,8 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     state: FmuStatePtr,
     size: *mut usize,
 ) -> Status {
-    with::<M>(c, Call::FmuState, |_| {
+    with::<M>(c, Call::FmuState, |inst| {
+        state_offered(inst)?;
         let s = saved(state)?;
         if size.is_null() {
             return Err(FmuError::new("size is a null pointer"));
@@ -645,7 +659,8 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     out: *mut Byte,
     size: usize,
 ) -> Status {
-    with::<M>(c, Call::FmuState, |_| {
+    with::<M>(c, Call::FmuState, |inst| {
+        state_offered(inst)?;
         let s = saved(state)?;
         if size < s.bytes.len() {
             return Err(FmuError::new(format!(
@@ -666,6 +681,7 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     state: *mut FmuStatePtr,
 ) -> Status {
     with::<M>(c, Call::FmuState, |inst| {
+        state_offered(inst)?;
         if state.is_null() {
             return Err(FmuError::new("FMUstate is a null pointer"));
         }

@@ -95,6 +95,10 @@ pub trait FmuModel: Sized + Send + 'static {
     fn do_step(&mut self, time: f64, step: f64, log: &Logger) -> Result<(), FmuError>;
     /// Back to the state right after instantiation (parameters at their start values).
     fn reset(&mut self) -> Result<(), FmuError>;
+    /// Whether the FMU state functions are offered (`canGetAndSetFMUstate`).
+    fn has_state(&self) -> bool {
+        true
+    }
     /// Everything, as self-contained, versioned, checksummed bytes.
     fn save_state(&self) -> Vec<u8>;
     /// Check bytes without applying them (`fmi2DeSerializeFMUstate`).

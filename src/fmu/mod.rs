@@ -24,29 +24,9 @@ pub const TASK_FILE: &str = "task.json";
 /// Name of an optional starting state (serialised FMU state) inside `resources/`.
 pub const INITIAL_STATE_FILE: &str = "initial_state.bin";
 
-/// The GUID of a controller FMU for the task file `task_text`: FNV-1a (128 bit) of the file,
-/// the variable layout's version and the library's version, written as a UUID.
+/// The GUID of a controller FMU for the task file `task_text`.
 pub fn guid(task_text: &str) -> String {
-    const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013B;
-    let mut h: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
-    let salt = concat!(
-        "limbic controller fmu layout 1 ",
-        env!("CARGO_PKG_VERSION"),
-        "\0"
-    );
-    for &b in salt.as_bytes().iter().chain(task_text.as_bytes()) {
-        h ^= b as u128;
-        h = h.wrapping_mul(PRIME);
-    }
-    let s = format!("{h:032x}");
-    format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &s[0..8],
-        &s[8..12],
-        &s[12..16],
-        &s[16..20],
-        &s[20..32]
-    )
+    crate::fmi::description::guid("limbic controller fmu layout 1", task_text)
 }
 
 /// The parameters; an agent is rebuilt when the ones it was built with change.

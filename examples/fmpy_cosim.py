@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+"""fmpy as the co-simulation master: limbic's controller FMU learns to swing up the rapier
+cart-pole of the plant FMU, episode after episode.
+
+    python3 examples/fmpy_cosim.py results/fmu/limbic_cartpole.fmu \
+        results/fmu/limbic_cartpole_plant.fmu --episodes 5 --seed 0
+
+Each communication step calls the controller first (it reads the observation and outputs the
+action for the coming period) and the plant second. An episode starts with a plant step that has
+`reset` set (the plant draws its initial state) and ends with a controller step that has
+`episode_end` set (the controller records the last transition and learns). With the same seed
+the returns are those of `limbic run --in-process --seed S` on the same task.
+"""
+import argparse
+import json
+import shutil
+import sys
+
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+
+class Fmu:
+    """One FMU, unpacked and instantiated."""
+
+    def __init__(self, path, name):
+        self.md = read_model_description(path)
+        self.dir = extract(path)
+        self.slave = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=self.dir,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.slave.instantiate()
+        self.time = 0.0
+
+    def names(self, prefix, causality):
+        return [
+            v.name
+            for v in self.md.modelVariables
+            if v.name.startswith(prefix) and v.causality == causality
+        ]
+
+    def refs(self, names):
+        return [self.vr[n] for n in names]
+
+    def step(self, h):
+        self.slave.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
+        self.time += h
+
+    def close(self):
+        self.slave.terminate()
+        self.slave.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("controller")
+    p.add_argument("plant")
+    p.add_argument("--episodes", type=int, default=5)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", help="write the returns here")
+    args = p.parse_args()
+
+    ctrl = Fmu(args.controller, "controller")
+    plant = Fmu(args.plant, "plant")
+    with open(f"{ctrl.dir}/resources/task.json") as f:
+        task = json.load(f)
+    h, steps = task["control_dt"], task["episode_steps"]
+
+    obs = ctrl.names("observation.", "input")
+    act = ctrl.names("action.", "output")
+    assert obs == plant.names("observation.", "output"), "plant and controller disagree"
+    c_obs, p_obs = ctrl.refs(obs), plant.refs(obs)
+    c_act, p_act = ctrl.refs(act), plant.refs(act)
+    end, ret, horizon = ctrl.vr["episode_end"], ctrl.vr["episode_return"], ctrl.vr["horizon_used"]
+
+    for fmu in (ctrl, plant):
+        fmu.slave.setInteger([fmu.vr["seed"]], [args.seed])
+        fmu.slave.setupExperiment(startTime=0.0)
+        fmu.slave.enterInitializationMode()
+        fmu.slave.exitInitializationMode()
+
+    returns = []
+    for episode in range(args.episodes):
+        plant.slave.setBoolean([plant.vr["reset"]], [True])
+        plant.step(h)
+        plant.slave.setBoolean([plant.vr["reset"]], [False])
+        horizons = 0
+        for _ in range(steps):
+            ctrl.slave.setReal(c_obs, plant.slave.getReal(p_obs))
+            ctrl.slave.setBoolean([end], [False])
+            ctrl.step(h)
+            horizons += ctrl.slave.getInteger([horizon])[0]
+            plant.slave.setReal(p_act, ctrl.slave.getReal(c_act))
+            plant.step(h)
+        ctrl.slave.setReal(c_obs, plant.slave.getReal(p_obs))
+        ctrl.slave.setBoolean([end], [True])
+        ctrl.step(h)  # the controller learns here
+        returns.append(ctrl.slave.getReal([ret])[0])
+        print(
+            f"episode {episode + 1:>3}/{args.episodes}  return {returns[-1]:>9.2f}  "
+            f"mean horizon {horizons / steps:.2f}",
+            flush=True,
+        )
+
+    ctrl.close()
+    plant.close()
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"seed": args.seed, "returns": [repr(r) for r in returns]}, f)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,287 @@
+//! The rapier cart-pole as an FMI 2.0 Co-Simulation model (`limbic_cartpole_plant.fmu`), so that
+//! any FMI master can connect plant and controller. It lives in the harness: rapier never
+//! reaches the controller's library.
+//!
+//! Each `fmi2DoStep(t, h)` applies the `action.*` inputs for one control period (h must be the
+//! task's `control_dt`) and outputs the new observation. A step with `reset` set starts an
+//! episode instead: the state is drawn from the task's initial-state distribution (episode k
+//! with the k-th seed of a generator seeded by `seed`, as `limbic run` draws them) and the
+//! outputs are its observation.
+
+use crate::plant::{CartPole, Plant};
+use limbic::fmi::{Causality, FmuError, FmuModel, Logger, VarType, Variability, Variable};
+use limbic::task::TaskConfig;
+use limbic::Rng;
+use std::path::Path;
+
+pub const OBSERVATION: u32 = 0;
+pub const TOUCHED_LIMIT: u32 = 100;
+pub const ACTION: u32 = 200;
+pub const RESET: u32 = 300;
+pub const SEED: u32 = 400;
+pub const EPISODES: u32 = 401;
+
+/// The seed stream of `limbic run` (episode k starts from its k-th draw).
+pub fn episode_seeds(seed: u64) -> Rng {
+    Rng::seed_from_u64(seed ^ 0x005E_ED0F_E915_0DE5)
+}
+
+/// The GUID of the plant FMU for the task file `task_text`.
+pub fn plant_guid(task_text: &str) -> String {
+    limbic::fmi::description::guid("limbic cart-pole plant fmu layout 1", task_text)
+}
+
+fn var(
+    name: String,
+    vr: u32,
+    ty: VarType,
+    causality: Causality,
+    variability: Variability,
+    description: String,
+    unit: Option<String>,
+    start: &str,
+) -> Variable {
+    Variable {
+        name,
+        value_reference: vr,
+        ty,
+        causality,
+        variability,
+        description,
+        unit,
+        start: start.to_string(),
+        min: None,
+        max: None,
+    }
+}
+
+/// The plant FMU's variables: the observation as outputs (named as the controller's inputs),
+/// the action as inputs.
+pub fn plant_variables(task: &TaskConfig) -> Vec<Variable> {
+    use Causality::*;
+    use VarType::*;
+    use Variability::*;
+    let mut v = Vec::new();
+    for (i, o) in task.observation.iter().enumerate() {
+        v.push(var(
+            format!("observation.{}", o.name),
+            OBSERVATION + i as u32,
+            Real,
+            Output,
+            Discrete,
+            format!("Observed {}", o.description),
+            o.unit.clone(),
+            "0",
+        ));
+    }
+    v.push(var(
+        "touched_limit".into(),
+        TOUCHED_LIMIT,
+        Boolean,
+        Output,
+        Discrete,
+        "The last step hit the rail's end".into(),
+        None,
+        "false",
+    ));
+    for (j, a) in task.action.iter().enumerate() {
+        let mut x = var(
+            format!("action.{}", a.name),
+            ACTION + j as u32,
+            Real,
+            Input,
+            Continuous,
+            format!("{} in [{}, {}] (clamped)", a.description, a.min, a.max),
+            a.unit.clone(),
+            "0",
+        );
+        x.min = Some(a.min);
+        x.max = Some(a.max);
+        v.push(x);
+    }
+    v.push(var(
+        "reset".into(),
+        RESET,
+        Boolean,
+        Input,
+        Discrete,
+        "Start an episode in this step (draw the initial state) instead of integrating".into(),
+        None,
+        "false",
+    ));
+    v.push(var(
+        "seed".into(),
+        SEED,
+        Integer,
+        Parameter,
+        Fixed,
+        "Seed of the initial-state draws".into(),
+        None,
+        "0",
+    ));
+    let mut s = v.last().cloned().expect("just pushed");
+    s.min = Some(0.0);
+    *v.last_mut().expect("just pushed") = s;
+    v.push(var(
+        "episodes".into(),
+        EPISODES,
+        Integer,
+        Output,
+        Discrete,
+        "Episodes started (reset steps)".into(),
+        None,
+        "0",
+    ));
+    v
+}
+
+pub struct CartPolePlantFmu {
+    task: TaskConfig,
+    guid: String,
+    variables: Vec<Variable>,
+    plant: CartPole,
+    seed: i32,
+    seeds: Rng,
+    action: Vec<f64>,
+    reset: bool,
+    observation: Vec<f64>,
+    touched: bool,
+    episodes: i32,
+}
+
+impl CartPolePlantFmu {
+    pub fn new(task: TaskConfig, task_text: &str) -> Result<Self, FmuError> {
+        let plant = CartPole::new(task.clone()).map_err(|e| FmuError::new(e.to_string()))?;
+        let mut observation = vec![0.0; task.state_dim()];
+        plant.observe(&mut observation);
+        Ok(CartPolePlantFmu {
+            guid: plant_guid(task_text),
+            variables: plant_variables(&task),
+            action: vec![0.0; task.action_dim()],
+            seeds: episode_seeds(0),
+            seed: 0,
+            reset: false,
+            touched: false,
+            episodes: 0,
+            observation,
+            plant,
+            task,
+        })
+    }
+
+    pub fn guid(&self) -> &str {
+        &self.guid
+    }
+}
+
+impl FmuModel for CartPolePlantFmu {
+    fn instantiate(resources: Option<&Path>, guid: &str, _log: &Logger) -> Result<Self, FmuError> {
+        let dir = resources.ok_or_else(|| FmuError::new("no fmuResourceLocation"))?;
+        let path = dir.join(limbic::fmu::TASK_FILE);
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| FmuError::new(format!("cannot read {}: {e}", path.display())))?;
+        let task = TaskConfig::from_json(&text, &path.display().to_string())
+            .map_err(|e| FmuError::new(e.to_string()))?;
+        let model = CartPolePlantFmu::new(task, &text)?;
+        if model.guid != guid {
+            return Err(FmuError::new(format!(
+                "fmuGUID {guid} does not match this FMU's {}",
+                model.guid
+            )));
+        }
+        Ok(model)
+    }
+
+    fn variables(&self) -> &[Variable] {
+        &self.variables
+    }
+
+    fn exit_initialization(&mut self, _log: &Logger) -> Result<(), FmuError> {
+        self.seeds = episode_seeds(self.seed as u64);
+        Ok(())
+    }
+
+    fn get_real(&self, vr: u32) -> f64 {
+        let (n, m) = (self.observation.len() as u32, self.action.len() as u32);
+        match vr {
+            v if v < n => self.observation[v as usize],
+            v if (ACTION..ACTION + m).contains(&v) => self.action[(v - ACTION) as usize],
+            _ => f64::NAN,
+        }
+    }
+
+    fn get_integer(&self, vr: u32) -> i32 {
+        match vr {
+            SEED => self.seed,
+            EPISODES => self.episodes,
+            _ => 0,
+        }
+    }
+
+    fn get_boolean(&self, vr: u32) -> bool {
+        match vr {
+            TOUCHED_LIMIT => self.touched,
+            RESET => self.reset,
+            _ => false,
+        }
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmuError> {
+        self.action[(vr - ACTION) as usize] = value;
+        Ok(())
+    }
+
+    fn set_integer(&mut self, _vr: u32, value: i32) -> Result<(), FmuError> {
+        self.seed = value;
+        Ok(())
+    }
+
+    fn set_boolean(&mut self, _vr: u32, value: bool) -> Result<(), FmuError> {
+        self.reset = value;
+        Ok(())
+    }
+
+    fn do_step(&mut self, _time: f64, step: f64, _log: &Logger) -> Result<(), FmuError> {
+        let dt = self.task.control_dt;
+        if (step - dt).abs() > 1e-9 * dt.max(1.0) {
+            return Err(FmuError::new(format!(
+                "communicationStepSize {step}: this plant steps one control period, {dt} s"
+            )));
+        }
+        if self.reset {
+            self.plant.reset(self.seeds.next_u64());
+            self.episodes += 1;
+            self.touched = false;
+        } else {
+            self.plant
+                .step(&self.action)
+                .map_err(|e| FmuError::new(e.to_string()))?;
+            self.touched = self.plant.touched_limit();
+        }
+        self.plant.observe(&mut self.observation);
+        Ok(())
+    }
+
+    fn reset(&mut self) -> Result<(), FmuError> {
+        let text = crate::fmu_build::task_text(&self.task);
+        *self = CartPolePlantFmu::new(self.task.clone(), &text)?;
+        Ok(())
+    }
+
+    /// rapier's internal solver state is not captured, so the plant offers no FMU state.
+    fn has_state(&self) -> bool {
+        false
+    }
+
+    fn save_state(&self) -> Vec<u8> {
+        Vec::new()
+    }
+
+    fn check_state(&self, _bytes: &[u8]) -> Result<(), FmuError> {
+        Err(FmuError::new("no FMU state"))
+    }
+
+    fn restore_state(&mut self, _bytes: &[u8], _log: &Logger) -> Result<(), FmuError> {
+        Err(FmuError::new("no FMU state"))
+    }
+}

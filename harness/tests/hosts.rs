@@ -1,0 +1,214 @@
+//! The FMUs from outside Rust: fmpy validates both and runs the controller with an input
+//! signal; the fmpy master loop of `examples/fmpy_cosim.py` couples controller and plant FMUs,
+//! reproduces `limbic run` exactly and learns; the C host of `examples/c_host` compiles as C99
+//! and C++17 with every warning an error and runs clean under valgrind. Python with fmpy, gcc,
+//! g++ and valgrind are installed by `scripts/setup.sh`.
+
+mod common;
+
+use common::small_task;
+use limbic::task::TaskConfig;
+use limbic_harness::fmu_build::{build_controller_fmu, build_plant_fmu, locate_library};
+use limbic_harness::fmu_build::{CONTROLLER_LIBRARY, PLANT_LIBRARY};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// Both FMUs of `task` in a fresh folder.
+fn fmus(task: &TaskConfig, name: &str) -> (PathBuf, PathBuf) {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    let controller = locate_library(CONTROLLER_LIBRARY).unwrap();
+    let plant = controller.with_file_name(PLANT_LIBRARY);
+    assert!(
+        plant.exists(),
+        "{} is missing: build the workspace first (scripts/test.sh does)",
+        plant.display()
+    );
+    (
+        build_controller_fmu(task, &controller, &dir, None).unwrap(),
+        build_plant_fmu(task, &plant, &dir).unwrap(),
+    )
+}
+
+fn run(cmd: &mut Command) -> String {
+    let out = cmd.output().unwrap_or_else(|e| panic!("{cmd:?}: {e}"));
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "{cmd:?} failed:\n{text}");
+    text
+}
+
+fn python() -> Command {
+    let ok = Command::new("python3")
+        .args(["-c", "import fmpy"])
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(
+        ok,
+        "python3 with fmpy is needed: scripts/setup.sh installs it"
+    );
+    Command::new("python3")
+}
+
+#[test]
+fn fmpy_validates_both_fmus_and_simulates_the_controller() {
+    let (controller, plant) = fmus(&small_task(), "hosts_validate");
+    for fmu in [&controller, &plant] {
+        let out = run(python().args([
+            "-c",
+            "import sys; from fmpy.validation import validate_fmu; \
+             p = validate_fmu(sys.argv[1]); print(p); sys.exit(1 if p else 0)",
+            fmu.to_str().unwrap(),
+        ]));
+        assert!(out.trim() == "[]", "{}: {out}", fmu.display());
+    }
+    // simulate_fmu with an input signal: a pendulum swinging at 1 rad/s fed to the controller.
+    let script = r#"
+import sys, numpy as np
+from fmpy import simulate_fmu
+t = np.arange(0.0, 3.0, 0.05)
+signal = np.array([(ti, np.cos(np.pi + ti), np.sin(np.pi + ti), 1.0) for ti in t],
+                  dtype=[('time', float), ('observation.cos_theta', float),
+                         ('observation.sin_theta', float), ('observation.theta_dot', float)])
+r = simulate_fmu(sys.argv[1], stop_time=3.0, output_interval=0.05, input=signal,
+                 output=['action.u', 'steps', 'episodes'])
+u = r['action.u']
+assert len(r) == 61, len(r)
+assert np.all(np.isfinite(u)) and np.all(np.abs(u) <= 1.0), u
+assert r['steps'][-1] == 60, r['steps'][-1]
+assert np.std(u[1:]) > 0.0, 'the controller acts'
+print('simulated', len(r), 'points; last action', u[-1])
+"#;
+    let out = run(python().args(["-c", script, controller.to_str().unwrap()]));
+    assert!(out.contains("simulated 61 points"), "{out}");
+}
+
+fn cosim(controller: &Path, plant: &Path, episodes: usize, seed: u64, json: &Path) -> Vec<f64> {
+    let out = run(python().arg(root().join("examples/fmpy_cosim.py")).args([
+        controller.to_str().unwrap(),
+        plant.to_str().unwrap(),
+        "--episodes",
+        &episodes.to_string(),
+        "--seed",
+        &seed.to_string(),
+        "--json",
+        json.to_str().unwrap(),
+    ]));
+    println!("{out}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+    v["returns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r.as_str().unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn the_fmpy_master_loop_reproduces_limbic_run_bit_for_bit() {
+    let task = small_task();
+    let (controller, plant) = fmus(&task, "hosts_cosim_exact");
+    let returns = cosim(
+        &controller,
+        &plant,
+        3,
+        5,
+        &controller.with_extension("json"),
+    );
+    let mut cartpole = limbic_harness::plant::CartPole::new(task.clone()).unwrap();
+    let options = limbic_harness::jobs::run::RunOptions {
+        method: task.controller.method,
+        backend: limbic_harness::jobs::run::Backend::InProcess,
+        episodes: 3,
+        seed: 5,
+        quiet: true,
+        stop_when_solved: false,
+    };
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hosts_cosim_exact/run");
+    let report = limbic_harness::jobs::run::run(&mut cartpole, &options, &out).unwrap();
+    let expected: Vec<f64> = report.episodes.iter().map(|e| e.total_reward).collect();
+    assert_eq!(returns, expected);
+}
+
+/// Seed 0 on the full cart-pole task (measured: returns −581.8, −315.3, −698.7, −292.8,
+/// −290.5; episode 1 is the random warm-up).
+#[test]
+fn the_fmpy_master_loop_learns_over_five_episodes() {
+    let task = limbic_harness::tasks::load("cartpole").unwrap();
+    let (controller, plant) = fmus(&task, "hosts_cosim_learn");
+    let r = cosim(
+        &controller,
+        &plant,
+        5,
+        0,
+        &controller.with_extension("json"),
+    );
+    assert_eq!(r.len(), 5);
+    let (first, last) = ((r[0] + r[1]) / 2.0, (r[3] + r[4]) / 2.0);
+    assert!(
+        last > first + 50.0 && r[4] > r[0],
+        "the return must improve: {r:?}"
+    );
+}
+
+#[test]
+fn the_c_host_compiles_strictly_and_runs_clean_under_valgrind() {
+    let (controller, _) = fmus(&small_task(), "hosts_c");
+    let dir = controller.with_extension("unpacked");
+    limbic_harness::master::unpack(&controller, &dir).unwrap();
+    let source = root().join("examples/c_host/cartpole_host.c");
+    let include = root().join("include");
+    let c_bin = dir.with_extension("c99");
+    let cpp_bin = dir.with_extension("cpp17");
+    run(Command::new("gcc")
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-O2", "-I"])
+        .arg(&include)
+        .arg(&source)
+        .arg("-o")
+        .arg(&c_bin)
+        .args(["-ldl", "-lm"]));
+    run(Command::new("g++")
+        .args([
+            "-std=c++17",
+            "-x",
+            "c++",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-O2",
+            "-I",
+        ])
+        .arg(&include)
+        .arg(&source)
+        .arg("-o")
+        .arg(&cpp_bin)
+        .arg("-ldl"));
+    let out = run(Command::new(&c_bin).arg(&dir).args(["3", "30"]));
+    assert!(out.contains("episode 3 return"), "{out}");
+    assert!(
+        out.contains("restored instance decides identically"),
+        "{out}"
+    );
+    let out = run(Command::new("valgrind")
+        .args([
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite,indirect",
+            "--error-exitcode=9",
+        ])
+        .arg(&cpp_bin)
+        .arg(&dir)
+        .args(["2", "10"]));
+    assert!(out.contains("ERROR SUMMARY: 0 errors"), "{out}");
+    assert!(
+        out.contains("definitely lost: 0 bytes") || out.contains("All heap blocks were freed"),
+        "{out}"
+    );
+}
