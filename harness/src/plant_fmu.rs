@@ -31,30 +31,6 @@ pub fn plant_guid(task_text: &str) -> String {
     limbic::fmi::description::guid("limbic cart-pole plant fmu layout 1", task_text)
 }
 
-fn var(
-    name: String,
-    vr: u32,
-    ty: VarType,
-    causality: Causality,
-    variability: Variability,
-    description: String,
-    unit: Option<String>,
-    start: &str,
-) -> Variable {
-    Variable {
-        name,
-        value_reference: vr,
-        ty,
-        causality,
-        variability,
-        description,
-        unit,
-        start: start.to_string(),
-        min: None,
-        max: None,
-    }
-}
-
 /// The plant FMU's variables: the observation as outputs (named as the controller's inputs),
 /// the action as inputs.
 pub fn plant_variables(task: &TaskConfig) -> Vec<Variable> {
@@ -63,74 +39,46 @@ pub fn plant_variables(task: &TaskConfig) -> Vec<Variable> {
     use Variability::*;
     let mut v = Vec::new();
     for (i, o) in task.observation.iter().enumerate() {
-        v.push(var(
-            format!("observation.{}", o.name),
-            OBSERVATION + i as u32,
-            Real,
-            Output,
-            Discrete,
-            format!("Observed {}", o.description),
-            o.unit.clone(),
-            "0",
-        ));
+        let name = format!("observation.{}", o.name);
+        let vr = OBSERVATION + i as u32;
+        let what = format!("Observed {}", o.description);
+        v.push(Variable::new(name, vr, Real, (Output, Discrete), what).unit(o.unit.as_deref()));
     }
-    v.push(var(
-        "touched_limit".into(),
+    let what = "The last step hit the rail's end";
+    v.push(Variable::new(
+        "touched_limit",
         TOUCHED_LIMIT,
         Boolean,
-        Output,
-        Discrete,
-        "The last step hit the rail's end".into(),
-        None,
-        "false",
+        (Output, Discrete),
+        what,
     ));
     for (j, a) in task.action.iter().enumerate() {
-        let mut x = var(
-            format!("action.{}", a.name),
-            ACTION + j as u32,
-            Real,
-            Input,
-            Continuous,
-            format!("{} in [{}, {}] (clamped)", a.description, a.min, a.max),
-            a.unit.clone(),
-            "0",
+        let name = format!("action.{}", a.name);
+        let what = format!("{} in [{}, {}] (clamped)", a.description, a.min, a.max);
+        let vr = ACTION + j as u32;
+        v.push(
+            Variable::new(name, vr, Real, (Input, Continuous), what)
+                .unit(a.unit.as_deref())
+                .range(Some(a.min), Some(a.max)),
         );
-        x.min = Some(a.min);
-        x.max = Some(a.max);
-        v.push(x);
     }
-    v.push(var(
-        "reset".into(),
+    let what = "Start an episode in this step (draw the initial state) instead of integrating";
+    v.push(Variable::new(
+        "reset",
         RESET,
         Boolean,
-        Input,
-        Discrete,
-        "Start an episode in this step (draw the initial state) instead of integrating".into(),
-        None,
-        "false",
+        (Input, Discrete),
+        what,
     ));
-    v.push(var(
-        "seed".into(),
-        SEED,
-        Integer,
-        Parameter,
-        Fixed,
-        "Seed of the initial-state draws".into(),
-        None,
-        "0",
-    ));
-    let mut s = v.last().cloned().expect("just pushed");
-    s.min = Some(0.0);
-    *v.last_mut().expect("just pushed") = s;
-    v.push(var(
-        "episodes".into(),
+    let what = "Seed of the initial-state draws";
+    v.push(Variable::new("seed", SEED, Integer, (Parameter, Fixed), what).range(Some(0.0), None));
+    let what = "Episodes started (reset steps)";
+    v.push(Variable::new(
+        "episodes",
         EPISODES,
         Integer,
-        Output,
-        Discrete,
-        "Episodes started (reset steps)".into(),
-        None,
-        "0",
+        (Output, Discrete),
+        what,
     ));
     v
 }

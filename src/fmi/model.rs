@@ -63,6 +63,43 @@ pub struct Variable {
 }
 
 impl Variable {
+    /// A variable with a zero (or false) start value, no unit and no range.
+    pub fn new(
+        name: impl Into<String>,
+        value_reference: u32,
+        ty: VarType,
+        (causality, variability): (Causality, Variability),
+        description: impl Into<String>,
+    ) -> Self {
+        Variable {
+            name: name.into(),
+            value_reference,
+            ty,
+            causality,
+            variability,
+            description: description.into(),
+            unit: None,
+            start: if ty == VarType::Boolean { "false" } else { "0" }.to_string(),
+            min: None,
+            max: None,
+        }
+    }
+
+    pub fn unit(mut self, unit: Option<&str>) -> Self {
+        self.unit = unit.map(str::to_string);
+        self
+    }
+
+    pub fn start(mut self, start: impl ToString) -> Self {
+        self.start = start.to_string();
+        self
+    }
+
+    pub fn range(mut self, min: Option<f64>, max: Option<f64>) -> Self {
+        (self.min, self.max) = (min, max);
+        self
+    }
+
     /// May the master set this variable in `state`? Parameters and inputs before
     /// initialisation ends; afterwards inputs and tunable parameters only (FMI 2.0 §4.2.4).
     pub fn settable_in(&self, state: State) -> bool {

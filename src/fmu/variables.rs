@@ -35,39 +35,12 @@ pub const EXTERNAL_REWARD: u32 = 801;
 /// `method`'s codes.
 pub const METHODS: [&str; 4] = ["mf", "mb", "ilqr", "emotion"];
 
-struct Builder(Vec<Variable>);
-
-impl Builder {
-    #[allow(clippy::too_many_arguments)]
-    fn add(
-        &mut self,
-        name: &str,
-        vr: u32,
-        ty: VarType,
-        causality: Causality,
-        variability: Variability,
-        description: &str,
-        unit: Option<&str>,
-        start: String,
-        range: (Option<f64>, Option<f64>),
-    ) {
-        self.0.push(Variable {
-            name: name.to_string(),
-            value_reference: vr,
-            ty,
-            causality,
-            variability,
-            description: description.to_string(),
-            unit: unit.map(str::to_string),
-            start,
-            min: range.0,
-            max: range.1,
-        });
+fn bool_start(b: bool) -> &'static str {
+    if b {
+        "true"
+    } else {
+        "false"
     }
-}
-
-fn bool_start(b: bool) -> String {
-    (if b { "true" } else { "false" }).to_string()
 }
 
 /// The variable table of `task`'s controller FMU.
@@ -76,61 +49,53 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
     use VarType::*;
     use Variability::*;
     let c = &task.controller;
-    let none = (None, None);
-    let mut b = Builder(Vec::new());
+    let mut b = Vec::new();
     for (i, v) in task.observation.iter().enumerate() {
-        b.add(
-            &format!("observation.{}", v.name),
-            OBSERVATION + i as u32,
-            Real,
-            Input,
-            Continuous,
-            &format!("Observed {} (set before each fmi2DoStep)", v.description),
-            v.unit.as_deref(),
-            "0".into(),
-            none,
+        b.push(
+            Variable::new(
+                format!("observation.{}", v.name),
+                OBSERVATION + i as u32,
+                Real,
+                (Input, Continuous),
+                format!("Observed {} (set before each fmi2DoStep)", v.description),
+            )
+            .unit(v.unit.as_deref()),
         );
     }
-    b.add(
+    b.push(Variable::new(
         "reward",
         REWARD_IN,
         Real,
-        Input,
-        Continuous,
+        (Input, Continuous),
         "Reward of the transition into this step's observation; read only when \
          external_reward is true (otherwise the task's quadratic reward is computed inside)",
-        None,
-        "0".into(),
-        none,
-    );
-    b.add(
-        "episode_end",
-        EPISODE_END,
-        Boolean,
-        Input,
-        Discrete,
-        "True in the step whose observation ends the episode: the FMU records the last \
+    ));
+    b.push(
+        Variable::new(
+            "episode_end",
+            EPISODE_END,
+            Boolean,
+            (Input, Discrete),
+            "True in the step whose observation ends the episode: the FMU records the last \
          transition, learns (when learning is on), outputs no new action, and starts the next \
          episode at the following step",
-        None,
-        bool_start(false),
-        none,
+        )
+        .start(bool_start(false)),
     );
     for (j, a) in task.action.iter().enumerate() {
-        b.add(
-            &format!("action.{}", a.name),
-            ACTION + j as u32,
-            Real,
-            Output,
-            Discrete,
-            &format!(
-                "Command: {} in [{}, {}], computed from the inputs of this step; apply it \
+        b.push(
+            Variable::new(
+                format!("action.{}", a.name),
+                ACTION + j as u32,
+                Real,
+                (Output, Discrete),
+                format!(
+                    "Command: {} in [{}, {}], computed from the inputs of this step; apply it \
                  until the next step",
-                a.description, a.min, a.max
-            ),
-            a.unit.as_deref(),
-            "0".into(),
-            none,
+                    a.description, a.min, a.max
+                ),
+            )
+            .unit(a.unit.as_deref()),
         );
     }
     let outputs: [(&str, u32, &str, Option<&str>); 8] = [
@@ -144,17 +109,7 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
         ("ers", ERS, "Episodic reinforcing signal of the last episode's end (method emotion)", None),
     ];
     for (name, vr, description, unit) in outputs {
-        b.add(
-            name,
-            vr,
-            Real,
-            Output,
-            Discrete,
-            description,
-            unit,
-            "0".into(),
-            none,
-        );
+        b.push(Variable::new(name, vr, Real, (Output, Discrete), description).unit(unit));
     }
     let int_outputs = [
         (
@@ -175,123 +130,116 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
         ("steps", STEPS, "Decisions made in the current episode"),
     ];
     for (name, vr, description) in int_outputs {
-        b.add(
+        b.push(Variable::new(
             name,
             vr,
             Integer,
-            Output,
-            Discrete,
+            (Output, Discrete),
             description,
-            None,
-            "0".into(),
-            none,
-        );
+        ));
     }
     let method_code = METHODS
         .iter()
         .position(|m| *m == c.method.name())
         .unwrap_or(3);
-    b.add(
-        "method",
-        METHOD,
-        Integer,
-        Parameter,
-        Fixed,
-        "Controller: 0 = mf (model-free GAC policy, H = 0), 1 = mb (H-step model-based with \
+    b.push(
+        Variable::new(
+            "method",
+            METHOD,
+            Integer,
+            (Parameter, Fixed),
+            "Controller: 0 = mf (model-free GAC policy, H = 0), 1 = mb (H-step model-based with \
          the horizon parameter), 2 = ilqr (H = ilqr_horizon, no terminal value), \
          3 = emotion (the amygdala sets H up to max_horizon)",
-        None,
-        method_code.to_string(),
-        (Some(0.0), Some(3.0)),
+        )
+        .start(method_code.to_string())
+        .range(Some(0.0), Some(3.0)),
     );
-    b.add(
-        "horizon",
-        HORIZON,
-        Integer,
-        Parameter,
-        Fixed,
-        "Fixed planning horizon H of method mb",
-        None,
-        c.mb_horizon.to_string(),
-        (Some(0.0), Some(c.max_horizon as f64)),
+    b.push(
+        Variable::new(
+            "horizon",
+            HORIZON,
+            Integer,
+            (Parameter, Fixed),
+            "Fixed planning horizon H of method mb",
+        )
+        .start(c.mb_horizon.to_string())
+        .range(Some(0.0), Some(c.max_horizon as f64)),
     );
-    b.add(
-        "ilqr_horizon",
-        ILQR_HORIZON,
-        Integer,
-        Parameter,
-        Fixed,
-        "Horizon of method ilqr (the paper's baseline uses 25)",
-        None,
-        c.ilqr_horizon.to_string(),
-        (Some(1.0), Some(c.max_horizon as f64)),
+    b.push(
+        Variable::new(
+            "ilqr_horizon",
+            ILQR_HORIZON,
+            Integer,
+            (Parameter, Fixed),
+            "Horizon of method ilqr (the paper's baseline uses 25)",
+        )
+        .start(c.ilqr_horizon.to_string())
+        .range(Some(1.0), Some(c.max_horizon as f64)),
     );
-    b.add(
-        "max_horizon",
-        MAX_HORIZON,
-        Integer,
-        Parameter,
-        Fixed,
-        "H_max of eq (47): the emotion's longest horizon (method emotion)",
-        None,
-        c.emotion.h_max.to_string(),
-        (Some(0.0), Some(c.max_horizon as f64)),
+    b.push(
+        Variable::new(
+            "max_horizon",
+            MAX_HORIZON,
+            Integer,
+            (Parameter, Fixed),
+            "H_max of eq (47): the emotion's longest horizon (method emotion)",
+        )
+        .start(c.emotion.h_max.to_string())
+        .range(Some(0.0), Some(c.max_horizon as f64)),
     );
-    b.add(
-        "emotion_gain",
-        EMOTION_GAIN,
-        Real,
-        Parameter,
-        Fixed,
-        "k of eq (47): H = clamp(round(H_max - k e), 0, H_max)",
-        None,
-        format!("{:?}", c.emotion.k),
-        (Some(0.0), None),
+    b.push(
+        Variable::new(
+            "emotion_gain",
+            EMOTION_GAIN,
+            Real,
+            (Parameter, Fixed),
+            "k of eq (47): H = clamp(round(H_max - k e), 0, H_max)",
+        )
+        .start(format!("{:?}", c.emotion.k))
+        .range(Some(0.0), None),
     );
-    b.add(
-        "seed",
-        SEED,
-        Integer,
-        Parameter,
-        Fixed,
-        "Seed of every random draw (initial weights, exploration, minibatches)",
-        None,
-        "0".into(),
-        (Some(0.0), None),
+    b.push(
+        Variable::new(
+            "seed",
+            SEED,
+            Integer,
+            (Parameter, Fixed),
+            "Seed of every random draw (initial weights, exploration, minibatches)",
+        )
+        .range(Some(0.0), None),
     );
-    b.add(
-        "exploration_std",
-        EXPLORATION_STD,
-        Real,
-        Parameter,
-        Tunable,
-        "Standard deviation of the Gaussian exploration noise added to actions while learning",
-        None,
-        format!("{:?}", c.exploration_std),
-        (Some(0.0), None),
+    b.push(
+        Variable::new(
+            "exploration_std",
+            EXPLORATION_STD,
+            Real,
+            (Parameter, Tunable),
+            "Standard deviation of the Gaussian exploration noise added to actions while learning",
+        )
+        .start(format!("{:?}", c.exploration_std))
+        .range(Some(0.0), None),
     );
-    b.add(
-        "learning",
-        LEARNING,
-        Boolean,
-        Parameter,
-        Tunable,
-        "Learn from experience: store transitions, explore, train at each episode_end. \
+    b.push(
+        Variable::new(
+            "learning",
+            LEARNING,
+            Boolean,
+            (Parameter, Tunable),
+            "Learn from experience: store transitions, explore, train at each episode_end. \
          Off: greedy decisions, nothing learned changes",
-        None,
-        bool_start(true),
-        none,
+        )
+        .start(bool_start(true)),
     );
-    b.add(
-        "external_reward",
-        EXTERNAL_REWARD,
-        Boolean,
-        Parameter,
-        Fixed,
-        "Take rewards from the reward input instead of the task's quadratic reward",
-        None,
-        bool_start(false),
-        none,
+    b.push(
+        Variable::new(
+            "external_reward",
+            EXTERNAL_REWARD,
+            Boolean,
+            (Parameter, Fixed),
+            "Take rewards from the reward input instead of the task's quadratic reward",
+        )
+        .start(bool_start(false)),
     );
-    b.0
+    b
 }
