@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The main job on the embedded default configuration: build everything, then let the default
-# controller (emotion-modulated H-step control, H_max = 6) learn the rapier cart-pole swing-up
-# from scratch for 20 episodes and write results/run/ (report.json, learning_curve.svg,
-# traces.json).
+# The main job on the embedded default configuration: build everything, package the controller
+# as an FMU (results/run/fmu/limbic_cartpole.fmu) and let it - the default emotion-modulated
+# H-step controller, H_max = 6, driven through its FMI 2.0 functions - learn the rapier
+# cart-pole swing-up from scratch for 20 episodes; writes results/run/ (report.json,
+# learning_curve.svg, traces.json, controller_state.bin).
 # Extra arguments go to `limbic run`.
 set -euo pipefail
 cd "$(dirname "$0")/.."

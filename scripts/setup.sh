@@ -2,9 +2,9 @@
 # Installs what limbic needs on a fresh Debian machine of this project's kind, and nothing when
 # it is already there. Sourced by main.sh and test.sh.
 #
-# Today the only requirement is the Rust toolchain that the machine ships (cargo, rustc); the
-# crates come from crates.io on the first build. Debian packages the later tasks need (Bullet,
-# Python with fmpy) will be installed here.
+# Needs the Rust toolchain that the machine ships (cargo, rustc; the crates come from crates.io
+# on the first build), and for the FMU tests: gcc/g++ and valgrind from Debian (the C host),
+# and fmpy from PyPI for the machine's python3 (the fmpy master loop and `fmpy validate`).
 set -euo pipefail
 
 if ! command -v cargo >/dev/null 2>&1 && [ -x "$HOME/.cargo/bin/cargo" ]; then
@@ -15,8 +15,8 @@ if ! command -v cargo >/dev/null 2>&1; then
     exit 1
 fi
 
-# Debian packages needed by the build or the tests (none yet); installed only when missing.
-APT_PACKAGES=()
+# Debian packages needed by the build or the tests; installed only when missing.
+APT_PACKAGES=(gcc g++ valgrind)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
     dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
@@ -26,4 +26,14 @@ if [ ${#missing[@]} -gt 0 ]; then
     [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
     $sudo_cmd apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq "${missing[@]}"
+fi
+
+# fmpy (and numpy, which it brings) for the FMU tests, into the machine's python3.
+FMPY_VERSION="0.3.32"
+if ! command -v python3 >/dev/null 2>&1; then
+    echo "limbic setup: python3 not found (the FMU tests drive the FMUs from fmpy)" >&2
+    exit 1
+fi
+if ! python3 -c "import fmpy, numpy" >/dev/null 2>&1; then
+    python3 -m pip install --quiet --disable-pip-version-check "fmpy==${FMPY_VERSION}"
 fi

@@ -3,4 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
+# Build every member first: the FMU tests package the shared libraries that the two cdylib
+# crates (fmu/, harness/plant-fmu/) produce.
+cargo build --release --workspace
 cargo test --release --workspace

@@ -253,6 +253,17 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 backend,
             };
             let r = run_job::run(plant.as_mut(), &options, &out)?;
+            if let Some(f) = &r.fmu {
+                let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+                println!(
+                    "controller FMU: serialised state {:.1} MiB ({}); process resident memory \
+                     {:.1} MiB before instantiation, {:.1} MiB after the run",
+                    mib(f.state_bytes as u64),
+                    out.join("controller_state.bin").display(),
+                    mib(f.resident_bytes_before),
+                    mib(f.resident_bytes_after)
+                );
+            }
             let last = r.episodes.last();
             println!(
                 "run {} {} ({} = {}): first solved episode {}, final return {:.1}; wrote {}/report.json, learning_curve.svg",
@@ -357,6 +368,8 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
         } => {
             let task = tasks::load(&task)?;
             crate::bench::print_table(&crate::bench::run(&task, quick));
+            println!();
+            crate::bench_fmi::print(&crate::bench_fmi::run(&task, quick)?);
             if learn_episodes > 0 && !horizons.is_empty() {
                 let mut plant = plant_for(task)?;
                 println!();

@@ -130,3 +130,42 @@ fn four_threads_each_match_the_single_threaded_run() {
         "different seeds must give different runs"
     );
 }
+
+/// An FMU packaged with a saved state in resources/ starts from it (and returns to it on
+/// fmi2Reset): what it learned travels inside the .fmu.
+#[test]
+fn an_fmu_built_with_a_state_starts_from_it() {
+    let task = small_task();
+    let fmu = unpacked(&task, "fmu_state_initial");
+    let lib = library(&fmu);
+    let mut a = slave(&lib, &fmu);
+    a.set_integer(&[v::SEED], &[2]).unwrap();
+    a.initialize(0.0).unwrap();
+    let mut x = HANGING.to_vec();
+    drive(&mut a, &mut x, 0, 60, 30);
+    let bytes = a.serialize_state().unwrap();
+    let expected = drive(&mut a, &mut x.clone(), 60, 10, 30);
+
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fmu_state_initial2");
+    let _ = std::fs::remove_dir_all(&dir);
+    let library_path =
+        limbic_harness::fmu_build::locate_library(limbic_harness::fmu_build::CONTROLLER_LIBRARY)
+            .unwrap();
+    let packed =
+        limbic_harness::fmu_build::build_controller_fmu(&task, &library_path, &dir, Some(&bytes))
+            .unwrap();
+    let pre = limbic_harness::master::unpack(&packed, &dir.join("unpacked")).unwrap();
+    let lib2 = library(&pre);
+    let mut b = slave(&lib2, &pre);
+    b.initialize(0.0).unwrap();
+    let mut episodes = [0];
+    b.get_integer(&[v::EPISODES], &mut episodes).unwrap();
+    assert_eq!(episodes[0], 2, "the packaged state's two episodes");
+    assert!(drive(&mut b, &mut x.clone(), 60, 10, 30) == expected);
+    b.reset().unwrap();
+    b.initialize(0.0).unwrap();
+    assert!(
+        drive(&mut b, &mut x, 60, 10, 30) == expected,
+        "fmi2Reset returns to it"
+    );
+}

@@ -31,6 +31,34 @@ pub trait LoopController {
     fn step(&mut self, obs: &[f64], episode: u32) -> Result<StepDecision, JobError>;
     /// The episode ended at `obs`: record the last transition and learn.
     fn end_episode(&mut self, obs: &[f64], episode: u32) -> Result<EpisodeEnd, JobError>;
+    /// After the run: save what the controller learned into `out` (the FMU's serialised state)
+    /// and say how large it is.
+    fn finish(&mut self, _out: &std::path::Path) -> Result<Option<FmuSummary>, JobError> {
+        Ok(None)
+    }
+}
+
+/// What a run through the FMU leaves: its serialised state (written as
+/// `controller_state.bin`, which `limbic fmu build --state` embeds) and the process's resident
+/// memory before the instance existed and after the run.
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
+pub struct FmuSummary {
+    pub state_bytes: usize,
+    pub resident_bytes_before: u64,
+    pub resident_bytes_after: u64,
+}
+
+/// This process's resident set size (`VmRSS` of /proc/self/status), 0 where unavailable.
+pub fn resident_bytes() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmRSS:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<u64>().ok())
+        })
+        .map_or(0, |kb| kb * 1024)
 }
 
 /// The agent called directly (`limbic run --in-process`).

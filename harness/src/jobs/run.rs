@@ -137,6 +137,9 @@ pub struct RunReport {
     pub first_solved_episode: Option<usize>,
     pub episodes: Vec<EpisodeReport>,
     pub seconds: f64,
+    /// Runs through the FMU: the size of its saved state and the process's memory.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fmu: Option<super::controller::FmuSummary>,
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -278,6 +281,7 @@ pub fn run_with_traces(
         first_solved_episode: episodes.iter().find(|e| e.solved).map(|e| e.index),
         episodes,
         seconds: start.elapsed().as_secs_f64(),
+        fmu: controller.finish(out)?,
     };
     let json = serde_json::to_string_pretty(&report).expect("report serialises");
     write_atomic(&out.join("report.json"), json.as_bytes())?;

@@ -5,7 +5,7 @@
 use super::archive::UnpackedFmu;
 use super::library::Fmi2Library;
 use super::slave::{Slave, SlaveError};
-use crate::jobs::controller::{EpisodeEnd, LoopController, StepDecision};
+use crate::jobs::controller::{EpisodeEnd, FmuSummary, LoopController, StepDecision};
 use crate::jobs::JobError;
 use limbic::agent::Method;
 use limbic::fmu::variables::{self as v, METHODS};
@@ -15,6 +15,7 @@ use std::time::Instant;
 
 pub struct FmuController {
     slave: Slave,
+    resident_before: u64,
     observation: Vec<u32>,
     action: Vec<u32>,
     emotion: bool,
@@ -40,6 +41,7 @@ impl FmuController {
         seed: u64,
         echo_log: bool,
     ) -> Result<Self, JobError> {
+        let resident_before = crate::jobs::controller::resident_bytes();
         let lib =
             Fmi2Library::open(&fmu.library_path()).map_err(|e| JobError::Fmu(e.to_string()))?;
         let mut slave = Slave::instantiate(
@@ -68,6 +70,7 @@ impl FmuController {
         let (observation, action) = crate::fmu_build::controller_ports(task);
         Ok(FmuController {
             slave,
+            resident_before,
             observation,
             action,
             emotion: matches!(method, Method::Emotion),
@@ -127,6 +130,17 @@ impl LoopController for FmuController {
             critic_loss: r[1],
             ers: self.emotion.then_some(r[2]),
         })
+    }
+
+    fn finish(&mut self, out: &std::path::Path) -> Result<Option<FmuSummary>, JobError> {
+        let resident_after = crate::jobs::controller::resident_bytes();
+        let bytes = self.slave.serialize_state()?;
+        limbic::persist::write_atomic(&out.join("controller_state.bin"), &bytes)?;
+        Ok(Some(FmuSummary {
+            state_bytes: bytes.len(),
+            resident_bytes_before: self.resident_before,
+            resident_bytes_after: resident_after,
+        }))
     }
 }
 

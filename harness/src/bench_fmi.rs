@@ -1,0 +1,113 @@
+//! The FMI layer's own cost: one control step (set the observation and `episode_end`,
+//! `fmi2DoStep`, get the action) through the controller FMU's shared library, against the same
+//! calls on the same model in-process (no C ABI, no state machine, no panic guard). Method mf
+//! (H = 0) with learning off, so the step's work is small and the difference shows.
+
+use crate::jobs::JobError;
+use crate::master::{Fmi2Library, Slave};
+use limbic::fmi::{FmuModel, Logger};
+use limbic::fmu::variables as v;
+use limbic::fmu::ControllerFmu;
+use limbic::task::TaskConfig;
+use std::sync::Arc;
+use std::time::Instant;
+
+pub struct FmiBench {
+    pub in_process_us: f64,
+    pub through_library_us: f64,
+    /// One `fmi2GetReal` of one value through the library, in ns (the bare call cost).
+    pub get_real_ns: f64,
+}
+
+const OBS: [f64; 5] = [0.1, -0.2, 0.3, -0.95, 0.31];
+
+/// Median over rounds of the mean step time, alternating the two ways round by round so that
+/// drift in the machine's speed falls on both alike.
+pub fn run(task: &TaskConfig, quick: bool) -> Result<FmiBench, JobError> {
+    let dir = std::env::temp_dir().join(format!("limbic-bench-fmi-{}", std::process::id()));
+    let unpacked = crate::master::cosim::prepare_controller_fmu(task, &dir)?;
+    let fmu = crate::master::archive::read_unpacked(&unpacked)
+        .map_err(|e| JobError::Fmu(e.to_string()))?;
+    let lib = Fmi2Library::open(&fmu.library_path()).map_err(|e| JobError::Fmu(e.to_string()))?;
+    let mut slave = Slave::instantiate(
+        Arc::new(lib),
+        "bench",
+        &fmu.description.guid,
+        Some(&fmu.resource_uri()),
+        false,
+        false,
+    )?;
+    slave.set_integer(&[v::METHOD], &[0])?;
+    slave.set_boolean(&[v::LEARNING], &[false])?;
+    slave.initialize(0.0)?;
+
+    let text = std::fs::read_to_string(unpacked.join("resources/task.json"))
+        .map_err(crate::jobs::io_error(&unpacked))?;
+    let mut model = ControllerFmu::new(task.clone(), &text);
+    let log = Logger::new(None, "bench", false);
+    let fail = |e: limbic::fmi::FmuError| JobError::Fmu(e.message);
+    model.set_integer(v::METHOD, 0).map_err(fail)?;
+    model.set_boolean(v::LEARNING, false).map_err(fail)?;
+    model.exit_initialization(&log).map_err(fail)?;
+
+    let obs_vr: Vec<u32> = (0..5).collect();
+    let (rounds, steps) = if quick { (15, 100) } else { (41, 400) };
+    let mut t_lib = Vec::with_capacity(rounds);
+    let mut t_model = Vec::with_capacity(rounds);
+    let mut action = [0.0];
+    let mut time = 0.0;
+    for round in 0..=rounds {
+        let t = Instant::now();
+        for _ in 0..steps {
+            slave.set_real(&obs_vr, &OBS)?;
+            slave.set_boolean(&[v::EPISODE_END], &[false])?;
+            slave.do_step(time, 0.05)?;
+            slave.get_real(&[v::ACTION], &mut action)?;
+            time += 0.05;
+        }
+        let lib_us = t.elapsed().as_secs_f64() * 1e6 / steps as f64;
+        let t = Instant::now();
+        for _ in 0..steps {
+            for (i, &x) in OBS.iter().enumerate() {
+                model.set_real(i as u32, x).map_err(fail)?;
+            }
+            model.set_boolean(v::EPISODE_END, false).map_err(fail)?;
+            model.do_step(time, 0.05, &log).map_err(fail)?;
+            action[0] = std::hint::black_box(model.get_real(v::ACTION));
+            time += 0.05;
+        }
+        let model_us = t.elapsed().as_secs_f64() * 1e6 / steps as f64;
+        if round > 0 {
+            // Round 0 warms caches and workspaces.
+            t_lib.push(lib_us);
+            t_model.push(model_us);
+        }
+    }
+    let calls = 20_000;
+    let t = Instant::now();
+    for _ in 0..calls {
+        slave.get_real(&[v::ACTION], &mut action)?;
+    }
+    let get_real_ns = t.elapsed().as_secs_f64() * 1e9 / calls as f64;
+    let _ = std::fs::remove_dir_all(&dir);
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    Ok(FmiBench {
+        in_process_us: median(&mut t_model),
+        through_library_us: median(&mut t_lib),
+        get_real_ns,
+    })
+}
+
+pub fn print(b: &FmiBench) {
+    println!(
+        "FMI layer (mf, H = 0, learning off): step in-process {:.2} µs, through the library \
+         {:.2} µs, difference {:+.2} µs per step (target ≤ 1 µs); one fmi2GetReal {:.0} ns",
+        b.in_process_us,
+        b.through_library_us,
+        b.through_library_us - b.in_process_us,
+        b.get_real_ns
+    );
+}
