@@ -29,6 +29,7 @@ impl Mlp {
         let n_out = self.n_outputs();
         assert_eq!(jac.len(), n_out * n * batch, "Jacobian buffer size");
         self.forward(ws, x, batch);
+        self.reserve_tangents(ws, batch);
         let act = self.spec().activation;
         let last = self.n_layers() - 1;
         if last == 0 {
@@ -100,6 +101,7 @@ impl Mlp {
         assert_eq!(grad.len(), n, "gradient buffer size");
         assert_eq!(hess.len(), n * n, "Hessian buffer size");
         let y = self.forward(ws, x, 1)[0];
+        self.reserve_tangents(ws, 1);
         let act = self.spec().activation;
         let last = self.n_layers() - 1;
         hess.fill(0.0);

@@ -66,6 +66,7 @@ pub struct Mlp {
 #[derive(Debug, Clone, Default)]
 pub struct MlpWorkspace {
     batch_capacity: usize,
+    tangent_capacity: usize,
     /// Pre-activations of every layer (the last one is the output).
     pub(super) z: Vec<Vec<f64>>,
     /// Activations of the hidden layers.
@@ -158,16 +159,18 @@ impl Mlp {
         ws
     }
 
-    /// Make `ws` hold buffers for `batch` samples (no-op once large enough).
+    /// Make `ws` hold the forward and backward buffers for `batch` samples (no-op once large
+    /// enough). The input-derivative buffers are separate ([`Mlp::reserve_tangents`]): they
+    /// grow with batch × inputs, and training batches never need them.
     pub fn reserve(&self, ws: &mut MlpWorkspace, batch: usize) {
         let n_layers = self.layers.len();
         let widest = *self.spec.sizes.iter().max().expect("non-empty");
-        let n_in = self.n_inputs();
         if ws.z.len() != n_layers {
             ws.z = vec![Vec::new(); n_layers];
             ws.a = vec![Vec::new(); n_layers - 1];
             ws.layer_tangents = vec![Vec::new(); n_layers - 1];
             ws.batch_capacity = 0;
+            ws.tangent_capacity = 0;
         }
         if batch <= ws.batch_capacity {
             return;
@@ -176,20 +179,33 @@ impl Mlp {
             ws.z[l].resize(layer.n_out * batch, 0.0);
             if l + 1 < n_layers {
                 ws.a[l].resize(layer.n_out * batch, 0.0);
-                ws.layer_tangents[l].resize(layer.n_out * n_in, 0.0);
             }
         }
         for d in &mut ws.delta {
             d.resize(widest * batch, 0.0);
         }
-        for t in &mut ws.tangent {
-            t.resize(widest * n_in * batch, 0.0);
-        }
-        ws.scratch.resize(widest * n_in.max(batch), 0.0);
         for d in &mut ws.deriv {
             d.resize(widest * batch, 0.0);
         }
         ws.batch_capacity = batch;
+    }
+
+    /// The forward-mode tangent buffers of the input Jacobian (for `batch` samples) and of the
+    /// scalar gradient/Hessian (`batch` = 1); call after [`Mlp::reserve`].
+    pub(super) fn reserve_tangents(&self, ws: &mut MlpWorkspace, batch: usize) {
+        if batch <= ws.tangent_capacity {
+            return;
+        }
+        let widest = *self.spec.sizes.iter().max().expect("non-empty");
+        let n_in = self.n_inputs();
+        for (l, layer) in self.layers.iter().enumerate().take(self.layers.len() - 1) {
+            ws.layer_tangents[l].resize(layer.n_out * n_in, 0.0);
+        }
+        for t in &mut ws.tangent {
+            t.resize(widest * n_in * batch, 0.0);
+        }
+        ws.scratch.resize(widest * n_in.max(batch), 0.0);
+        ws.tangent_capacity = batch;
     }
 
     /// Batched forward pass; returns the outputs (`n_out · batch`, sample after sample).
