@@ -391,23 +391,50 @@ fn check_range(v: &Variable, value: f64) -> Result<(), FmuError> {
     Ok(())
 }
 
-/// Set values one by one after checking them all, so a refused call changes nothing.
+/// Set values one by one after checking them all (variable, type, state, value), so a refused
+/// call changes nothing. `as_real` gives the value's range-checked number (None: no range).
+#[allow(clippy::too_many_arguments)]
+unsafe fn set_values<M: FmuModel, T: Copy>(
+    c: Component,
+    call: Call,
+    ty: VarType,
+    vr: *const ValueReference,
+    n: usize,
+    value: *const T,
+    as_real: fn(T) -> Option<f64>,
+    set: fn(&mut M, u32, T) -> Result<(), FmuError>,
+) -> Status {
+    with::<M>(c, call, |inst| {
+        let (vrs, vals) = (slice(vr, n, "vr")?, slice(value, n, "value")?);
+        for (&r, &x) in vrs.iter().zip(vals) {
+            let var = inst.settable(ty, r)?;
+            if let Some(x) = as_real(x) {
+                check_range(var, x)?;
+            }
+        }
+        for (&r, &x) in vrs.iter().zip(vals) {
+            set(&mut inst.model, r, x)?;
+        }
+        Ok(Status::Ok)
+    })
+}
+
 pub unsafe fn set_real<M: FmuModel>(
     c: Component,
     vr: *const ValueReference,
     n: usize,
     value: *const Real,
 ) -> Status {
-    with::<M>(c, Call::SetReal, |inst| {
-        let (vrs, vals) = (slice(vr, n, "vr")?, slice(value, n, "value")?);
-        for (&r, &x) in vrs.iter().zip(vals) {
-            check_range(inst.settable(VarType::Real, r)?, x)?;
-        }
-        for (&r, &x) in vrs.iter().zip(vals) {
-            inst.model.set_real(r, x)?;
-        }
-        Ok(Status::Ok)
-    })
+    set_values::<M, Real>(
+        c,
+        Call::SetReal,
+        VarType::Real,
+        vr,
+        n,
+        value,
+        Some,
+        M::set_real,
+    )
 }
 
 pub unsafe fn set_integer<M: FmuModel>(
@@ -416,16 +443,17 @@ pub unsafe fn set_integer<M: FmuModel>(
     n: usize,
     value: *const Integer,
 ) -> Status {
-    with::<M>(c, Call::SetOther, |inst| {
-        let (vrs, vals) = (slice(vr, n, "vr")?, slice(value, n, "value")?);
-        for (&r, &x) in vrs.iter().zip(vals) {
-            check_range(inst.settable(VarType::Integer, r)?, x as f64)?;
-        }
-        for (&r, &x) in vrs.iter().zip(vals) {
-            inst.model.set_integer(r, x)?;
-        }
-        Ok(Status::Ok)
-    })
+    let as_real = |x: Integer| Some(x as f64);
+    set_values::<M, Integer>(
+        c,
+        Call::SetOther,
+        VarType::Integer,
+        vr,
+        n,
+        value,
+        as_real,
+        M::set_integer,
+    )
 }
 
 pub unsafe fn set_boolean<M: FmuModel>(
@@ -434,16 +462,17 @@ pub unsafe fn set_boolean<M: FmuModel>(
     n: usize,
     value: *const Boolean,
 ) -> Status {
-    with::<M>(c, Call::SetOther, |inst| {
-        let (vrs, vals) = (slice(vr, n, "vr")?, slice(value, n, "value")?);
-        for &r in vrs {
-            inst.settable(VarType::Boolean, r)?;
-        }
-        for (&r, &x) in vrs.iter().zip(vals) {
-            inst.model.set_boolean(r, x != FALSE)?;
-        }
-        Ok(Status::Ok)
-    })
+    let set = |m: &mut M, r: u32, x: Boolean| m.set_boolean(r, x != FALSE);
+    set_values::<M, Boolean>(
+        c,
+        Call::SetOther,
+        VarType::Boolean,
+        vr,
+        n,
+        value,
+        |_| None,
+        set,
+    )
 }
 
 pub unsafe fn set_string<M: FmuModel>(
