@@ -257,11 +257,12 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
                 println!(
                     "controller FMU: serialised state {:.1} MiB ({}); process resident memory \
-                     {:.1} MiB before instantiation, {:.1} MiB after the run",
+                     {:.1} MiB before instantiation, {:.1} MiB after the run (peak {:.1} MiB)",
                     mib(f.state_bytes as u64),
                     out.join("controller_state.bin").display(),
                     mib(f.resident_bytes_before),
-                    mib(f.resident_bytes_after)
+                    mib(f.resident_bytes_after),
+                    mib(f.resident_bytes_peak)
                 );
             }
             let last = r.episodes.last();

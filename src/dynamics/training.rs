@@ -190,7 +190,17 @@ impl Ensemble {
             if n_holdout > 0 {
                 (h_nll, h_mse) = (0.0, 0.0);
                 for (member, best) in self.members.iter_mut().zip(&mut best) {
-                    member.forward(&hx, n_holdout, &mut hout);
+                    // In chunks of a training batch, so that the workspaces never grow to the
+                    // held-out set's size (the outputs are the same bits: each column of the
+                    // products is computed alike whatever the number of columns).
+                    for start in (0..n_holdout).step_by(batch) {
+                        let end = (start + batch).min(n_holdout);
+                        member.forward(
+                            &hx[start * n_in..end * n_in],
+                            end - start,
+                            &mut hout[start * 2 * d..end * 2 * d],
+                        );
+                    }
                     let (nll, mse) = nll_and_mse(&hout, &hy, d, bounds);
                     h_nll += nll / n_members as f64;
                     h_mse += mse / n_members as f64;

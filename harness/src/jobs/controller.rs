@@ -46,15 +46,27 @@ pub struct FmuSummary {
     pub state_bytes: usize,
     pub resident_bytes_before: u64,
     pub resident_bytes_after: u64,
+    /// The process's peak resident memory over the run (`VmHWM`).
+    #[serde(default)]
+    pub resident_bytes_peak: u64,
 }
 
 /// This process's resident set size (`VmRSS` of /proc/self/status), 0 where unavailable.
 pub fn resident_bytes() -> u64 {
+    proc_status_kb("VmRSS:")
+}
+
+/// This process's peak resident set size so far (`VmHWM`).
+pub fn peak_resident_bytes() -> u64 {
+    proc_status_kb("VmHWM:")
+}
+
+fn proc_status_kb(key: &str) -> u64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
         .and_then(|s| {
             s.lines()
-                .find(|l| l.starts_with("VmRSS:"))
+                .find(|l| l.starts_with(key))
                 .and_then(|l| l.split_whitespace().nth(1))
                 .and_then(|kb| kb.parse::<u64>().ok())
         })

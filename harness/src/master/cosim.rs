@@ -140,6 +140,7 @@ impl LoopController for FmuController {
             state_bytes: bytes.len(),
             resident_bytes_before: self.resident_before,
             resident_bytes_after: resident_after,
+            resident_bytes_peak: crate::jobs::controller::peak_resident_bytes(),
         }))
     }
 }
