@@ -49,7 +49,7 @@ fn mb_with_horizon_6_solves_the_swing_up_within_20_episodes() {
 
 /// The emotion-modulated controller (the default method) learns the swing-up within 20
 /// episodes and really modulates: its mean horizon is below H_max. Measured with seed 0: first
-/// solved episode 11; the mean horizon falls from about 2.7 in episode 2 to 0.5 by episode 15
+/// solved episode 13; the mean horizon falls from about 2.9 in episode 2 to 0.3 by episode 15
 /// (long plans while the model is new, habitual H = 0 control once skilled).
 #[test]
 fn the_emotion_modulated_controller_solves_within_20_episodes_and_modulates() {

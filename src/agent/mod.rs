@@ -76,7 +76,9 @@ pub struct Agent {
     rng: Rng,
     /// The previous decision's plan, shifted to warm-start the next one.
     plan: Vec<f64>,
-    plan_valid: bool,
+    /// How many controls at the front of `plan` are a valid warm start (0: none). A longer
+    /// horizon than that extends the plan with the actor, never with stale controls.
+    plan_len: usize,
     episodes_learned: usize,
     /// Scratch for planning (kept so that decisions do not allocate beyond their result).
     state: Vec<f64>,
@@ -128,7 +130,7 @@ impl Agent {
             guide: GuideWorkspace::new(n, m),
             replay: ReplayBuffer::new(n, m, config.replay_capacity),
             plan: vec![0.0; config.max_horizon * m],
-            plan_valid: false,
+            plan_len: 0,
             episodes_learned: 0,
             state: vec![0.0; n],
             next_state: vec![0.0; n],
@@ -161,7 +163,7 @@ impl Agent {
 
     /// Forget the warm start (call at an episode boundary).
     pub fn start_episode(&mut self) {
-        self.plan_valid = false;
+        self.plan_len = 0;
         self.episode_return = 0.0;
     }
 
@@ -210,6 +212,8 @@ impl Agent {
                 &mut d.action,
             );
             d.guide_seconds = t.elapsed().as_secs_f64();
+            // The plan did not act this step: it no longer starts at the next state.
+            self.plan_len = 0;
         } else {
             self.plan_nominal(x, h);
             let us = &mut self.plan[..h * m];
@@ -256,24 +260,28 @@ impl Agent {
             self.actor_critic
                 .policy(&self.state, &mut self.last_control);
             self.plan[(h - 1) * m..h * m].copy_from_slice(&self.last_control);
-            self.plan_valid = true;
+            self.plan_len = h;
         }
         d.seconds = t.elapsed().as_secs_f64();
         Ok(d)
     }
 
     /// The nominal controls: the previous plan shifted, or (Algorithm 1's first loop) the
-    /// actor rolled through the learned model.
+    /// actor rolled through the learned model — for the whole horizon, or for the part beyond
+    /// the previous plan when the emotion lengthened the horizon.
     fn plan_nominal(&mut self, x: &[f64], h: usize) {
         let m = self.task.action_dim();
-        if self.plan_valid {
+        let valid = self.plan_len.min(h);
+        if valid == h {
             return;
         }
         self.state.copy_from_slice(x);
         for k in 0..h {
             let (lo, hi) = (k * m, (k + 1) * m);
-            self.actor_critic
-                .policy(&self.state, &mut self.plan[lo..hi]);
+            if k >= valid {
+                self.actor_critic
+                    .policy(&self.state, &mut self.plan[lo..hi]);
+            }
             crate::control::Dynamics::step(
                 &mut self.ensemble,
                 &self.state,
@@ -369,7 +377,7 @@ impl Agent {
         let t = Instant::now();
         let mut out = EpisodeLearning::default();
         self.episodes_learned += 1;
-        self.plan_valid = false;
+        self.plan_len = 0;
         if let Some(em) = self.emotion.as_mut() {
             out.ers = Some(em.end_episode(self.episode_return, self.task.control_dt));
         }
@@ -393,5 +401,52 @@ impl Agent {
         }
         out.seconds = t.elapsed().as_secs_f64();
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A horizon longer than the warm start keeps the valid prefix and extends it with the
+    /// actor rolled through the model from the prefix's end — never with leftover controls.
+    #[test]
+    fn a_longer_horizon_extends_the_warm_start_with_the_actor() {
+        let task = TaskConfig::from_json(
+            include_str!("../../models/cartpole.json"),
+            "models/cartpole.json",
+        )
+        .unwrap();
+        let mut agent = Agent::new(&task, Method::Emotion, 3).unwrap();
+        let x = [0.1, 0.0, 0.3, -0.9, 0.43];
+        let m = task.action_dim();
+        agent.plan.fill(f64::NAN);
+        agent.plan[..2 * m].copy_from_slice(&[0.25, -0.5]);
+        agent.plan_len = 2;
+        agent.plan_nominal(&x, 5);
+        assert_eq!(&agent.plan[..2], &[0.25, -0.5], "the valid prefix stays");
+        // The independent computation: roll the prefix, then the actor, through the model.
+        let mut s = x.to_vec();
+        let mut next = vec![0.0; 5];
+        let mut u = vec![0.0; m];
+        for k in 0..5 {
+            if k < 2 {
+                u.copy_from_slice(&agent.plan[k * m..(k + 1) * m]);
+            } else {
+                agent.actor_critic.policy(&s, &mut u);
+                assert_eq!(&agent.plan[k * m..(k + 1) * m], &u[..], "step {k}");
+            }
+            crate::control::Dynamics::step(&mut agent.ensemble, &s, &u, &mut next);
+            s.copy_from_slice(&next);
+        }
+        assert!(
+            agent.plan[5 * m..].iter().all(|v| v.is_nan()),
+            "beyond H untouched"
+        );
+        // A shorter horizon uses the prefix as it is.
+        agent.plan_len = 5;
+        let before = agent.plan[..3].to_vec();
+        agent.plan_nominal(&x, 3);
+        assert_eq!(agent.plan[..3], before[..]);
     }
 }

@@ -25,7 +25,7 @@ impl Snapshot for Agent {
         self.ilqr.save(w);
         w.f64(self.episode_return);
         w.f64s(&self.plan);
-        w.bool(self.plan_valid);
+        w.u64(self.plan_len as u64);
         w.u64(self.episodes_learned as u64);
     }
 
@@ -53,7 +53,10 @@ impl Snapshot for Agent {
         self.ilqr.restore(r)?;
         self.episode_return = r.f64()?;
         r.f64s_into("plan", &mut self.plan)?;
-        self.plan_valid = r.bool()?;
+        self.plan_len = r.usize()?;
+        if self.plan_len > self.config.max_horizon {
+            return Err(PersistError::Corrupt("warm-start length".into()));
+        }
         self.episodes_learned = r.usize()?;
         Ok(())
     }
