@@ -1,0 +1,181 @@
+//! Instantiation, the initialisation and termination calls, and the step.
+
+use super::*;
+
+pub fn get_types_platform() -> FmiString {
+    c"default".as_ptr()
+}
+
+pub fn get_version() -> FmiString {
+    c"2.0".as_ptr()
+}
+
+/// `fmi2Instantiate`: null on any failure, logged through the master's logger when it gave one.
+pub unsafe fn instantiate<M: FmuModel>(
+    name: FmiString,
+    fmu_type: c_int,
+    guid: FmiString,
+    resource_location: FmiString,
+    functions: *const CallbackFunctions,
+    _visible: Boolean,
+    logging_on: Boolean,
+) -> Component {
+    if functions.is_null() {
+        return std::ptr::null_mut();
+    }
+    let callbacks = *functions;
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let name_str = unsafe { c_str(name, "instanceName") };
+        let log = Logger::new(
+            Some(callbacks),
+            name_str.as_deref().unwrap_or("(unnamed)"),
+            logging_on != FALSE,
+        );
+        let built = (|| {
+            name_str.map_err(|e| FmuError::new(e.message.clone()))?;
+            if fmu_type != CO_SIMULATION {
+                return Err(FmuError::new(format!(
+                    "fmuType {fmu_type}: this FMU supports Co-Simulation (1) only"
+                )));
+            }
+            let guid = unsafe { c_str(guid, "fmuGUID") }?;
+            let resources = if resource_location.is_null() {
+                None
+            } else {
+                let uri = unsafe { c_str(resource_location, "fmuResourceLocation") }?;
+                Some(resource_path(uri).map_err(FmuError::new)?)
+            };
+            let model = M::instantiate(resources.as_deref(), guid, &log)?;
+            let mut by_vr: [Vec<Option<u16>>; 4] = Default::default();
+            for (i, v) in model.variables().iter().enumerate() {
+                let table = &mut by_vr[type_index(v.ty)];
+                let vr = v.value_reference as usize;
+                if table.len() <= vr {
+                    table.resize(vr + 1, None);
+                }
+                table[vr] = Some(i as u16);
+            }
+            Ok((model, by_vr))
+        })();
+        match built {
+            Ok((model, by_vr)) => {
+                let inst = Box::new(Instance {
+                    magic: INSTANCE_MAGIC,
+                    state: State::Instantiated,
+                    log,
+                    model,
+                    by_vr,
+                    last_successful_time: 0.0,
+                });
+                Box::into_raw(inst) as Component
+            }
+            Err(e) => {
+                log.error(&format!("fmi2Instantiate: {}", e.message));
+                std::ptr::null_mut()
+            }
+        }
+    }));
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi2FreeInstance`, allowed in every state (also `Fatal`, where the standard allows nothing:
+/// freeing cannot make an instance worse, and refusing would leak it).
+pub unsafe fn free_instance<M: FmuModel>(c: Component) {
+    let Some(inst) = instance::<M>(c) else {
+        return;
+    };
+    inst.magic = FREED_MAGIC;
+    let boxed = Box::from_raw(inst as *mut Instance<M>);
+    let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
+}
+
+pub unsafe fn set_debug_logging<M: FmuModel>(
+    c: Component,
+    on: Boolean,
+    n: usize,
+    categories: *const FmiString,
+) -> Status {
+    with::<M>(c, Call::SetDebugLogging, |inst| {
+        let mut names = Vec::with_capacity(n);
+        for &p in slice(categories, n, "categories")? {
+            names.push(unsafe { c_str(p, "category") }?.to_string());
+        }
+        let unknown = inst.log.set(on != FALSE, &names);
+        if unknown.is_empty() {
+            Ok(Status::Ok)
+        } else {
+            Err(FmuError::new(format!("unknown log categories {unknown:?}")))
+        }
+    })
+}
+
+pub unsafe fn setup_experiment<M: FmuModel>(
+    c: Component,
+    _tolerance_defined: Boolean,
+    _tolerance: Real,
+    start_time: Real,
+    stop_time_defined: Boolean,
+    stop_time: Real,
+) -> Status {
+    with::<M>(c, Call::SetupExperiment, |inst| {
+        let stop = (stop_time_defined != FALSE).then_some(stop_time);
+        if !start_time.is_finite() || stop.is_some_and(|s| s.is_nan() || s < start_time) {
+            return Err(FmuError::new(format!(
+                "startTime {start_time} / stopTime {stop:?} are not a time interval"
+            )));
+        }
+        inst.model.setup_experiment(start_time, stop);
+        inst.last_successful_time = start_time;
+        Ok(Status::Ok)
+    })
+}
+
+pub unsafe fn enter_initialization_mode<M: FmuModel>(c: Component) -> Status {
+    with::<M>(c, Call::EnterInitializationMode, |inst| {
+        inst.state = State::InitializationMode;
+        Ok(Status::Ok)
+    })
+}
+
+pub unsafe fn exit_initialization_mode<M: FmuModel>(c: Component) -> Status {
+    with::<M>(c, Call::ExitInitializationMode, |inst| {
+        inst.model.exit_initialization(&inst.log)?;
+        inst.state = State::StepComplete;
+        Ok(Status::Ok)
+    })
+}
+
+pub unsafe fn terminate<M: FmuModel>(c: Component) -> Status {
+    with::<M>(c, Call::Terminate, |inst| {
+        inst.state = State::Terminated;
+        Ok(Status::Ok)
+    })
+}
+
+pub unsafe fn reset<M: FmuModel>(c: Component) -> Status {
+    with::<M>(c, Call::Reset, |inst| {
+        inst.model.reset()?;
+        inst.state = State::Instantiated;
+        inst.last_successful_time = 0.0;
+        Ok(Status::Ok)
+    })
+}
+
+pub unsafe fn do_step<M: FmuModel>(
+    c: Component,
+    time: Real,
+    step: Real,
+    _no_set_prior: Boolean,
+) -> Status {
+    with::<M>(c, Call::DoStep, |inst| {
+        if !time.is_finite() || !step.is_finite() || step <= 0.0 {
+            return Err(FmuError::new(format!(
+                "currentCommunicationPoint {time}, communicationStepSize {step}: need finite \
+                 values and a positive step"
+            )));
+        }
+        inst.model.do_step(time, step, &inst.log)?;
+        inst.last_successful_time = time + step;
+        Ok(Status::Ok)
+    })
+}

@@ -1,0 +1,170 @@
+//! Getting and setting variable values: value references, types, settable states, ranges.
+
+use super::*;
+
+macro_rules! getter {
+    ($name:ident, $ty:ty, $vt:expr, |$m:ident, $vr:ident| $get:expr) => {
+        pub unsafe fn $name<M: FmuModel>(
+            c: Component,
+            vr: *const ValueReference,
+            n: usize,
+            value: *mut $ty,
+        ) -> Status {
+            with::<M>(c, Call::Get, |inst| {
+                let vrs = slice(vr, n, "vr")?;
+                let out = slice_mut(value, n, "value")?;
+                for (o, &$vr) in out.iter_mut().zip(vrs) {
+                    inst.variable($vt, $vr)?;
+                    let $m = &inst.model;
+                    *o = $get;
+                }
+                Ok(Status::Ok)
+            })
+        }
+    };
+}
+
+getter!(get_real, Real, VarType::Real, |m, vr| m.get_real(vr));
+getter!(get_integer, Integer, VarType::Integer, |m, vr| m
+    .get_integer(vr));
+getter!(
+    get_boolean,
+    Boolean,
+    VarType::Boolean,
+    |m, vr| m.get_boolean(vr) as Boolean
+);
+
+/// No limbic model has string variables: every value reference is unknown.
+pub unsafe fn get_string<M: FmuModel>(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    value: *mut FmiString,
+) -> Status {
+    with::<M>(c, Call::Get, |inst| {
+        let vrs = slice(vr, n, "vr")?;
+        slice_mut(value, n, "value")?;
+        match vrs.first() {
+            Some(&v) => inst.variable(VarType::String, v).map(|_| Status::Ok),
+            None => Ok(Status::Ok),
+        }
+    })
+}
+
+fn check_range(v: &Variable, value: f64) -> Result<(), FmuError> {
+    if !value.is_finite() {
+        return Err(FmuError::new(format!(
+            "{} = {value}: not a finite number; nothing was computed from it",
+            v.name
+        )));
+    }
+    if v.min.is_some_and(|lo| value < lo) || v.max.is_some_and(|hi| value > hi) {
+        return Err(FmuError::new(format!(
+            "{} = {value} is outside [{}, {}]",
+            v.name,
+            v.min.unwrap_or(f64::NEG_INFINITY),
+            v.max.unwrap_or(f64::INFINITY)
+        )));
+    }
+    Ok(())
+}
+
+/// Set values one by one after checking them all (variable, type, state, value), so a refused
+/// call changes nothing. `as_real` gives the value's range-checked number (None: no range).
+#[allow(clippy::too_many_arguments)]
+unsafe fn set_values<M: FmuModel, T: Copy>(
+    c: Component,
+    call: Call,
+    ty: VarType,
+    vr: *const ValueReference,
+    n: usize,
+    value: *const T,
+    as_real: fn(T) -> Option<f64>,
+    set: fn(&mut M, u32, T) -> Result<(), FmuError>,
+) -> Status {
+    with::<M>(c, call, |inst| {
+        let (vrs, vals) = (slice(vr, n, "vr")?, slice(value, n, "value")?);
+        for (&r, &x) in vrs.iter().zip(vals) {
+            let var = inst.settable(ty, r)?;
+            if let Some(x) = as_real(x) {
+                check_range(var, x)?;
+            }
+        }
+        for (&r, &x) in vrs.iter().zip(vals) {
+            set(&mut inst.model, r, x)?;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+pub unsafe fn set_real<M: FmuModel>(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    value: *const Real,
+) -> Status {
+    set_values::<M, Real>(
+        c,
+        Call::SetReal,
+        VarType::Real,
+        vr,
+        n,
+        value,
+        Some,
+        M::set_real,
+    )
+}
+
+pub unsafe fn set_integer<M: FmuModel>(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    value: *const Integer,
+) -> Status {
+    let as_real = |x: Integer| Some(x as f64);
+    set_values::<M, Integer>(
+        c,
+        Call::SetOther,
+        VarType::Integer,
+        vr,
+        n,
+        value,
+        as_real,
+        M::set_integer,
+    )
+}
+
+pub unsafe fn set_boolean<M: FmuModel>(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    value: *const Boolean,
+) -> Status {
+    let set = |m: &mut M, r: u32, x: Boolean| m.set_boolean(r, x != FALSE);
+    set_values::<M, Boolean>(
+        c,
+        Call::SetOther,
+        VarType::Boolean,
+        vr,
+        n,
+        value,
+        |_| None,
+        set,
+    )
+}
+
+pub unsafe fn set_string<M: FmuModel>(
+    c: Component,
+    vr: *const ValueReference,
+    n: usize,
+    value: *const FmiString,
+) -> Status {
+    with::<M>(c, Call::SetOther, |inst| {
+        let vrs = slice(vr, n, "vr")?;
+        slice(value, n, "value")?;
+        match vrs.first() {
+            Some(&v) => inst.settable(VarType::String, v).map(|_| Status::Ok),
+            None => Ok(Status::Ok),
+        }
+    })
+}
