@@ -1,13 +1,19 @@
 //! # limbic — the controller core
 //!
-//! Plain Rust, no FFI and no FMI: the paper's concepts as modules.
+//! Plain Rust: the paper's concepts as modules. The controller knows nothing of FFI or FMI; the
+//! FMI layer sits beside it and only checks and dispatches.
 //!
 //! * [`dynamics`] — the probabilistic ensemble dynamics model (eqs 1–2) and its replay buffer.
 //! * [`nn`] — the networks everything is built from, with exact input derivatives.
 //! * [`task`] — a task configuration: variables, reward (eq 12), episode length, model sizes.
 //! * [`reward`] — the quadratic reward of eq (12), with the sign of READING-NOTES §1.
 //! * [`rng`] — the one seeded random generator, part of every saved state.
-//! * [`persist`] — versioned, checksummed binary format and atomic file writes.
+//! * [`persist`] — versioned, checksummed binary format and atomic file writes; [`persist::Snapshot`]
+//!   saves and restores what each part has learned.
+//! * [`agent`] — the learning controller the fronts drive.
+//! * [`fmi`] — the FMI 2.0 Co-Simulation layer (C types, state machine, generic functions,
+//!   `modelDescription.xml`) and [`fmu`] — the controller as an FMU model. Neither is used by
+//!   the controller itself; `fmu/` turns them into the shared library.
 
 pub mod actor_critic;
 pub mod agent;
