@@ -9,6 +9,7 @@
  *
  * Compiles as C99 and as C++17.
  */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "limbic_fmi2.h"
 
 #include <dlfcn.h>
@@ -193,7 +194,12 @@ int main(int argc, char **argv) {
         fprintf(stderr, "usage: %s UNPACKED_FMU_DIR [EPISODES [STEPS]]\n", argv[0]);
         return 2;
     }
-    const char *dir = argv[1];
+    /* fmuResourceLocation must be an absolute file:// URI. */
+    char *dir = realpath(argv[1], NULL);
+    if (!dir) {
+        fprintf(stderr, "no such folder: %s\n", argv[1]);
+        return 1;
+    }
     const int episodes = argc > 2 ? atoi(argv[2]) : 3;
     const int steps = argc > 3 ? atoi(argv[3]) : 200;
     char path[4096], guid[128], id[128], uri[4200];
@@ -210,12 +216,16 @@ int main(int argc, char **argv) {
         !attribute(xml, "modelIdentifier", id, sizeof id)) {
         fprintf(stderr, "cannot read guid and modelIdentifier from %s\n", path);
         free(xml);
+        free(dir);
         return 1;
     }
     free(xml);
     snprintf(path, sizeof path, "%s/binaries/linux64/%s.so", dir, id);
     snprintf(uri, sizeof uri, "file://%s/resources", dir);
-    if (!load(&api, path)) return 1;
+    if (!load(&api, path)) {
+        free(dir);
+        return 1;
+    }
 
     const fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
     c = api.instantiate("controller", fmi2CoSimulation, guid, uri, &callbacks, fmi2False,
@@ -311,5 +321,6 @@ fail:
     if (c2) api.free_instance(c2);
     if (c) api.free_instance(c);
     if (api.handle) dlclose(api.handle);
+    free(dir);
     return rc;
 }

@@ -59,9 +59,13 @@ impl UnpackedFmu {
             .join(format!("{}.so", self.description.model_identifier))
     }
 
-    /// `resources/` as the `file:///` URI that `fmi2Instantiate` takes, percent-encoded.
+    /// `resources/` as the `file:///` URI that `fmi2Instantiate` takes: absolute (a relative
+    /// folder is made absolute against the working directory) and percent-encoded.
     pub fn resource_uri(&self) -> String {
-        let path = self.dir.join("resources");
+        let relative = self.dir.join("resources");
+        let path = std::fs::canonicalize(&relative)
+            .or_else(|_| std::path::absolute(&relative))
+            .unwrap_or(relative);
         let mut uri = String::from("file://");
         for b in path.to_string_lossy().bytes() {
             if b.is_ascii_alphanumeric() || b"/-_.~".contains(&b) {
@@ -193,4 +197,25 @@ pub fn parse_description(xml: &str) -> Result<ModelDescription, ArchiveError> {
         step_size,
         variables,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resource_uris_are_absolute_and_encoded() {
+        let fmu = UnpackedFmu {
+            dir: PathBuf::from("some dir/unpacked"),
+            description: ModelDescription {
+                guid: String::new(),
+                model_identifier: "m".into(),
+                step_size: None,
+                variables: Vec::new(),
+            },
+        };
+        let uri = fmu.resource_uri();
+        assert!(uri.starts_with("file:///"), "{uri}");
+        assert!(uri.ends_with("/some%20dir/unpacked/resources"), "{uri}");
+    }
 }
