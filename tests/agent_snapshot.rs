@@ -4,38 +4,11 @@
 
 use limbic::agent::{Agent, Method};
 use limbic::persist::{Reader, Snapshot, Writer};
-use limbic::task::TaskConfig;
+
+mod common;
+use common::{small_task, world};
 
 const MAGIC: &[u8; 8] = b"LMBCTEST";
-
-/// The cart-pole task with small networks so that learning takes milliseconds.
-fn small_task() -> TaskConfig {
-    let mut t = TaskConfig::from_json(
-        include_str!("../models/cartpole.json"),
-        "models/cartpole.json",
-    )
-    .unwrap();
-    t.dynamics.hidden = vec![24, 24];
-    t.controller.actor_critic.hidden = vec![16, 16];
-    t.controller.actor_critic.updates_per_episode = 20;
-    t.controller.model_steps_per_episode = 20;
-    t.controller.emotion.h_max = 3;
-    t
-}
-
-/// A damped, driven oscillator on the cart-pole's observation layout; enough to learn from.
-fn world(x: &[f64], u: &[f64]) -> Vec<f64> {
-    let (th, w) = (x[4].atan2(x[3]), x[2]);
-    let w2 = 0.98 * w + 0.05 * (9.8 * th.sin() + 3.0 * u[0]);
-    let th2 = th + 0.05 * w2;
-    vec![
-        x[0] + 0.05 * x[1],
-        0.9 * x[1] + 0.1 * u[0],
-        w2,
-        th2.cos(),
-        th2.sin(),
-    ]
-}
 
 /// Run `steps` steps from `x`, learning at every multiple of `episode` steps; every output bit.
 fn drive(agent: &mut Agent, x: &mut Vec<f64>, steps: usize, t0: usize) -> Vec<u64> {
@@ -46,7 +19,7 @@ fn drive(agent: &mut Agent, x: &mut Vec<f64>, steps: usize, t0: usize) -> Vec<u6
             agent.start_episode();
         }
         let d = agent.act(x, true).unwrap();
-        let next = world(x, &d.action);
+        let next = world(x, d.action[0]);
         agent.record(x, &d.action, &next, (t / 30) as u32).unwrap();
         bits.push(d.action[0].to_bits());
         bits.push(d.horizon as u64);

@@ -7,18 +7,8 @@ use limbic::fmu::variables as v;
 use limbic::fmu::ControllerFmu;
 use limbic::task::TaskConfig;
 
-fn world(x: &[f64], u: f64) -> Vec<f64> {
-    let (th, w) = (x[4].atan2(x[3]), x[2]);
-    let w2 = 0.98 * w + 0.05 * (9.8 * th.sin() + 3.0 * u);
-    let th2 = th + 0.05 * w2;
-    vec![
-        x[0] + 0.05 * x[1],
-        0.9 * x[1] + 0.1 * u,
-        w2,
-        th2.cos(),
-        th2.sin(),
-    ]
-}
+mod common;
+use common::{small_task, world};
 
 fn drive(m: &mut ControllerFmu, x: &mut Vec<f64>, t0: usize, n: usize) -> Vec<u64> {
     let log = Logger::new(None, "x", false);
@@ -43,14 +33,7 @@ fn drive(m: &mut ControllerFmu, x: &mut Vec<f64>, t0: usize, n: usize) -> Vec<u6
 
 #[test]
 fn restored_models_continue_bit_for_bit_for_every_method() {
-    let mut t = TaskConfig::from_json(include_str!("../models/cartpole.json"), "c").unwrap();
-    t.dynamics.hidden = vec![24, 24];
-    t.controller.actor_critic.hidden = vec![16, 16];
-    t.controller.actor_critic.updates_per_episode = 20;
-    t.controller.model_steps_per_episode = 20;
-    t.controller.emotion.h_max = 3;
-    t.controller.mb_horizon = 2;
-    t.episode_steps = 30;
+    let t = small_task();
     // The FMU reads its task back from text; so does this test.
     let text = serde_json::to_string_pretty(&t).unwrap();
     let t = TaskConfig::from_json(&text, "task.json").unwrap();

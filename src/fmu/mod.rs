@@ -196,14 +196,15 @@ impl ControllerFmu {
         let episode = self.out.episodes as u32;
         let (agent, _) = self.agent.as_mut().expect("ensured above");
         agent.set_exploration_std(params.exploration_std);
-        if let Some((x, u)) = self.pending.take() {
+        let previous = self.pending.take();
+        if let Some((x, u)) = &previous {
             let r = if params.external_reward {
                 reward_in
             } else {
-                self.task.reward.reward(&x, &u)
+                self.task.reward.reward(x, u)
             };
             agent
-                .observe(&x, &u, r, &self.observation, episode, params.learning)
+                .observe(x, u, r, &self.observation, episode, params.learning)
                 .map_err(|e| FmuError::new(e.to_string()))?;
             self.out.reward_last = r;
         }
@@ -252,7 +253,10 @@ impl ControllerFmu {
             (self.out.emotion, self.out.spe, self.out.rpe) = (e.emotion, e.spe, e.rpe);
         }
         self.out.steps += 1;
-        self.pending = Some((self.observation.clone(), d.action));
+        // The previous observation's buffer holds this one now: no allocation per step.
+        let mut x = previous.map_or_else(|| vec![0.0; self.observation.len()], |(x, _)| x);
+        x.copy_from_slice(&self.observation);
+        self.pending = Some((x, d.action));
         Ok(())
     }
 }
