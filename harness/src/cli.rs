@@ -178,6 +178,7 @@ pub fn plant_for(task: limbic::task::TaskConfig) -> Result<Box<dyn Plant>, JobEr
         .unwrap_or("");
     match engine {
         "rapier2d-f64" => Ok(Box::new(CartPole::new(task)?)),
+        "bullet-float64" => Ok(Box::new(crate::plant::JacoArm::new(task)?)),
         other => Err(JobError::Config(limbic::ConfigError::Invalid {
             file: task.source.clone(),
             field: "plant.engine".into(),

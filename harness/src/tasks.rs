@@ -5,7 +5,10 @@ use limbic::ConfigError;
 use std::path::Path;
 
 /// Built-in task files, embedded at compile time.
-const EMBEDDED: &[(&str, &str)] = &[("cartpole", include_str!("../../models/cartpole.json"))];
+const EMBEDDED: &[(&str, &str)] = &[
+    ("cartpole", include_str!("../../models/cartpole.json")),
+    ("jaco", include_str!("../../models/jaco.json")),
+];
 
 pub fn embedded_names() -> Vec<&'static str> {
     EMBEDDED.iter().map(|(n, _)| *n).collect()

@@ -8,9 +8,9 @@ use crate::master::cosim::FmuController;
 use crate::plant::Plant;
 use crate::plot::{Figure, Panel, BLUE, GREY, ORANGE, RED};
 use limbic::agent::{AgentError, Method};
-use limbic::config::{parse_value, Check};
 use limbic::persist::write_atomic;
 use limbic::Rng;
+use super::solved::SolvedJudge;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::time::Instant;
@@ -18,56 +18,6 @@ use std::time::Instant;
 impl From<AgentError> for JobError {
     fn from(e: AgentError) -> Self {
         JobError::Agent(e)
-    }
-}
-
-/// `experiments.run` of the task file: when an episode counts as solved.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SolvedCriterion {
-    /// Name of the observation variable that must stay above `above`...
-    pub observation: String,
-    pub above: f64,
-    /// ... for at least this many consecutive steps ...
-    pub consecutive_steps: usize,
-    /// ... without the plant touching a hard limit (the rail's end) in that stretch.
-    pub without_limit_contact: bool,
-}
-
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RunSettings {
-    pub solved: SolvedCriterion,
-}
-
-impl RunSettings {
-    pub fn from_task(
-        task: &limbic::task::TaskConfig,
-    ) -> Result<(Self, usize), limbic::ConfigError> {
-        let value = task
-            .experiments
-            .get("run")
-            .cloned()
-            .unwrap_or(serde_json::Value::Null);
-        let s: RunSettings = parse_value(&value, &task.source, "experiments.run")?;
-        let c = Check::new(&task.source).section("experiments.run.solved");
-        let index = task
-            .observation
-            .iter()
-            .position(|v| v.name == s.solved.observation)
-            .ok_or_else(|| {
-                c.fail(
-                    "observation",
-                    format!("no observation named {:?}", s.solved.observation),
-                )
-            })?;
-        c.count(
-            "consecutive_steps",
-            s.solved.consecutive_steps,
-            1,
-            task.episode_steps,
-        )?;
-        Ok((s, index))
     }
 }
 
@@ -98,8 +48,11 @@ pub struct EpisodeReport {
     #[serde(rename = "return")]
     pub total_reward: f64,
     pub solved: bool,
-    /// Longest stretch meeting the solved criterion, in steps.
+    /// Longest stretch meeting an `upright` solved criterion, in steps.
     pub longest_upright: usize,
+    /// `reach` criterion: the end-effector's distance to the goal at the episode's end, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_distance: Option<f64>,
     pub mean_horizon: f64,
     pub decision_us_median: f64,
     pub decision_us_p99: f64,
@@ -161,7 +114,7 @@ pub fn run_with_traces(
     out: &Path,
 ) -> Result<(RunReport, Vec<EmotionTrace>), JobError> {
     let task = plant.task().clone();
-    let (settings, watch) = RunSettings::from_task(&task)?;
+    let mut judge = SolvedJudge::from_task(&task)?;
     std::fs::create_dir_all(out).map_err(io_error(out))?;
     let mut controller: Box<dyn LoopController> = match &options.backend {
         Backend::InProcess => Box::new(InProcess::new(&task, options.method, options.seed)?),
@@ -187,7 +140,7 @@ pub fn run_with_traces(
     for index in 0..options.episodes {
         plant.reset(seeds.next_u64());
         plant.observe(&mut obs);
-        let (mut run, mut longest) = (0usize, 0usize);
+        judge.start_episode();
         let mut times = Vec::with_capacity(steps);
         let (mut horizon_sum, mut iterations) = (0.0, 0.0);
         let mut trace = EmotionTrace {
@@ -198,10 +151,7 @@ pub fn run_with_traces(
             let decision = controller.step(&obs, index as u32)?;
             plant.step(&decision.action)?;
             plant.observe(&mut next);
-            let ok = next[watch] > settings.solved.above
-                && !(settings.solved.without_limit_contact && plant.touched_limit());
-            run = if ok { run + 1 } else { 0 };
-            longest = longest.max(run);
+            judge.observe(&next, plant.touched_limit());
             times.push(decision.seconds * 1e6);
             horizon_sum += decision.horizon as f64;
             if let Some((e, spe, rpe)) = decision.emotion {
@@ -219,8 +169,9 @@ pub fn run_with_traces(
         let report = EpisodeReport {
             index,
             total_reward: total,
-            solved: longest >= settings.solved.consecutive_steps,
-            longest_upright: longest,
+            solved: judge.solved(),
+            longest_upright: judge.longest_stretch(),
+            final_distance: judge.distance(),
             mean_horizon: horizon_sum / steps as f64,
             decision_us_median: percentile(&times, 0.5),
             decision_us_p99: percentile(&times, 0.99),
@@ -243,14 +194,17 @@ pub fn run_with_traces(
             traces.push(trace);
         }
         if !options.quiet {
+            let progress = match report.final_distance {
+                Some(d) => format!("distance {:>5.1} cm", d * 100.0),
+                None => format!("upright {:>3} steps", report.longest_upright),
+            };
             println!(
-                "episode {:>3}/{}  return {:>8.1}  {}  upright {:>3} steps  H {:.1}  decision median {:>7.0} µs  p99 {:>7.0} µs  \
+                "episode {:>3}/{}  return {:>8.1}  {}  {progress}  H {:.1}  decision median {:>7.0} µs  p99 {:>7.0} µs  \
                  iLQR iterations {:.1}  learning {:.1} s",
                 index + 1,
                 options.episodes,
                 report.total_reward,
                 if report.solved { "solved" } else { "      " },
-                report.longest_upright,
                 report.mean_horizon,
                 report.decision_us_median,
                 report.decision_us_p99,

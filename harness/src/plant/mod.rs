@@ -7,9 +7,11 @@
 pub mod cartpole;
 pub mod cartpole_analytic;
 mod cartpole_params;
+pub mod jaco;
 
 pub use cartpole::CartPole;
 pub use cartpole_params::CartPoleParams;
+pub use jaco::JacoArm;
 
 use limbic::task::TaskConfig;
 use thiserror::Error;
@@ -24,6 +26,8 @@ pub enum PlantError {
     NonFiniteAction { index: usize, value: f64 },
     #[error("the simulation diverged (non-finite state)")]
     Diverged,
+    #[error("physics engine: {0}")]
+    Engine(String),
 }
 
 pub trait Plant {

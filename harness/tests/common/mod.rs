@@ -16,7 +16,7 @@ pub fn small_task() -> TaskConfig {
     t.controller.emotion.h_max = 3;
     t.controller.mb_horizon = 2;
     t.episode_steps = 30;
-    t.experiments["run"]["solved"]["consecutive_steps"] = serde_json::json!(20);
+    t.experiments["run"]["solved"]["upright"]["consecutive_steps"] = serde_json::json!(20);
     t
 }
 
