@@ -24,7 +24,10 @@ fn main() {
     println!("cargo:rerun-if-changed=csrc/jaco_bullet.h");
     let include = std::env::var("LIMBIC_BULLET_INCLUDE").unwrap_or(BULLET_INCLUDE.to_string());
     println!("cargo:rerun-if-env-changed=LIMBIC_BULLET_INCLUDE");
-    if !Path::new(&include).join("btBulletDynamicsCommon.h").exists() {
+    if !Path::new(&include)
+        .join("btBulletDynamicsCommon.h")
+        .exists()
+    {
         panic!(
             "Bullet's headers are not in {include}: install Debian's libbullet-dev \
              (scripts/setup.sh does), or point LIMBIC_BULLET_INCLUDE at them"

@@ -258,3 +258,48 @@ pub fn print_decisions(rows: &[DecisionRow]) {
         );
     }
 }
+
+/// The plant's own speed: wall time of one control period (seeded random actions, resets
+/// every episode) and the physics steps per second that makes.
+pub struct PlantRow {
+    pub control_step_us: f64,
+    pub physics_steps: usize,
+    pub physics_steps_per_second: f64,
+}
+
+pub fn plant_rate(
+    plant: &mut dyn crate::plant::Plant,
+    quick: bool,
+) -> Result<PlantRow, crate::jobs::JobError> {
+    let task = plant.task().clone();
+    let mut rng = Rng::seed_from_u64(99);
+    let mut u = vec![0.0; task.action_dim()];
+    let episodes = if quick { 2 } else { 10 };
+    let mut samples = Vec::new();
+    for ep in 0..episodes {
+        plant.reset(ep as u64);
+        let t = Instant::now();
+        for _ in 0..task.episode_steps {
+            for (k, a) in u.iter_mut().enumerate() {
+                *a = rng.uniform_in(task.action[k].min, task.action[k].max) * 0.3;
+            }
+            plant.step(&u)?;
+        }
+        samples.push(t.elapsed().as_secs_f64() / task.episode_steps as f64);
+    }
+    samples.sort_by(f64::total_cmp);
+    let per_step = samples[samples.len() / 2];
+    let n = plant.physics_steps_per_control();
+    Ok(PlantRow {
+        control_step_us: per_step * 1e6,
+        physics_steps: n,
+        physics_steps_per_second: n as f64 / per_step,
+    })
+}
+
+pub fn print_plant(task: &str, r: &PlantRow) {
+    println!(
+        "plant {task}: {:.1} µs per control period ({} physics steps): {:.0} physics steps/s",
+        r.control_step_us, r.physics_steps, r.physics_steps_per_second
+    );
+}

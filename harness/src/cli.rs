@@ -85,8 +85,10 @@ pub enum Command {
         #[command(subcommand)]
         command: FmuCommand,
     },
-    /// Rerun one of the paper's experiments: `fear-conditioning` (Fig. 5), `--figure 7` (ilqr
-    /// and mb with H = 0, 2, 4, 6), `--figure 8` (mf, mb, emotion), `--figure 9` (emotion traces).
+    /// Rerun one of the paper's experiments: `fear-conditioning` (Fig. 5), or `--figure N` as
+    /// the task file defines it (cart-pole: 7 ilqr and mb with H = 0, 2, 4, 6; 8 mf, mb,
+    /// emotion; 9 emotion traces. jaco: 11 ilqr and mb with H = 2, 4, 6; 12 mf, mb H = 4,
+    /// emotion; 13 emotion traces; 14 end-effector trajectories).
     Experiment {
         /// `fear-conditioning`, or leave out and give --figure.
         name: Option<String>,
@@ -303,10 +305,18 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 crate::fmu_build::build_controller_fmu(&task, &library, &out, state.as_deref())
                     .map_err(fmu_err)?;
             println!("wrote {}", path.display());
-            let plant_library = library.with_file_name(crate::fmu_build::PLANT_LIBRARY);
-            let path =
-                crate::fmu_build::build_plant_fmu(&task, &plant_library, &out).map_err(fmu_err)?;
-            println!("wrote {}", path.display());
+            // The plant FMU wraps the rapier cart-pole; the Bullet arm runs in the harness.
+            if task.plant.get("engine").and_then(|e| e.as_str()) == Some("rapier2d-f64") {
+                let plant_library = library.with_file_name(crate::fmu_build::PLANT_LIBRARY);
+                let path = crate::fmu_build::build_plant_fmu(&task, &plant_library, &out)
+                    .map_err(fmu_err)?;
+                println!("wrote {}", path.display());
+            } else {
+                println!(
+                    "no plant FMU for {}: its plant runs in the harness (`limbic run --task {}`)",
+                    task.name, task.name
+                );
+            }
             Ok(())
         }
         Command::Experiment {
@@ -318,48 +328,56 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             threads,
             out,
         } => {
-            match (name.as_deref(), figure) {
+            let task = tasks::load(&task)?;
+            let number = match (name.as_deref(), figure) {
                 (Some("fear-conditioning"), None) | (None, Some(5)) => {
                     crate::jobs::experiment::run_fear_conditioning(&out)?;
-                    println!("wrote {}/fear_conditioning.svg and fear_conditioning.json", out.display());
-                    return Ok(());
-                }
-                (None, Some(7 | 8)) => {}
-                (None, Some(9)) => {
-                    let task = tasks::load(&task)?;
-                    let shown = crate::jobs::experiment::run_figure9(&task, 0, episodes, &out)?;
                     println!(
-                        "wrote {}/figure9.svg (episodes {shown:?}), report.json, traces.json",
+                        "wrote {}/fear_conditioning.svg and fear_conditioning.json",
                         out.display()
                     );
                     return Ok(());
                 }
+                (None, Some(n)) => n,
                 _ => {
-                    return Err(JobError::Usage(
-                        "choose `limbic experiment fear-conditioning` or `limbic experiment --figure 7|8|9`".into(),
-                    ))
+                    let known = crate::jobs::experiment::figure_numbers(&task);
+                    return Err(JobError::Usage(format!(
+                        "choose `limbic experiment fear-conditioning` or `limbic experiment --task {} --figure N` with N one of {known:?}",
+                        task.name
+                    )));
                 }
-            }
-            let task = tasks::load(&task)?;
+            };
             if seeds == 0 || episodes == 0 {
                 return Err(JobError::Usage(
                     "--seeds and --episodes must be positive".into(),
                 ));
             }
-            let r = crate::jobs::experiment::run_figure(
-                &task,
-                figure.unwrap_or(7),
-                seeds,
-                episodes,
-                threads,
-                &out,
-            )?;
-            print!("{}", crate::jobs::experiment::table(&r));
-            println!(
-                "wrote {0}/figure{1}.svg, figure{1}.json, figure{1}.md and one folder per run",
-                out.display(),
-                figure.unwrap_or(7)
-            );
+            use crate::jobs::experiment::{run_figure, table, FigureOutcome};
+            match run_figure(&task, number, seeds, episodes, threads, &out)? {
+                FigureOutcome::Returns(r) => {
+                    print!("{}", table(&r));
+                    println!(
+                        "wrote {0}/figure{number}.svg, figure{number}.json, figure{number}.md and one folder per run",
+                        out.display()
+                    );
+                }
+                FigureOutcome::Traces(shown) => println!(
+                    "wrote {}/figure{number}.svg (episodes {shown:?} of the seed-0 emotion run)",
+                    out.display()
+                ),
+                FigureOutcome::Trajectories(finals) => {
+                    for (method, d) in finals {
+                        println!(
+                            "{method}: last episode ends {:.1} cm from the goal",
+                            d * 100.0
+                        );
+                    }
+                    println!(
+                        "wrote {0}/figure{number}.svg and figure{number}.json",
+                        out.display()
+                    );
+                }
+            }
             Ok(())
         }
         Command::Bench {
@@ -372,8 +390,13 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             crate::bench::print_table(&crate::bench::run(&task, quick));
             println!();
             crate::bench_fmi::print(&crate::bench_fmi::run(&task, quick)?);
+            let mut plant = plant_for(task.clone())?;
+            println!();
+            crate::bench::print_plant(
+                &task.name,
+                &crate::bench::plant_rate(plant.as_mut(), quick)?,
+            );
             if learn_episodes > 0 && !horizons.is_empty() {
-                let mut plant = plant_for(task)?;
                 println!();
                 crate::bench::print_decisions(&crate::bench::decisions(
                     plant.as_mut(),

@@ -37,7 +37,10 @@ fn bullet_end_effector_matches_dh_forward_kinematics() {
         assert!(r.q == q, "Bullet reports the joint angles it was given");
     }
     println!("worst end-effector difference {worst:.2e} m, hand axis {worst_axis:.2e}");
-    assert!(worst < 1e-9, "Bullet and the DH chain differ by {worst:e} m");
+    assert!(
+        worst < 1e-9,
+        "Bullet and the DH chain differ by {worst:e} m"
+    );
     assert!(worst_axis < 1e-9);
 }
 
@@ -53,7 +56,10 @@ fn home_pose_is_kinovas_published_home_position() {
     // the lengths along the vertical.
     let candle = [0.0, 180f64.to_radians(), 180f64.to_radians(), 0.0, 0.0, 0.0];
     let c = kin.end_effector(&candle) - Vector3::from(arm.params().base_position);
-    assert!(c.z > 1.15 && c.x.abs() < 1e-9, "candle end-effector at {c:?}");
+    assert!(
+        c.z > 1.15 && c.x.abs() < 1e-9,
+        "candle end-effector at {c:?}"
+    );
 }
 
 #[test]
@@ -73,7 +79,11 @@ fn jacobian_and_gravity_torques_match_finite_differences() {
             let dp = (kin.end_effector(&qp) - kin.end_effector(&qm)) / (2.0 * h);
             assert!((dp - j.column(i)).norm() < 1e-8, "Jacobian column {i}");
             let dv = (kin.potential_energy(&qp) - kin.potential_energy(&qm)) / (2.0 * h);
-            assert!((dv - g[i]).abs() < 1e-7, "gravity torque {i}: {} vs {dv}", g[i]);
+            assert!(
+                (dv - g[i]).abs() < 1e-7,
+                "gravity torque {i}: {} vs {dv}",
+                g[i]
+            );
         }
     }
 }
@@ -94,12 +104,27 @@ fn gravity_compensation_from_the_rust_statics_holds_the_bullet_arm_still() {
     let drift = (Vector3::from(arm.reading().end_effector) - p0).norm();
     println!("end-effector drift in 1 s under gravity compensation: {drift:.2e} m");
     assert!(drift < 1e-3, "drifted {drift} m");
-    // Without it the arm falls.
+    // Without it the arm falls (slowly: the joints' friction brakes it).
     arm.set_state(&q0, &[0.0; JOINTS]).unwrap();
-    arm.apply_torques(&[0.0; JOINTS], 1000).unwrap();
+    arm.apply_torques(&[0.0; JOINTS], 3000).unwrap();
     let fall = p0.z - arm.reading().end_effector[2];
-    println!("end-effector fall in 1 s with zero torque: {fall:.3} m");
-    assert!(fall > 0.1, "fell only {fall} m");
+    println!("end-effector fall in 3 s with zero torque: {fall:.3} m");
+    assert!(fall > 0.15, "fell only {fall} m");
+}
+
+#[test]
+fn a_zero_command_holds_the_arm_in_kinovas_torque_mode() {
+    // The plant adds gravity compensation to the command, as the arm's torque mode does.
+    let mut arm = arm();
+    assert!(arm.params().gravity_compensation);
+    arm.reset(4);
+    let p0 = Vector3::from(arm.reading().end_effector);
+    for _ in 0..arm.task().episode_steps {
+        arm.step(&[0.0; JOINTS]).unwrap();
+    }
+    let drift = (Vector3::from(arm.reading().end_effector) - p0).norm();
+    println!("end-effector drift over an episode with zero commands: {drift:.2e} m");
+    assert!(drift < 1e-6, "drifted {drift} m");
 }
 
 #[test]
@@ -162,10 +187,16 @@ fn clamped_pd_with_gravity_compensation_reaches_the_goal() {
     arm.reset(0);
     let goal = Vector3::from(arm.params().goal);
     let target = inverse_kinematics(&kin, arm.reading().q, goal);
-    assert!((kin.end_effector(&target) - goal).norm() < 1e-9, "IK converged");
+    assert!(
+        (kin.end_effector(&target) - goal).norm() < 1e-9,
+        "IK converged"
+    );
     for i in 0..JOINTS {
         if let Some((lo, hi)) = arm.params().limits(i) {
-            assert!(target[i] > lo && target[i] < hi, "IK solution inside joint {i}'s range");
+            assert!(
+                target[i] > lo && target[i] < hi,
+                "IK solution inside joint {i}'s range"
+            );
         }
     }
     let kp = [60.0, 60.0, 60.0, 8.0, 8.0, 8.0];
@@ -186,7 +217,11 @@ fn clamped_pd_with_gravity_compensation_reaches_the_goal() {
         arm.apply_torques(&tau, 1).unwrap();
         distance = arm.distance_to_goal();
         if step % 1000 == 999 {
-            println!("t = {:.1} s: distance {:.5} m", (step + 1) as f64 * 1e-3, distance);
+            println!(
+                "t = {:.1} s: distance {:.5} m",
+                (step + 1) as f64 * 1e-3,
+                distance
+            );
         }
     }
     println!("{saturated} joint-steps saturated at the peak torque");
@@ -195,7 +230,10 @@ fn clamped_pd_with_gravity_compensation_reaches_the_goal() {
     let mut obs = vec![0.0; 21];
     arm.observe(&mut obs);
     let observed = (Vector3::new(obs[12], obs[13], obs[14]) - goal).norm();
-    assert!((observed - distance).abs() < 1e-12, "the observation holds the end-effector");
+    assert!(
+        (observed - distance).abs() < 1e-12,
+        "the observation holds the end-effector"
+    );
 }
 
 #[test]
@@ -214,7 +252,11 @@ fn observation_layout_and_end_effector_velocity() {
     let dt = arm.params().physics_dt;
     for k in 0..3 {
         let fd = (b[12 + k] - a[12 + k]) / dt;
-        assert!((fd - a[15 + k]).abs() < 0.02 * (1.0 + a[15 + k].abs()), "v{k}: {fd} vs {}", a[15 + k]);
+        assert!(
+            (fd - a[15 + k]).abs() < 0.02 * (1.0 + a[15 + k].abs()),
+            "v{k}: {fd} vs {}",
+            a[15 + k]
+        );
     }
     assert!(a[..6] == r.q && a[6..12] == r.qd);
     let axis = (a[18] * a[18] + a[19] * a[19] + a[20] * a[20]).sqrt();
@@ -250,7 +292,10 @@ fn bad_actions_are_refused() {
     arm.reset(0);
     assert!(matches!(
         arm.step(&[0.0; 5]),
-        Err(PlantError::ActionSize { expected: 6, got: 5 })
+        Err(PlantError::ActionSize {
+            expected: 6,
+            got: 5
+        })
     ));
     assert!(matches!(
         arm.step(&[0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0]),

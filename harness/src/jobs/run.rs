@@ -3,6 +3,7 @@
 //! ensemble, then critic and actor). Writes `report.json` and `learning_curve.svg`.
 
 use super::controller::{InProcess, LoopController};
+use super::solved::SolvedJudge;
 use super::{io_error, JobError};
 use crate::master::cosim::FmuController;
 use crate::plant::Plant;
@@ -10,7 +11,6 @@ use crate::plot::{Figure, Panel, BLUE, GREY, ORANGE, RED};
 use limbic::agent::{AgentError, Method};
 use limbic::persist::write_atomic;
 use limbic::Rng;
-use super::solved::SolvedJudge;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::time::Instant;
@@ -70,13 +70,21 @@ pub struct EpisodeReport {
 }
 
 /// Per-step emotion traces of one episode (written to `traces.json`).
-#[derive(Debug, Clone, Default, Serialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct EmotionTrace {
     pub episode: usize,
     pub emotion: Vec<f64>,
     pub horizon: Vec<usize>,
     pub spe: Vec<f64>,
     pub rpe: Vec<f64>,
+}
+
+/// The observations of a run's last episode, from the first to the last (steps + 1 of them);
+/// written to `last_episode.json` (the trajectory figures draw them).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+pub struct EpisodePath {
+    pub episode: usize,
+    pub observations: Vec<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -137,9 +145,13 @@ pub fn run_with_traces(
     let mut traces: Vec<EmotionTrace> = Vec::new();
     let mut obs = vec![0.0; d];
     let mut next = vec![0.0; d];
+    let mut path = EpisodePath::default();
     for index in 0..options.episodes {
         plant.reset(seeds.next_u64());
         plant.observe(&mut obs);
+        path.episode = index;
+        path.observations.clear();
+        path.observations.push(obs.clone());
         judge.start_episode();
         let mut times = Vec::with_capacity(steps);
         let (mut horizon_sum, mut iterations) = (0.0, 0.0);
@@ -152,6 +164,7 @@ pub fn run_with_traces(
             plant.step(&decision.action)?;
             plant.observe(&mut next);
             judge.observe(&next, plant.touched_limit());
+            path.observations.push(next.clone());
             times.push(decision.seconds * 1e6);
             horizon_sum += decision.horizon as f64;
             if let Some((e, spe, rpe)) = decision.emotion {
@@ -246,6 +259,8 @@ pub fn run_with_traces(
         let json = serde_json::to_string(&traces).expect("traces serialise");
         write_atomic(&out.join("traces.json"), json.as_bytes())?;
     }
+    let json = serde_json::to_string(&path).expect("path serialises");
+    write_atomic(&out.join("last_episode.json"), json.as_bytes())?;
     Ok((report, traces))
 }
 

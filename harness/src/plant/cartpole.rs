@@ -159,6 +159,10 @@ impl Plant for CartPole {
         self.touched_limit
     }
 
+    fn physics_steps_per_control(&self) -> usize {
+        self.params.substeps
+    }
+
     fn reset(&mut self, seed: u64) {
         let mut rng = Rng::seed_from_u64(seed);
         let mut s = [0.0; 4];

@@ -44,6 +44,11 @@ pub trait Plant {
     /// Apply `action` (clamped into the task's action box) for one control period.
     fn step(&mut self, action: &[f64]) -> Result<(), PlantError>;
 
+    /// Physics-engine steps in one control period (for the plant benchmark).
+    fn physics_steps_per_control(&self) -> usize {
+        1
+    }
+
     fn observation_dim(&self) -> usize {
         self.task().state_dim()
     }

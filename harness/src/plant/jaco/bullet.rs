@@ -94,7 +94,8 @@ impl BulletArm {
                     axis: [f.axis.x, f.axis.y, f.axis.z],
                     mass: l.mass,
                     com: l.com,
-                    inertia: l.inertia,
+                    // The joint axis is the link frame's ±z (`joint_frames`).
+                    inertia: [l.inertia[0], l.inertia[1], l.inertia[2] + l.armature],
                     lower,
                     upper,
                     damping: l.damping,

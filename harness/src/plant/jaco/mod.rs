@@ -9,6 +9,8 @@
 //! angles and velocities are read from Bullet; the velocity and axis are computed from them
 //! with the arm's DH kinematics. The action is six torque commands in [−1, 1], times each
 //! joint's peak torque, held for one control period (`control_dt / physics_dt` Bullet steps).
+//! As in Kinova's torque-control mode, the arm adds gravity compensation to the command
+//! (`gravity_compensation` in the model file): a zero command holds the arm where it is.
 
 pub mod bullet;
 pub mod kinematics;
@@ -154,11 +156,28 @@ impl Plant for JacoArm {
     fn step(&mut self, action: &[f64]) -> Result<(), PlantError> {
         let mut u = [0.0; JOINTS];
         clamp_action(&self.task, action, &mut u)?;
-        let torque: [f64; JOINTS] = std::array::from_fn(|i| u[i] * self.params.links[i].peak_torque);
-        self.apply_torques(&torque, self.substeps)
+        let peak: [f64; JOINTS] = std::array::from_fn(|i| self.params.links[i].peak_torque);
+        let command: [f64; JOINTS] = std::array::from_fn(|i| u[i] * peak[i]);
+        if !self.params.gravity_compensation {
+            return self.apply_torques(&command, self.substeps);
+        }
+        let mut touched = false;
+        for _ in 0..self.substeps {
+            let g = self.kinematics.gravity_torque(&self.arm.read().q);
+            let torque: [f64; JOINTS] =
+                std::array::from_fn(|i| (command[i] + g[i]).clamp(-peak[i], peak[i]));
+            self.apply_torques(&torque, 1)?;
+            touched |= self.touched_limit;
+        }
+        self.touched_limit = touched;
+        Ok(())
     }
 
     fn touched_limit(&self) -> bool {
         self.touched_limit
+    }
+
+    fn physics_steps_per_control(&self) -> usize {
+        self.substeps
     }
 }

@@ -42,6 +42,11 @@ pub struct LinkParams {
     pub peak_torque: f64,
     /// Viscous joint friction, N·m·s/rad.
     pub damping: f64,
+    /// The motor's rotor inertia reflected through the gearbox (N²·J_rotor), kg·m². Bullet's
+    /// multibody has no joint armature, so it is added to the link's moment about its joint
+    /// axis (the link frame's z): the joint sees it exactly, upstream joints see it too (a
+    /// slight overstatement of their inertia).
+    pub armature: f64,
     pub collider_radius: f64,
     /// θᵢ (DH) = dh_sign · qᵢ (Kinova) + dh_offset.
     pub dh_sign: f64,
@@ -62,6 +67,10 @@ pub struct JacoParams {
     pub gravity: [f64; 3],
     /// Bullet's fixed step, s; the control period must be a whole number of them.
     pub physics_dt: f64,
+    /// Kinova's torque-control mode: the arm's firmware adds the torques that hold the arm
+    /// against gravity (from its own model; here the Rust statics of this file, recomputed
+    /// every physics step) to the commanded ones, and the sum is limited to the peak torques.
+    pub gravity_compensation: bool,
     pub links: Vec<LinkParams>,
     /// Mean initial joint angles (Kinova's home pose), rad; the arm starts at rest.
     pub start_pose: [f64; JOINTS],
@@ -146,7 +155,9 @@ impl JacoParams {
             if let Some([lo, hi]) = l.limits_deg {
                 lc.all_finite("limits_deg", &[lo, hi])?;
                 if lo >= hi {
-                    return Err(lc.fail("limits_deg", format!("lower {lo} must be below upper {hi}")));
+                    return Err(
+                        lc.fail("limits_deg", format!("lower {lo} must be below upper {hi}"))
+                    );
                 }
                 let q = self.start_pose[i].to_degrees();
                 if q <= lo || q >= hi {
@@ -158,6 +169,7 @@ impl JacoParams {
             }
             lc.in_range("peak_torque", l.peak_torque, 1e-3, 1e4)?;
             lc.in_range("damping", l.damping, 0.0, 1e3)?;
+            lc.in_range("armature", l.armature, 0.0, 100.0)?;
             lc.in_range("collider_radius", l.collider_radius, 1e-4, 1.0)?;
             if l.dh_sign != 1.0 && l.dh_sign != -1.0 {
                 return Err(lc.fail("dh_sign", "must be 1 or -1"));

@@ -1,0 +1,175 @@
+//! `limbic experiment`: the paper's experiments. `fear-conditioning` is Fig. 5; `--figure N`
+//! runs the figure that the task file defines under `experiments.figures` (the cart-pole's
+//! Figs. 7–9, the Jaco arm's Figs. 11–14; see [`figures`]): returns of several methods over
+//! seeds, emotion traces of one run, or end-effector trajectories.
+//!
+//! Every run lives in `OUT/<method>_h<H>/seed<S>/` and is reused when a finished run with the
+//! same configuration is there: runs are deterministic, so figures sharing runs (Fig. 12's
+//! emotion run is Fig. 13's and Fig. 14's) and interrupted experiments cost nothing twice.
+//! Runs are spread over threads without changing any result.
+
+pub mod fear;
+pub mod figures;
+pub mod returns;
+pub mod traces;
+pub mod trajectories;
+
+pub use fear::run_fear_conditioning;
+pub use figures::{figure_numbers, figure_spec, FigureSpec};
+pub use returns::{table, ExperimentReport, MethodSummary};
+
+use super::run::{run, Backend, RunOptions, RunReport};
+use super::JobError;
+use limbic::agent::Method;
+use limbic::task::TaskConfig;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The report of a finished run in `dir` if it was made with this configuration.
+fn previous_run(dir: &Path, task: &TaskConfig, options: &RunOptions) -> Option<RunReport> {
+    let text = std::fs::read_to_string(dir.join("report.json")).ok()?;
+    let r: RunReport = serde_json::from_str(&text).ok()?;
+    let same = r.task == task.name
+        && r.seed == options.seed
+        && r.episodes.len() == options.episodes
+        && r.configuration["controller"] == serde_json::to_value(&task.controller).ok()?
+        && r.configuration["dynamics"] == serde_json::to_value(&task.dynamics).ok()?
+        && r.configuration["method"] == serde_json::to_value(options.method).ok()?;
+    same.then_some(r)
+}
+
+/// Where the run of `method` with `seed` lives under `out`.
+pub fn run_dir(out: &Path, method: &Method, seed: u64) -> PathBuf {
+    out.join(format!("{}_h{}", method.name(), method.horizon()))
+        .join(format!("seed{seed}"))
+}
+
+pub fn label(m: &Method) -> String {
+    match m {
+        Method::Ilqr { horizon } => format!("iLQR (H = {horizon})"),
+        Method::Mb { horizon: 0 } => "MF (H = 0, GAC)".into(),
+        Method::Mb { horizon } => format!("MB (H = {horizon})"),
+        Method::Emotion => "emotion-modulated".into(),
+    }
+}
+
+/// Run (or reuse) every (method, seed) pair on `threads` threads; results in job order.
+fn run_all(
+    task: &TaskConfig,
+    jobs: &[(Method, u64)],
+    episodes: usize,
+    threads: usize,
+    out: &Path,
+) -> Result<Vec<RunReport>, JobError> {
+    let queue = Mutex::new(jobs.iter().copied().enumerate());
+    let results: Mutex<Vec<(usize, RunReport)>> = Mutex::new(Vec::new());
+    let failure: Mutex<Option<JobError>> = Mutex::new(None);
+    std::thread::scope(|scope| {
+        for _ in 0..threads.max(1) {
+            scope.spawn(|| loop {
+                let Some((k, (method, seed))) = queue.lock().expect("queue").next() else {
+                    break;
+                };
+                let dir = run_dir(out, &method, seed);
+                let options = RunOptions {
+                    method,
+                    episodes,
+                    seed,
+                    quiet: true,
+                    stop_when_solved: false,
+                    backend: Backend::InProcess,
+                };
+                let outcome = match previous_run(&dir, task, &options) {
+                    Some(r) => Ok(r),
+                    None => crate::cli::plant_for(task.clone())
+                        .and_then(|mut plant| run(plant.as_mut(), &options, &dir)),
+                };
+                match outcome {
+                    Ok(r) => {
+                        let last = r.episodes.last();
+                        println!(
+                            "{:<18} seed {seed}: first solved {:>4}, final return {:>8.1}{}, decision median {:>8.0} µs",
+                            label(&method),
+                            r.first_solved_episode.map_or("—".to_string(), |e| (e + 1).to_string()),
+                            last.map_or(f64::NAN, |e| e.total_reward),
+                            last.and_then(|e| e.final_distance)
+                                .map_or(String::new(), |d| format!(", final distance {:.1} cm", d * 100.0)),
+                            last.map_or(f64::NAN, |e| e.decision_us_median),
+                        );
+                        results.lock().expect("results").push((k, r));
+                    }
+                    Err(e) => {
+                        *failure.lock().expect("failure") = Some(e);
+                        break;
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = failure.into_inner().expect("failure") {
+        return Err(e);
+    }
+    let mut results = results.into_inner().expect("results");
+    results.sort_by_key(|(k, _)| *k);
+    Ok(results.into_iter().map(|(_, r)| r).collect())
+}
+
+/// What `limbic experiment --figure N` made, for the command line to report.
+pub enum FigureOutcome {
+    Returns(ExperimentReport),
+    /// The 1-based episodes shown.
+    Traces(Vec<usize>),
+    /// Per method, the final distance of the point to the goal, m.
+    Trajectories(Vec<(String, f64)>),
+}
+
+/// Run figure `number` of `task` into `out` (`seeds` applies to return figures; the others
+/// draw seed 0).
+pub fn run_figure(
+    task: &TaskConfig,
+    number: u32,
+    seeds: usize,
+    episodes: usize,
+    threads: usize,
+    out: &Path,
+) -> Result<FigureOutcome, JobError> {
+    std::fs::create_dir_all(out).map_err(super::io_error(out))?;
+    match figure_spec(task, number)? {
+        FigureSpec::Returns { caption, methods } => {
+            let jobs: Vec<(Method, u64)> = methods
+                .iter()
+                .flat_map(|&m| (0..seeds as u64).map(move |s| (m, s)))
+                .collect();
+            let runs = run_all(task, &jobs, episodes, threads, out)?;
+            let per_method: Vec<Vec<RunReport>> = runs.chunks(seeds).map(|c| c.to_vec()).collect();
+            let report =
+                returns::summarise(task, number, &caption, &methods, &per_method, episodes);
+            returns::write(&report, out)?;
+            Ok(FigureOutcome::Returns(report))
+        }
+        FigureSpec::EmotionTraces {
+            caption,
+            episodes: wanted,
+        } => {
+            let runs = run_all(task, &[(Method::Emotion, 0)], episodes, threads, out)?;
+            let dir = run_dir(out, &Method::Emotion, 0);
+            let shown = traces::draw(task, number, &caption, &runs[0], &dir, &wanted, out)?;
+            Ok(FigureOutcome::Traces(shown))
+        }
+        FigureSpec::Trajectories {
+            caption,
+            methods,
+            position,
+            goal,
+        } => {
+            let jobs: Vec<(Method, u64)> = methods.iter().map(|&m| (m, 0)).collect();
+            run_all(task, &jobs, episodes, threads, out)?;
+            let dirs: Vec<(String, PathBuf)> = methods
+                .iter()
+                .map(|m| (label(m), run_dir(out, m, 0)))
+                .collect();
+            let finals = trajectories::draw(task, number, &caption, &dirs, &position, goal, out)?;
+            Ok(FigureOutcome::Trajectories(finals))
+        }
+    }
+}

@@ -1,0 +1,248 @@
+//! Return figures (Figs. 7, 8, 11, 12): the return per episode of each method, mean ± std over
+//! seeds, and the table of episodes to first solve, final return (and, for reaching tasks,
+//! final distance) and decision time.
+
+use super::super::{io_error, JobError};
+use super::label;
+use crate::jobs::run::RunReport;
+use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
+use limbic::agent::Method;
+use limbic::persist::write_atomic;
+use limbic::task::TaskConfig;
+use serde::Serialize;
+use std::path::Path;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct MethodSummary {
+    pub method: String,
+    pub horizon: usize,
+    /// Per seed: the first solved episode (1-based), if any.
+    pub first_solved: Vec<Option<usize>>,
+    /// Mean and std over seeds of the mean return of the last 5 episodes.
+    pub final_return_mean: f64,
+    pub final_return_std: f64,
+    /// Median over all decisions' per-episode medians, and the largest per-episode p99 (µs).
+    pub decision_us_median: f64,
+    pub decision_us_p99: f64,
+    pub return_mean: Vec<f64>,
+    pub return_std: Vec<f64>,
+    /// Reaching tasks: mean and std over seeds of the mean final distance (m) of the last 5
+    /// episodes, and of the final distance per episode.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_distance: Option<(f64, f64)>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub distance_mean: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ExperimentReport {
+    pub figure: u32,
+    pub caption: String,
+    pub task: String,
+    pub seeds: usize,
+    pub episodes: usize,
+    pub methods: Vec<MethodSummary>,
+}
+
+fn mean_std(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    (
+        m,
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt(),
+    )
+}
+
+/// Mean over the last 5 episodes (fewer in short runs) of a per-episode quantity.
+fn tail_mean(r: &RunReport, f: impl Fn(&crate::jobs::run::EpisodeReport) -> f64) -> f64 {
+    let tail = &r.episodes[r.episodes.len().saturating_sub(5)..];
+    tail.iter().map(f).sum::<f64>() / tail.len() as f64
+}
+
+/// `runs[i]` holds the runs (one per seed) of `methods[i]`.
+pub fn summarise(
+    task: &TaskConfig,
+    number: u32,
+    caption: &str,
+    methods: &[Method],
+    runs: &[Vec<RunReport>],
+    episodes: usize,
+) -> ExperimentReport {
+    let mut summaries = Vec::new();
+    for (method, runs) in methods.iter().zip(runs) {
+        let (mut return_mean, mut return_std, mut distance_mean) =
+            (Vec::new(), Vec::new(), Vec::new());
+        let reaching = runs
+            .iter()
+            .all(|r| r.episodes.iter().all(|e| e.final_distance.is_some()));
+        for e in 0..episodes {
+            let v: Vec<f64> = runs.iter().map(|r| r.episodes[e].total_reward).collect();
+            let (m, s) = mean_std(&v);
+            return_mean.push(m);
+            return_std.push(s);
+            if reaching {
+                let d: Vec<f64> = runs
+                    .iter()
+                    .filter_map(|r| r.episodes[e].final_distance)
+                    .collect();
+                distance_mean.push(mean_std(&d).0);
+            }
+        }
+        let finals: Vec<f64> = runs
+            .iter()
+            .map(|r| tail_mean(r, |e| e.total_reward))
+            .collect();
+        let (fm, fs) = mean_std(&finals);
+        let final_distance = reaching.then(|| {
+            let d: Vec<f64> = runs
+                .iter()
+                .map(|r| tail_mean(r, |e| e.final_distance.unwrap_or(f64::NAN)))
+                .collect();
+            mean_std(&d)
+        });
+        // Decision times of the episodes after the random warm-up.
+        let mut medians: Vec<f64> = runs
+            .iter()
+            .flat_map(|r| r.episodes.iter().skip(1).map(|e| e.decision_us_median))
+            .collect();
+        medians.sort_by(f64::total_cmp);
+        let p99 = runs
+            .iter()
+            .flat_map(|r| r.episodes.iter().skip(1).map(|e| e.decision_us_p99))
+            .fold(0.0, f64::max);
+        summaries.push(MethodSummary {
+            method: label(method),
+            horizon: method.horizon(),
+            first_solved: runs
+                .iter()
+                .map(|r| r.first_solved_episode.map(|e| e + 1))
+                .collect(),
+            final_return_mean: fm,
+            final_return_std: fs,
+            decision_us_median: medians.get(medians.len() / 2).copied().unwrap_or(f64::NAN),
+            decision_us_p99: p99,
+            return_mean,
+            return_std,
+            final_distance,
+            distance_mean,
+        });
+    }
+    ExperimentReport {
+        figure: number,
+        caption: caption.to_string(),
+        task: task.name.clone(),
+        seeds: runs.first().map_or(0, |r| r.len()),
+        episodes,
+        methods: summaries,
+    }
+}
+
+/// `figureN.json`, `figureN.svg` and `figureN.md` in `out`.
+pub fn write(report: &ExperimentReport, out: &Path) -> Result<(), JobError> {
+    let n = report.figure;
+    let json = serde_json::to_string_pretty(report).expect("report serialises");
+    write_atomic(&out.join(format!("figure{n}.json")), json.as_bytes())?;
+    figure(report)
+        .save(&out.join(format!("figure{n}.svg")))
+        .map_err(io_error(out))?;
+    std::fs::write(out.join(format!("figure{n}.md")), table(report)).map_err(io_error(out))?;
+    Ok(())
+}
+
+fn figure(r: &ExperimentReport) -> Figure {
+    let colours = [BLACK, BLUE, GREEN, ORANGE, RED];
+    let e: Vec<f64> = (1..=r.episodes).map(|k| k as f64).collect();
+    let mut p = Panel::new(
+        "return per episode (mean ± std over seeds)",
+        "episode",
+        "return",
+    );
+    for (m, c) in r.methods.iter().zip(colours) {
+        let lo = m
+            .return_mean
+            .iter()
+            .zip(&m.return_std)
+            .map(|(a, s)| a - s)
+            .collect();
+        let hi = m
+            .return_mean
+            .iter()
+            .zip(&m.return_std)
+            .map(|(a, s)| a + s)
+            .collect();
+        p = p.band("", e.clone(), lo, hi, c).line(
+            &m.method,
+            e.clone(),
+            m.return_mean.clone(),
+            c,
+            false,
+        );
+    }
+    let mut fig = Figure::new(
+        &format!(
+            "{} — Fig. {}: {} ({} seeds)",
+            r.task, r.figure, r.caption, r.seeds
+        ),
+        1,
+    )
+    .panel(p);
+    if r.methods.iter().all(|m| !m.distance_mean.is_empty()) {
+        let mut d = Panel::new(
+            "final distance to the goal (mean over seeds)",
+            "episode",
+            "distance [cm]",
+        );
+        for (m, c) in r.methods.iter().zip(colours) {
+            d = d.line(
+                &m.method,
+                e.clone(),
+                m.distance_mean.iter().map(|x| x * 100.0).collect(),
+                c,
+                false,
+            );
+        }
+        fig = fig.panel(d);
+    }
+    fig
+}
+
+/// The Markdown table of the summary (with a final-distance column for reaching tasks).
+pub fn table(r: &ExperimentReport) -> String {
+    let reaching = r.methods.iter().any(|m| m.final_distance.is_some());
+    let mut s = String::from(
+        "| method | first solved episode per seed | final return (last 5 episodes, mean ± std) |",
+    );
+    if reaching {
+        s += " final distance (last 5 episodes) |";
+    }
+    s += " decision median | decision p99 (worst episode) |\n|---|---|---|";
+    if reaching {
+        s += "---|";
+    }
+    s += "---:|---:|\n";
+    for m in &r.methods {
+        let solved: Vec<String> = m
+            .first_solved
+            .iter()
+            .map(|e| e.map_or("—".into(), |e| e.to_string()))
+            .collect();
+        s += &format!(
+            "| {} | {} | {:.1} ± {:.1} |",
+            m.method,
+            solved.join(", "),
+            m.final_return_mean,
+            m.final_return_std
+        );
+        if reaching {
+            s += &m.final_distance.map_or(" — |".to_string(), |(d, sd)| {
+                format!(" {:.1} ± {:.1} cm |", d * 100.0, sd * 100.0)
+            });
+        }
+        s += &format!(
+            " {:.2} ms | {:.2} ms |\n",
+            m.decision_us_median * 1e-3,
+            m.decision_us_p99 * 1e-3
+        );
+    }
+    s
+}

@@ -1,0 +1,174 @@
+//! Trajectory figures (Fig. 14): the path of the end-effector (three observation variables)
+//! during the last episode of each method's seed-0 run (`last_episode.json`), drawn in an
+//! oblique 3-D view with the bounding box for depth, and from above (x–y) and the side (x–z),
+//! with the goal marked.
+
+use super::super::{io_error, JobError};
+use crate::jobs::run::EpisodePath;
+use crate::plot::{Figure, Panel, BLACK, BLUE, GREY, ORANGE, RED};
+use limbic::task::TaskConfig;
+use std::path::{Path, PathBuf};
+
+/// The oblique projection of the 3-D view: azimuth 35°, elevation 25°.
+fn project(p: [f64; 3]) -> (f64, f64) {
+    let (sa, ca) = 35f64.to_radians().sin_cos();
+    let (se, ce) = 25f64.to_radians().sin_cos();
+    let u = ca * p[0] - sa * p[1];
+    let v = ce * p[2] + se * (sa * p[0] + ca * p[1]);
+    (u, v)
+}
+
+/// Draw `figureN.svg` and `figureN.json`; returns each method's final distance to the goal.
+pub fn draw(
+    task: &TaskConfig,
+    number: u32,
+    caption: &str,
+    runs: &[(String, PathBuf)],
+    position: &[String; 3],
+    goal: [f64; 3],
+    out: &Path,
+) -> Result<Vec<(String, f64)>, JobError> {
+    let index: Vec<usize> = position
+        .iter()
+        .map(|n| {
+            task.observation
+                .iter()
+                .position(|v| &v.name == n)
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut paths = Vec::new();
+    for (label, dir) in runs {
+        let file = dir.join("last_episode.json");
+        let text = std::fs::read_to_string(&file).map_err(io_error(&file))?;
+        let path: EpisodePath = serde_json::from_str(&text).map_err(|e| {
+            JobError::Usage(format!("{}: not an episode path ({e})", file.display()))
+        })?;
+        let points: Vec<[f64; 3]> = path
+            .observations
+            .iter()
+            .map(|o| [o[index[0]], o[index[1]], o[index[2]]])
+            .collect();
+        paths.push((label.clone(), path.episode, points));
+    }
+    let colours = [BLUE, RED, ORANGE, BLACK];
+    let (mut lo, mut hi) = (goal, goal);
+    for (_, _, pts) in &paths {
+        for p in pts {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+    }
+    let mut view = Panel::new("3-D (oblique view)", "", "");
+    // The bounding box's twelve edges, for depth.
+    for k in 0..3 {
+        for corner in 0..4 {
+            let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+            let mut p = lo;
+            if corner & 1 == 1 {
+                p[a] = hi[a];
+            }
+            if corner & 2 == 2 {
+                p[b] = hi[b];
+            }
+            let mut q = p;
+            q[k] = hi[k];
+            let (u0, v0) = project(p);
+            let (u1, v1) = project(q);
+            view = view.line("", vec![u0, u1], vec![v0, v1], GREY, true);
+        }
+    }
+    let mut top = Panel::new(
+        "from above",
+        &format!("{} [m]", position[0]),
+        &format!("{} [m]", position[1]),
+    );
+    let mut side = Panel::new(
+        "from the side",
+        &format!("{} [m]", position[0]),
+        &format!("{} [m]", position[2]),
+    );
+    let mut finals = Vec::new();
+    for ((label, episode, pts), c) in paths.iter().zip(colours) {
+        let name = format!("{label} (episode {})", episode + 1);
+        let (us, vs): (Vec<f64>, Vec<f64>) = pts.iter().map(|&p| project(p)).unzip();
+        view = view.line(&name, us, vs, c, false);
+        top = top.line(
+            &name,
+            pts.iter().map(|p| p[0]).collect(),
+            pts.iter().map(|p| p[1]).collect(),
+            c,
+            false,
+        );
+        side = side.line(
+            &name,
+            pts.iter().map(|p| p[0]).collect(),
+            pts.iter().map(|p| p[2]).collect(),
+            c,
+            false,
+        );
+        let end = pts.last().copied().unwrap_or(goal);
+        let d = (0..3)
+            .map(|k| (end[k] - goal[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        finals.push((label.clone(), d));
+    }
+    // The goal as a cross in each view.
+    let s = 0.01;
+    let (gu, gv) = project(goal);
+    view = view
+        .line("goal", vec![gu - s, gu + s], vec![gv, gv], BLACK, false)
+        .line("", vec![gu, gu], vec![gv - s, gv + s], BLACK, false);
+    top = top
+        .line(
+            "goal",
+            vec![goal[0] - s, goal[0] + s],
+            vec![goal[1], goal[1]],
+            BLACK,
+            false,
+        )
+        .line(
+            "",
+            vec![goal[0], goal[0]],
+            vec![goal[1] - s, goal[1] + s],
+            BLACK,
+            false,
+        );
+    side = side
+        .line(
+            "goal",
+            vec![goal[0] - s, goal[0] + s],
+            vec![goal[2], goal[2]],
+            BLACK,
+            false,
+        )
+        .line(
+            "",
+            vec![goal[0], goal[0]],
+            vec![goal[2] - s, goal[2] + s],
+            BLACK,
+            false,
+        );
+    Figure::new(&format!("{} — Fig. {number}: {caption}", task.name), 3)
+        .panel(view)
+        .panel(top)
+        .panel(side)
+        .save(&out.join(format!("figure{number}.svg")))
+        .map_err(io_error(out))?;
+    let json = serde_json::json!({
+        "figure": number,
+        "goal": goal,
+        "paths": paths.iter().map(|(l, e, p)| serde_json::json!({"method": l, "episode": e + 1, "points": p})).collect::<Vec<_>>(),
+        "final_distance": finals.iter().map(|(l, d)| serde_json::json!({"method": l, "distance": d})).collect::<Vec<_>>(),
+    });
+    limbic::persist::write_atomic(
+        &out.join(format!("figure{number}.json")),
+        serde_json::to_string_pretty(&json)
+            .expect("json")
+            .as_bytes(),
+    )?;
+    Ok(finals)
+}

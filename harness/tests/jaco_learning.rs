@@ -1,0 +1,61 @@
+//! The seeded learning test on the Bullet Jaco arm (shortened: 6 of the paper's 50
+//! episodes), with the controller driven through its FMU `limbic_jaco.fmu`.
+
+use limbic::agent::Method;
+use limbic_harness::jobs::run::{run, Backend, RunOptions};
+use limbic_harness::plant::JacoArm;
+use limbic_harness::tasks;
+use std::path::PathBuf;
+
+/// `mb` with H = 4 brings the end-effector closer to the goal over the episodes. Measured with
+/// seed 0 and the default configuration, final distance per episode: 54.2 cm (episode 1, the
+/// random warm-up), 79.4, 20.8, 16.0, 15.8, 9.3 cm; return −101.6, −176.6, −41.5, −19.8,
+/// −18.2, −13.3.
+#[test]
+fn mb_with_horizon_4_brings_the_end_effector_closer_to_the_goal() {
+    let task = tasks::load("jaco").unwrap();
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("jaco-learning-mb4");
+    let fmu =
+        limbic_harness::master::cosim::prepare_controller_fmu(&task, &out.join("fmu")).unwrap();
+    assert!(
+        fmu.join("binaries/linux64/limbic_jaco.so").exists(),
+        "the task's controller FMU is limbic_jaco"
+    );
+    let mut plant = JacoArm::new(task).unwrap();
+    let options = RunOptions {
+        method: Method::Mb { horizon: 4 },
+        episodes: 6,
+        seed: 0,
+        quiet: false,
+        stop_when_solved: false,
+        backend: Backend::Fmu(fmu),
+    };
+    let report = run(&mut plant, &options, &out).unwrap();
+    let d: Vec<f64> = report
+        .episodes
+        .iter()
+        .map(|e| e.final_distance.expect("a reaching task reports distances"))
+        .collect();
+    let r: Vec<f64> = report.episodes.iter().map(|e| e.total_reward).collect();
+    println!(
+        "final distances (cm): {:?}",
+        d.iter()
+            .map(|x| (x * 1000.0).round() / 10.0)
+            .collect::<Vec<_>>()
+    );
+    println!("returns: {r:?}");
+    let late = (d[4] + d[5]) / 2.0;
+    assert!(
+        late < 0.5 * d[0],
+        "episodes 5–6 end {:.1} cm from the goal, the random warm-up {:.1} cm",
+        late * 100.0,
+        d[0] * 100.0
+    );
+    // Returns are negative: the late ones are at least twice as good as the early ones.
+    assert!(
+        (r[4] + r[5]) / 2.0 > 0.5 * (r[0] + r[1]) / 2.0,
+        "returns did not improve"
+    );
+    assert!(report.episodes[1..].iter().all(|e| e.mean_horizon == 4.0));
+    assert!(out.join("last_episode.json").exists());
+}
