@@ -3,8 +3,10 @@
 # it is already there. Sourced by main.sh and test.sh.
 #
 # Needs the Rust toolchain that the machine ships (cargo, rustc; the crates come from crates.io
-# on the first build), and for the FMU tests: gcc/g++ and valgrind from Debian (the C host),
-# and fmpy from PyPI for the machine's python3 (the fmpy master loop and `fmpy validate`).
+# on the first build). From Debian: Bullet 3.24 (libbullet-dev, whose double-precision -float64
+# libraries simulate the Jaco arm; the harness builds its C++ shim with cc), and gcc/g++ and
+# valgrind for the FMU tests' C host. From PyPI: fmpy for the machine's python3 (the fmpy master
+# loop and `fmpy validate`).
 set -euo pipefail
 
 if ! command -v cargo >/dev/null 2>&1 && [ -x "$HOME/.cargo/bin/cargo" ]; then
@@ -16,7 +18,7 @@ if ! command -v cargo >/dev/null 2>&1; then
 fi
 
 # Debian packages needed by the build or the tests; installed only when missing.
-APT_PACKAGES=(gcc g++ valgrind)
+APT_PACKAGES=(gcc g++ valgrind libbullet-dev)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
     dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
