@@ -8,5 +8,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
-cargo build --release --workspace
+# The default members: everything but the torch backend, which needs libtorch (test.sh).
+cargo build --release
 target/release/limbic run --task cartpole --episodes 20 --seed 0 --out results/run "$@"

@@ -3,6 +3,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
+# libtorch for the torch backend (limbic-torch): installed once into .cache/, LIBTORCH exported.
+source scripts/torch.sh
 # Build every member first: the FMU tests package the shared libraries that the two cdylib
 # crates (fmu/, harness/plant-fmu/) produce.
 cargo build --release --workspace

@@ -96,6 +96,12 @@ impl ActorCritic {
         }
     }
 
+    /// The critic's network, the state normalisation, and the action box's centre and
+    /// half-width (its input is [(x − m)/s, (u − centre)/half]); for cross-checks.
+    pub fn critic_parts(&self) -> (&NativeNetwork, &Normalizer, &[f64], &[f64]) {
+        (&self.critic, &self.state_norm, &self.centre, &self.half)
+    }
+
     pub fn guide_variance(&self) -> f64 {
         self.config.guide_std * self.config.guide_std
     }

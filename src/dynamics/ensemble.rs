@@ -93,6 +93,17 @@ impl Ensemble {
     pub fn member_spec(&self) -> &MlpSpec {
         self.members[0].spec()
     }
+    /// The input (x, u) and output (Δx) normalisation the members see (for second backends and
+    /// cross-checks that rebuild μ̄ from the members).
+    pub fn normalizers(&self) -> (&Normalizer, &Normalizer) {
+        (&self.input_norm, &self.output_norm)
+    }
+
+    /// Member n's network (parameters and Adam state).
+    pub fn member(&self, n: usize) -> &NativeNetwork {
+        &self.members[n]
+    }
+
     /// All member parameters, member after member (the format of [`crate::nn::mlp`]).
     pub fn member_parameters(&self, n: usize) -> &[f64] {
         self.members[n].parameters()
