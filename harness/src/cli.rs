@@ -33,6 +33,11 @@ pub enum FmuCommand {
         /// A serialised FMU state for resources/initial_state.bin: instances start from it.
         #[arg(long)]
         state: Option<PathBuf>,
+        /// Networks in limbic's weight format (e.g. exported from PyTorch by
+        /// examples/export_torch_weights.py) for resources/weights.json: every new controller
+        /// of the FMU starts from them.
+        #[arg(long)]
+        weights: Option<PathBuf>,
     },
 }
 
@@ -288,6 +293,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     out,
                     library,
                     state,
+                    weights,
                 },
         } => {
             let task = tasks::load(&task)?;
@@ -300,10 +306,25 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 Some(p) => Some(std::fs::read(&p).map_err(crate::jobs::io_error(&p))?),
                 None => None,
             };
+            let weights = match weights {
+                Some(p) => {
+                    let text = std::fs::read_to_string(&p).map_err(crate::jobs::io_error(&p))?;
+                    Some(limbic::nn::interchange::WeightFile::from_json(
+                        &text,
+                        &p.display().to_string(),
+                    )?)
+                }
+                None => None,
+            };
             let fmu_err = |e: crate::fmu_build::BuildError| JobError::Fmu(e.to_string());
-            let path =
-                crate::fmu_build::build_controller_fmu(&task, &library, &out, state.as_deref())
-                    .map_err(fmu_err)?;
+            let path = crate::fmu_build::build_controller_fmu(
+                &task,
+                &library,
+                &out,
+                state.as_deref(),
+                weights.as_ref(),
+            )
+            .map_err(fmu_err)?;
             println!("wrote {}", path.display());
             // The plant FMU wraps the rapier cart-pole; the Bullet arm runs in the harness.
             if task.plant.get("engine").and_then(|e| e.as_str()) == Some("rapier2d-f64") {

@@ -6,6 +6,7 @@
 use limbic::fmi::description::{model_description, xml_escape, Description};
 use limbic::fmi::{Causality, Variable};
 use limbic::fmu::{ControllerFmu, INITIAL_STATE_FILE, TASK_FILE};
+use limbic::nn::interchange::WeightFile;
 use limbic::task::TaskConfig;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -27,6 +28,8 @@ pub enum BuildError {
          build it (`cargo build --release -p limbic-fmu`) or pass --library"
     )]
     NoLibrary { name: &'static str, exe: String },
+    #[error("weights: {0}")]
+    Weights(String),
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BuildError {
@@ -143,12 +146,14 @@ everything learned.</p>
 }
 
 /// Write `DIR/limbic_<task>.fmu` around the controller library `library`; `initial_state`
-/// (serialised FMU state bytes) makes instances start from it.
+/// (serialised FMU state bytes) makes instances start from it, `weights` (checked against the
+/// task's controller first) makes every new controller start from those networks.
 pub fn build_controller_fmu(
     task: &TaskConfig,
     library: &Path,
     out_dir: &Path,
     initial_state: Option<&[u8]>,
+    weights: Option<&WeightFile>,
 ) -> Result<PathBuf, BuildError> {
     let id = controller_identifier(task);
     let text = task_text(task);
@@ -175,6 +180,19 @@ pub fn build_controller_fmu(
         e.add(
             &format!("resources/{INITIAL_STATE_FILE}"),
             state.to_vec(),
+            0o644,
+        );
+    }
+    if let Some(w) = weights {
+        let method = task.controller.method;
+        let mut agent = limbic::agent::Agent::new(task, method, 0)
+            .map_err(|e| BuildError::Weights(e.to_string()))?;
+        agent
+            .import_weights(w, "--weights")
+            .map_err(|e| BuildError::Weights(e.to_string()))?;
+        e.add(
+            &format!("resources/{}", limbic::fmu::WEIGHTS_FILE),
+            w.to_json().into_bytes(),
             0o644,
         );
     }

@@ -151,9 +151,14 @@ fn an_fmu_built_with_a_state_starts_from_it() {
     let library_path =
         limbic_harness::fmu_build::locate_library(limbic_harness::fmu_build::CONTROLLER_LIBRARY)
             .unwrap();
-    let packed =
-        limbic_harness::fmu_build::build_controller_fmu(&task, &library_path, &dir, Some(&bytes))
-            .unwrap();
+    let packed = limbic_harness::fmu_build::build_controller_fmu(
+        &task,
+        &library_path,
+        &dir,
+        Some(&bytes),
+        None,
+    )
+    .unwrap();
     let pre = limbic_harness::master::unpack(&packed, &dir.join("unpacked")).unwrap();
     let lib2 = library(&pre);
     let mut b = slave(&lib2, &pre);

@@ -29,7 +29,7 @@ fn fmus(task: &TaskConfig, name: &str) -> (PathBuf, PathBuf) {
         plant.display()
     );
     (
-        build_controller_fmu(task, &controller, &dir, None).unwrap(),
+        build_controller_fmu(task, &controller, &dir, None, None).unwrap(),
         build_plant_fmu(task, &plant, &dir).unwrap(),
     )
 }

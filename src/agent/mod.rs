@@ -4,6 +4,7 @@
 
 mod config;
 mod snapshot;
+mod weights;
 
 pub use config::{ControllerConfig, Method};
 

@@ -8,6 +8,7 @@ mod normalizer;
 mod replay;
 mod rollout;
 mod training;
+mod weights;
 
 pub use config::{EnsembleConfig, Sampling, TrainingConfig};
 pub use ensemble::Ensemble;

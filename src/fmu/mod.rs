@@ -15,6 +15,7 @@ pub mod variables;
 
 use crate::agent::{Agent, Method};
 use crate::fmi::{FmuError, FmuModel, Logger, Variable};
+use crate::nn::interchange::WeightFile;
 use crate::task::TaskConfig;
 use std::path::Path;
 use variables::*;
@@ -23,6 +24,8 @@ use variables::*;
 pub const TASK_FILE: &str = "task.json";
 /// Name of an optional starting state (serialised FMU state) inside `resources/`.
 pub const INITIAL_STATE_FILE: &str = "initial_state.bin";
+/// Weights in limbic's shared format that every new agent of the FMU starts from.
+pub const WEIGHTS_FILE: &str = "weights.json";
 
 /// The GUID of a controller FMU for the task file `task_text`.
 pub fn guid(task_text: &str) -> String {
@@ -131,6 +134,9 @@ pub struct ControllerFmu {
     pending: Option<(Vec<f64>, Vec<f64>)>,
     /// The state to return to on `fmi2Reset` (from `resources/initial_state.bin`, if any).
     initial_state: Option<Vec<u8>>,
+    /// Networks every new agent starts from (`resources/weights.json`, if any: e.g. trained
+    /// in PyTorch; see `crate::nn::interchange`).
+    weights: Option<WeightFile>,
 }
 
 impl ControllerFmu {
@@ -152,6 +158,7 @@ impl ControllerFmu {
             agent: None,
             pending: None,
             initial_state: None,
+            weights: None,
             task,
         }
     }
@@ -184,6 +191,14 @@ impl ControllerFmu {
             log.event("a fixed parameter changed: starting an untrained controller");
         }
         let mut agent = build_agent(&self.task, &self.params)?;
+        if let Some(w) = &self.weights {
+            agent
+                .import_weights(w, &format!("resources/{WEIGHTS_FILE}"))
+                .map_err(|e| FmuError::new(e.to_string()))?;
+            log.event(&format!(
+                "the controller starts from resources/{WEIGHTS_FILE}"
+            ));
+        }
         agent.start_episode();
         self.agent = Some((agent, self.params));
         self.pending = None;
@@ -278,6 +293,18 @@ impl FmuModel for ControllerFmu {
                  resources/{TASK_FILE} are from different builds)",
                 model.guid
             )));
+        }
+        let weights = dir.join(WEIGHTS_FILE);
+        if weights.exists() {
+            let text = std::fs::read_to_string(&weights)
+                .map_err(|e| FmuError::new(format!("cannot read {}: {e}", weights.display())))?;
+            let w = WeightFile::from_json(&text, &weights.display().to_string())
+                .map_err(|e| FmuError::new(e.to_string()))?;
+            // Check it against the controller now, not at the first step.
+            build_agent(&model.task, &model.params)?
+                .import_weights(&w, &weights.display().to_string())
+                .map_err(|e| FmuError::new(e.to_string()))?;
+            model.weights = Some(w);
         }
         let initial = dir.join(INITIAL_STATE_FILE);
         if initial.exists() {
@@ -388,6 +415,7 @@ impl FmuModel for ControllerFmu {
         let initial = self.initial_state.take();
         let fresh = ControllerFmu {
             initial_state: None,
+            weights: self.weights.take(),
             ..ControllerFmu::new(self.task.clone(), "")
         };
         let guid = std::mem::take(&mut self.guid);

@@ -5,6 +5,7 @@ pub mod activation;
 pub mod adam;
 mod derivatives;
 pub mod fastexp;
+pub mod interchange;
 pub mod mlp;
 pub mod network;
 

@@ -10,6 +10,7 @@
 //! Everything is f64, as in the native backend. This crate is a workspace member that the
 //! controller FMU never links (`ldd` on the FMU shows the C runtime only).
 
+pub mod export;
 pub mod graph;
 pub mod mlp;
 

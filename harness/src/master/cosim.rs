@@ -154,7 +154,7 @@ pub fn prepare_controller_fmu(
 ) -> Result<std::path::PathBuf, JobError> {
     let library = crate::fmu_build::locate_library(crate::fmu_build::CONTROLLER_LIBRARY)
         .map_err(|e| JobError::Fmu(e.to_string()))?;
-    let fmu = crate::fmu_build::build_controller_fmu(task, &library, dir, None)
+    let fmu = crate::fmu_build::build_controller_fmu(task, &library, dir, None, None)
         .map_err(|e| JobError::Fmu(e.to_string()))?;
     let unpacked = dir.join("unpacked");
     if unpacked.exists() {
