@@ -48,4 +48,10 @@ fn main() {
     for lib in BULLET_LIBS {
         println!("cargo:rustc-link-lib=dylib={lib}");
     }
+
+    // With the `torch` feature: tch sets no rpath; write libtorch's folder into ours.
+    println!("cargo:rerun-if-env-changed=DEP_TCH_LIBTORCH_LIB");
+    if let Ok(lib) = std::env::var("DEP_TCH_LIBTORCH_LIB") {
+        println!("cargo:rustc-link-arg=-Wl,-rpath,{lib}");
+    }
 }

@@ -6,6 +6,7 @@ source scripts/setup.sh
 # libtorch for the torch backend (limbic-torch): installed once into .cache/, LIBTORCH exported.
 source scripts/torch.sh
 # Build every member first: the FMU tests package the shared libraries that the two cdylib
-# crates (fmu/, harness/plant-fmu/) produce.
-cargo build --release --workspace
-cargo test --release --workspace
+# crates (fmu/, harness/plant-fmu/) produce. The harness's `torch` feature adds
+# `limbic run --backend torch` (libtorch never reaches the FMU: a test checks its ldd).
+cargo build --release --workspace --features limbic-harness/torch
+cargo test --release --workspace --features limbic-harness/torch

@@ -84,6 +84,14 @@ pub enum Command {
         /// packages into OUT/fmu/ and drives through the FMI 2.0 functions by default).
         #[arg(long)]
         in_process: bool,
+        /// Who trains the networks: `native`, or `torch` (libtorch, in this process; needs a
+        /// build with `--features limbic-harness/torch`; writes OUT/weights.json, which
+        /// `limbic fmu build --weights` packages).
+        #[arg(long, default_value = "native")]
+        backend: String,
+        /// libtorch's device for `--backend torch`: cpu, cuda or cuda:N.
+        #[arg(long, default_value = "cpu")]
+        device: String,
     },
     /// Package FMUs: `limbic fmu build --task cartpole --out DIR`.
     Fmu {
@@ -241,10 +249,21 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             out,
             quiet,
             in_process,
+            backend,
+            device,
         } => {
             let task = tasks::load(&task)?;
             let method = method_for(&task, method, horizon)?;
-            let backend = if in_process {
+            let backend = if backend == "torch" {
+                println!(
+                    "controller: in this process, its networks trained by libtorch on {device}"
+                );
+                run_job::Backend::Torch { device }
+            } else if backend != "native" {
+                return Err(JobError::Usage(format!(
+                    "--backend {backend}: choose native or torch"
+                )));
+            } else if in_process {
                 run_job::Backend::InProcess
             } else {
                 let dir = crate::master::cosim::prepare_controller_fmu(&task, &out.join("fmu"))?;

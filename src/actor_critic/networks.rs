@@ -200,102 +200,185 @@ impl ActorCritic {
     /// `config.updates_per_episode` steps of eq (10) for the critic and eq (9) for the actor on
     /// minibatches drawn from `data`, each followed by the target critic's Polyak update.
     pub fn train(&mut self, data: &ReplayBuffer, rng: &mut Rng) -> TrainStats {
-        let (n, m) = (self.n, self.m);
-        let k = n + m;
-        let mut stats = TrainStats::default();
-        if data.is_empty() || self.config.updates_per_episode == 0 {
-            return stats;
-        }
-        let mut states = Vec::with_capacity(data.len() * n);
-        for t in data.iter() {
-            states.extend_from_slice(t.state);
-        }
-        self.state_norm = Normalizer::fit(&states, n);
-        let b = self.config.batch_size.min(data.len());
-        let gamma = self.config.discount;
-        let s = &mut self.scratch;
-        s.xn.resize(b * n, 0.0);
-        s.xu.resize(b * k, 0.0);
-        s.xnu.resize(b * k, 0.0);
-        s.r.resize(b, 0.0);
-        s.y.resize(b, 0.0);
-        s.q.resize(b, 0.0);
-        s.out.resize(b * m, 0.0);
-        s.jac.resize(b * k, 0.0);
-        for _ in 0..self.config.updates_per_episode {
-            let s = &mut self.scratch;
-            for i in 0..b {
-                let t = data.get(rng.below(data.len()));
-                self.state_norm
-                    .encode_into(t.state, &mut s.xu[i * k..i * k + n]);
-                for j in 0..m {
-                    s.xu[i * k + n + j] = (t.action[j] - self.centre[j]) / self.half[j];
-                }
-                self.state_norm
-                    .encode_into(t.next_state, &mut s.xn[i * n..(i + 1) * n]);
-                s.r[i] = t.reward;
-            }
-            // TD target y = r + γ Q_φ′(x′, μθ(x′)) (eq 10, the expectation over πθ at its mean).
-            self.actor.forward(&s.xn, b, &mut s.out);
-            for i in 0..b {
-                s.xnu[i * k..i * k + n].copy_from_slice(&s.xn[i * n..(i + 1) * n]);
-                for j in 0..m {
-                    s.xnu[i * k + n + j] = s.out[i * m + j].tanh();
-                }
-            }
-            let q_next = self.target.forward(&mut self.target_ws, &s.xnu, b);
-            for i in 0..b {
-                s.y[i] = s.r[i] + gamma * q_next[i];
-            }
-            let y = &s.y;
-            stats.critic_loss += self.critic.train_step(&s.xu, b, &mut |q, d| {
-                let mut loss = 0.0;
-                for i in 0..b {
-                    let e = q[i] - y[i];
-                    loss += e * e / b as f64;
-                    d[i] = 2.0 * e / b as f64;
-                }
-                loss
-            });
-            // DPG (eq 9): ascend Q(x, μθ(x)); the actor's outputs pass through tanh.
-            for i in 0..b {
-                s.xn[i * n..(i + 1) * n].copy_from_slice(&s.xu[i * k..i * k + n]);
-            }
-            let (critic, xu, xnu, jac, q) =
-                (&mut self.critic, &s.xu, &mut s.xnu, &mut s.jac, &mut s.q);
-            stats.actor_q -= self.actor.train_step(&s.xn, b, &mut |out, d| {
-                for i in 0..b {
-                    xnu[i * k..i * k + n].copy_from_slice(&xu[i * k..i * k + n]);
-                    for j in 0..m {
-                        xnu[i * k + n + j] = out[i * m + j].tanh();
-                    }
-                }
-                critic.input_jacobian(xnu, b, q, jac);
-                let mut objective = 0.0;
-                for i in 0..b {
-                    objective += q[i] / b as f64;
-                    for j in 0..m {
-                        let t = out[i * m + j].tanh();
-                        d[i * m + j] = -jac[i * k + n + j] * (1.0 - t * t) / b as f64;
-                    }
-                }
-                -objective
-            });
-            let tau = self.config.polyak;
-            for (t, p) in self
-                .target
-                .params_mut()
-                .iter_mut()
-                .zip(self.critic.parameters())
-            {
-                *t = tau * p + (1.0 - tau) * *t;
-            }
-            stats.updates += 1;
-        }
-        stats.critic_loss /= stats.updates as f64;
-        stats.actor_q /= stats.updates as f64;
-        stats
+        let ActorCritic {
+            config,
+            n,
+            m,
+            centre,
+            half,
+            critic,
+            target,
+            target_ws,
+            actor,
+            state_norm,
+            scratch,
+        } = self;
+        let parts = TrainingParts {
+            config,
+            n: *n,
+            m: *m,
+            centre,
+            half,
+            target,
+            target_ws,
+            state_norm,
+            scratch,
+        };
+        train_loop(parts, critic, actor, data, rng)
     }
+
+    /// [`ActorCritic::train`] with the critic's and actor's arithmetic done by `critic` and
+    /// `actor` (holding their parameters: a second backend, e.g. libtorch); the target critic
+    /// and the normaliser stay here. The caller copies the trained parameters back
+    /// ([`ActorCritic::networks_mut`]).
+    pub fn train_on(
+        &mut self,
+        critic: &mut dyn Network,
+        actor: &mut dyn Network,
+        data: &ReplayBuffer,
+        rng: &mut Rng,
+    ) -> TrainStats {
+        let ActorCritic {
+            config,
+            n,
+            m,
+            centre,
+            half,
+            target,
+            target_ws,
+            state_norm,
+            scratch,
+            ..
+        } = self;
+        let parts = TrainingParts {
+            config,
+            n: *n,
+            m: *m,
+            centre,
+            half,
+            target,
+            target_ws,
+            state_norm,
+            scratch,
+        };
+        train_loop(parts, critic, actor, data, rng)
+    }
+
+    /// The critic and the actor (to take back what a second backend trained).
+    pub fn networks_mut(&mut self) -> (&mut NativeNetwork, &mut NativeNetwork) {
+        (&mut self.critic, &mut self.actor)
+    }
+}
+
+/// Everything training touches besides the critic and the actor.
+struct TrainingParts<'a> {
+    config: &'a ActorCriticConfig,
+    n: usize,
+    m: usize,
+    centre: &'a [f64],
+    half: &'a [f64],
+    target: &'a mut Mlp,
+    target_ws: &'a mut MlpWorkspace,
+    state_norm: &'a mut Normalizer,
+    scratch: &'a mut Scratch,
+}
+
+fn train_loop(
+    p: TrainingParts<'_>,
+    critic: &mut dyn Network,
+    actor: &mut dyn Network,
+    data: &ReplayBuffer,
+    rng: &mut Rng,
+) -> TrainStats {
+    let (n, m) = (p.n, p.m);
+    let k = n + m;
+    let mut stats = TrainStats::default();
+    if data.is_empty() || p.config.updates_per_episode == 0 {
+        return stats;
+    }
+    let mut states = Vec::with_capacity(data.len() * n);
+    for t in data.iter() {
+        states.extend_from_slice(t.state);
+    }
+    *p.state_norm = Normalizer::fit(&states, n);
+    let b = p.config.batch_size.min(data.len());
+    let gamma = p.config.discount;
+    let s = &mut *p.scratch;
+    s.xn.resize(b * n, 0.0);
+    s.xu.resize(b * k, 0.0);
+    s.xnu.resize(b * k, 0.0);
+    s.r.resize(b, 0.0);
+    s.y.resize(b, 0.0);
+    s.q.resize(b, 0.0);
+    s.out.resize(b * m, 0.0);
+    s.jac.resize(b * k, 0.0);
+    for _ in 0..p.config.updates_per_episode {
+        let s = &mut *p.scratch;
+        for i in 0..b {
+            let t = data.get(rng.below(data.len()));
+            p.state_norm
+                .encode_into(t.state, &mut s.xu[i * k..i * k + n]);
+            for j in 0..m {
+                s.xu[i * k + n + j] = (t.action[j] - p.centre[j]) / p.half[j];
+            }
+            p.state_norm
+                .encode_into(t.next_state, &mut s.xn[i * n..(i + 1) * n]);
+            s.r[i] = t.reward;
+        }
+        // TD target y = r + γ Q_φ′(x′, μθ(x′)) (eq 10, the expectation over πθ at its mean).
+        actor.forward(&s.xn, b, &mut s.out);
+        for i in 0..b {
+            s.xnu[i * k..i * k + n].copy_from_slice(&s.xn[i * n..(i + 1) * n]);
+            for j in 0..m {
+                s.xnu[i * k + n + j] = s.out[i * m + j].tanh();
+            }
+        }
+        let q_next = p.target.forward(p.target_ws, &s.xnu, b);
+        for i in 0..b {
+            s.y[i] = s.r[i] + gamma * q_next[i];
+        }
+        let y = &s.y;
+        stats.critic_loss += critic.train_step(&s.xu, b, &mut |q, d| {
+            let mut loss = 0.0;
+            for i in 0..b {
+                let e = q[i] - y[i];
+                loss += e * e / b as f64;
+                d[i] = 2.0 * e / b as f64;
+            }
+            loss
+        });
+        // DPG (eq 9): ascend Q(x, μθ(x)); the actor's outputs pass through tanh.
+        for i in 0..b {
+            s.xn[i * n..(i + 1) * n].copy_from_slice(&s.xu[i * k..i * k + n]);
+        }
+        let (critic, xu, xnu, jac, q) = (&mut *critic, &s.xu, &mut s.xnu, &mut s.jac, &mut s.q);
+        stats.actor_q -= actor.train_step(&s.xn, b, &mut |out, d| {
+            for i in 0..b {
+                xnu[i * k..i * k + n].copy_from_slice(&xu[i * k..i * k + n]);
+                for j in 0..m {
+                    xnu[i * k + n + j] = out[i * m + j].tanh();
+                }
+            }
+            critic.input_jacobian(xnu, b, q, jac);
+            let mut objective = 0.0;
+            for i in 0..b {
+                objective += q[i] / b as f64;
+                for j in 0..m {
+                    let t = out[i * m + j].tanh();
+                    d[i * m + j] = -jac[i * k + n + j] * (1.0 - t * t) / b as f64;
+                }
+            }
+            -objective
+        });
+        let tau = p.config.polyak;
+        for (t, c) in p.target.params_mut().iter_mut().zip(critic.parameters()) {
+            *t = tau * c + (1.0 - tau) * *t;
+        }
+        stats.updates += 1;
+    }
+    stats.critic_loss /= stats.updates as f64;
+    stats.actor_q /= stats.updates as f64;
+    stats
 }
 
 impl Snapshot for ActorCritic {

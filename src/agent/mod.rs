@@ -2,10 +2,12 @@
 //! learning. It owns the model, the actor-critic, the planner and the replay buffer, and it is
 //! what every front (the harness, the FMU) drives.
 
+mod backend;
 mod config;
 mod snapshot;
 mod weights;
 
+pub use backend::{NativeTraining, TrainingBackend};
 pub use config::{ControllerConfig, Method};
 
 use crate::actor_critic::{ActorCritic, TrainStats};
@@ -375,6 +377,14 @@ impl Agent {
     /// Learning at the end of an episode: the ensemble (about `model_steps_per_episode`
     /// gradient steps), then critic and actor (`actor_critic.updates_per_episode`).
     pub fn end_episode(&mut self) -> Result<EpisodeLearning, AgentError> {
+        self.end_episode_with(&mut NativeTraining)
+    }
+
+    /// [`Agent::end_episode`] with the networks trained by `backend`.
+    pub fn end_episode_with(
+        &mut self,
+        backend: &mut dyn TrainingBackend,
+    ) -> Result<EpisodeLearning, AgentError> {
         let t = Instant::now();
         let mut out = EpisodeLearning::default();
         self.episodes_learned += 1;
@@ -393,12 +403,11 @@ impl Agent {
             as usize)
             .clamp(1, self.config.model_max_epochs);
         self.ensemble.set_epochs(epochs);
-        let summary = self
-            .ensemble
-            .train(&self.replay, &mut self.rng, &mut |_| {})?;
+        let summary = backend.train_ensemble(&mut self.ensemble, &self.replay, &mut self.rng)?;
         out.model_epochs = summary.epochs;
         if !matches!(self.method, Method::Ilqr { .. }) {
-            out.actor_critic = self.actor_critic.train(&self.replay, &mut self.rng);
+            out.actor_critic =
+                backend.train_actor_critic(&mut self.actor_critic, &self.replay, &mut self.rng);
         }
         out.seconds = t.elapsed().as_secs_f64();
         Ok(out)

@@ -104,6 +104,11 @@ impl Ensemble {
         &self.members[n]
     }
 
+    /// Member n's network, to take back what a second backend trained.
+    pub fn member_mut(&mut self, n: usize) -> &mut NativeNetwork {
+        &mut self.members[n]
+    }
+
     /// All member parameters, member after member (the format of [`crate::nn::mlp`]).
     pub fn member_parameters(&self, n: usize) -> &[f64] {
         self.members[n].parameters()

@@ -88,7 +88,33 @@ impl Ensemble {
         rng: &mut Rng,
         progress: &mut dyn FnMut(&EpochStats),
     ) -> Result<TrainingSummary, DataError> {
+        let mut members = std::mem::take(&mut self.members);
+        let mut nets: Vec<&mut dyn Network> =
+            members.iter_mut().map(|m| m as &mut dyn Network).collect();
+        let summary = self.train_on(&mut nets, data, rng, progress);
+        drop(nets);
+        self.members = members;
+        summary
+    }
+
+    /// [`Ensemble::train`] with the members' arithmetic done by `nets` (one per member, holding
+    /// the members' parameters: a second backend, e.g. libtorch). The caller copies the trained
+    /// parameters back ([`Ensemble::member_mut`]); normalisers are refitted here as in `train`.
+    pub fn train_on(
+        &mut self,
+        nets: &mut [&mut dyn Network],
+        data: &ReplayBuffer,
+        rng: &mut Rng,
+        progress: &mut dyn FnMut(&EpochStats),
+    ) -> Result<TrainingSummary, DataError> {
         let (d, a) = (self.state_dim, self.action_dim);
+        if nets.len() != self.config.members {
+            return Err(DataError::Dimension {
+                what: "networks to train the ensemble on",
+                expected: self.config.members,
+                got: nets.len(),
+            });
+        }
         if data.state_dim() != d || data.action_dim() != a {
             return Err(DataError::Dimension {
                 what: "replay buffer state+action",
@@ -144,7 +170,7 @@ impl Ensemble {
         gather(&holdout, &inputs, n_in, &mut hx);
         gather(&holdout, &targets, d, &mut hy);
 
-        let n_members = self.members.len();
+        let n_members = nets.len();
         let batch = cfg.batch_size.min(train.len());
         let mut member_order: Vec<Vec<usize>> = vec![train.clone(); n_members];
         let mut member_rng: Vec<Rng> = (0..n_members).map(|_| rng.fork()).collect();
@@ -153,8 +179,7 @@ impl Ensemble {
             Vec::with_capacity(batch * d),
         );
         let mut hout = vec![0.0; n_holdout * 2 * d];
-        let mut best: Vec<(f64, usize, Vec<f64>)> = self
-            .members
+        let mut best: Vec<(f64, usize, Vec<f64>)> = nets
             .iter()
             .map(|m| (f64::INFINITY, 0, m.parameters().to_vec()))
             .collect();
@@ -177,7 +202,7 @@ impl Ensemble {
                 if end - start < batch && start > 0 {
                     break; // drop the ragged last batch so every step sees `batch` samples
                 }
-                for (member, order) in self.members.iter_mut().zip(&member_order) {
+                for (member, order) in nets.iter_mut().zip(&member_order) {
                     gather(&order[start..end], &inputs, n_in, &mut bx);
                     gather(&order[start..end], &targets, d, &mut by);
                     train_loss += member.train_step(&bx, end - start, &mut |out, grad| {
@@ -189,7 +214,7 @@ impl Ensemble {
             let (mut h_nll, mut h_mse) = (f64::NAN, f64::NAN);
             if n_holdout > 0 {
                 (h_nll, h_mse) = (0.0, 0.0);
-                for (member, best) in self.members.iter_mut().zip(&mut best) {
+                for (member, best) in nets.iter_mut().zip(&mut best) {
                     // In chunks of a training batch, so that the workspaces never grow to the
                     // held-out set's size (the outputs are the same bits: each column of the
                     // products is computed alike whatever the number of columns).
@@ -219,7 +244,7 @@ impl Ensemble {
             epochs.push(stats);
         }
         let best_epoch = if n_holdout > 0 {
-            for (member, (_, _, params)) in self.members.iter_mut().zip(&best) {
+            for (member, (_, _, params)) in nets.iter_mut().zip(&best) {
                 member.set_parameters(params);
             }
             best.iter().map(|b| b.1).collect()

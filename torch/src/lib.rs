@@ -13,8 +13,10 @@
 pub mod export;
 pub mod graph;
 pub mod mlp;
+pub mod trainer;
 
 pub use mlp::TorchMlp;
+pub use trainer::TorchTraining;
 
 use thiserror::Error;
 

@@ -3,7 +3,7 @@
 //! run gives the same numbers either way.
 
 use super::JobError;
-use limbic::agent::{Agent, Method};
+use limbic::agent::{Agent, Method, NativeTraining, TrainingBackend};
 use limbic::task::TaskConfig;
 
 /// One decision as the loop records it.
@@ -73,21 +73,37 @@ fn proc_status_kb(key: &str) -> u64 {
         .map_or(0, |kb| kb * 1024)
 }
 
-/// The agent called directly (`limbic run --in-process`).
+/// The agent called directly (`limbic run --in-process`), its networks trained natively or
+/// by a second backend (`--backend torch`).
 pub struct InProcess {
     agent: Agent,
     pending: Option<(Vec<f64>, Vec<f64>)>,
     total: f64,
+    trainer: Box<dyn TrainingBackend>,
+    /// Write the learned networks to `weights.json` after the run.
+    export_weights: bool,
 }
 
 impl InProcess {
     pub fn new(task: &TaskConfig, method: Method, seed: u64) -> Result<Self, JobError> {
+        Self::with_trainer(task, method, seed, Box::new(NativeTraining), false)
+    }
+
+    pub fn with_trainer(
+        task: &TaskConfig,
+        method: Method,
+        seed: u64,
+        trainer: Box<dyn TrainingBackend>,
+        export_weights: bool,
+    ) -> Result<Self, JobError> {
         let mut agent = Agent::new(task, method, seed)?;
         agent.start_episode();
         Ok(InProcess {
             agent,
             pending: None,
             total: 0.0,
+            trainer,
+            export_weights,
         })
     }
 
@@ -118,7 +134,7 @@ impl LoopController for InProcess {
 
     fn end_episode(&mut self, obs: &[f64], episode: u32) -> Result<EpisodeEnd, JobError> {
         self.record(obs, episode)?;
-        let learning = self.agent.end_episode()?;
+        let learning = self.agent.end_episode_with(self.trainer.as_mut())?;
         self.agent.start_episode();
         Ok(EpisodeEnd {
             total_reward: std::mem::take(&mut self.total),
@@ -126,5 +142,13 @@ impl LoopController for InProcess {
             critic_loss: learning.actor_critic.critic_loss,
             ers: learning.ers,
         })
+    }
+
+    fn finish(&mut self, out: &std::path::Path) -> Result<Option<FmuSummary>, JobError> {
+        if self.export_weights {
+            let path = out.join("weights.json");
+            limbic::persist::write_atomic(&path, self.agent.export_weights().to_json().as_bytes())?;
+        }
+        Ok(None)
     }
 }

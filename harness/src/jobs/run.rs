@@ -29,6 +29,9 @@ pub enum Backend {
     InProcess,
     /// The controller FMU, unpacked in this folder, driven through its FMI functions.
     Fmu(std::path::PathBuf),
+    /// The agent in this process, its networks trained by libtorch on `device` (`cpu`,
+    /// `cuda`); needs the harness's `torch` feature. Writes the learned `weights.json`.
+    Torch { device: String },
 }
 
 #[derive(Debug, Clone)]
@@ -126,6 +129,7 @@ pub fn run_with_traces(
     std::fs::create_dir_all(out).map_err(io_error(out))?;
     let mut controller: Box<dyn LoopController> = match &options.backend {
         Backend::InProcess => Box::new(InProcess::new(&task, options.method, options.seed)?),
+        Backend::Torch { device } => torch_controller(&task, options, device)?,
         Backend::Fmu(dir) => {
             let fmu = crate::master::archive::read_unpacked(dir)
                 .map_err(|e| JobError::Fmu(e.to_string()))?;
@@ -262,6 +266,36 @@ pub fn run_with_traces(
     let json = serde_json::to_string(&path).expect("path serialises");
     write_atomic(&out.join("last_episode.json"), json.as_bytes())?;
     Ok((report, traces))
+}
+
+#[cfg(feature = "torch")]
+fn torch_controller(
+    task: &limbic::task::TaskConfig,
+    options: &RunOptions,
+    device: &str,
+) -> Result<Box<dyn LoopController>, JobError> {
+    let device = limbic_torch::device(device).map_err(|e| JobError::Usage(e.to_string()))?;
+    tch::set_num_threads(1);
+    Ok(Box::new(InProcess::with_trainer(
+        task,
+        options.method,
+        options.seed,
+        Box::new(limbic_torch::TorchTraining { device }),
+        true,
+    )?))
+}
+
+#[cfg(not(feature = "torch"))]
+fn torch_controller(
+    _task: &limbic::task::TaskConfig,
+    _options: &RunOptions,
+    _device: &str,
+) -> Result<Box<dyn LoopController>, JobError> {
+    Err(JobError::Usage(
+        "this limbic was built without the torch backend: `source scripts/torch.sh && cargo build \
+         --release --workspace --features limbic-harness/torch`"
+            .into(),
+    ))
 }
 
 /// log10 of a time in µs as ms; the random warm-up episode (no decisions timed) is left out.

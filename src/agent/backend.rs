@@ -1,0 +1,50 @@
+//! Who does the learning arithmetic at an episode's end: the native networks, or a second
+//! backend (limbic-torch's libtorch trainer) that trains copies and hands the parameters and
+//! optimiser state back, so that deciding — and the FMU — stays native.
+
+use crate::actor_critic::{ActorCritic, TrainStats};
+use crate::dynamics::{Ensemble, ReplayBuffer, TrainingSummary};
+use crate::error::DataError;
+use crate::rng::Rng;
+
+pub trait TrainingBackend {
+    /// Train the ensemble on `data` (eq 1), as [`Ensemble::train`] does.
+    fn train_ensemble(
+        &mut self,
+        ensemble: &mut Ensemble,
+        data: &ReplayBuffer,
+        rng: &mut Rng,
+    ) -> Result<TrainingSummary, DataError>;
+
+    /// Train critic and actor on `data` (eqs 9–10), as [`ActorCritic::train`] does.
+    fn train_actor_critic(
+        &mut self,
+        actor_critic: &mut ActorCritic,
+        data: &ReplayBuffer,
+        rng: &mut Rng,
+    ) -> TrainStats;
+}
+
+/// The native networks themselves.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NativeTraining;
+
+impl TrainingBackend for NativeTraining {
+    fn train_ensemble(
+        &mut self,
+        ensemble: &mut Ensemble,
+        data: &ReplayBuffer,
+        rng: &mut Rng,
+    ) -> Result<TrainingSummary, DataError> {
+        ensemble.train(data, rng, &mut |_| {})
+    }
+
+    fn train_actor_critic(
+        &mut self,
+        actor_critic: &mut ActorCritic,
+        data: &ReplayBuffer,
+        rng: &mut Rng,
+    ) -> TrainStats {
+        actor_critic.train(data, rng)
+    }
+}
