@@ -57,7 +57,7 @@ fn libtorch_training_matches_native_training() {
             device: Device::Cpu,
         })
         .unwrap();
-    assert!(learned.model_epochs.len() > 0 && learned.actor_critic.updates == 50);
+    assert!(!learned.model_epochs.is_empty() && learned.actor_critic.updates == 50);
     let mut worst: f64 = 0.0;
     for n in 0..task.dynamics.members {
         let d = rel_diff(
