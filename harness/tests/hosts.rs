@@ -58,6 +58,32 @@ fn python() -> Command {
 }
 
 #[test]
+fn fmpy_validates_the_jaco_controller_fmu() {
+    let task = limbic_harness::tasks::load("jaco").unwrap();
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hosts_jaco");
+    let _ = std::fs::remove_dir_all(&dir);
+    let fmu = build_controller_fmu(
+        &task,
+        &locate_library(CONTROLLER_LIBRARY).unwrap(),
+        &dir,
+        None,
+        None,
+    )
+    .unwrap();
+    assert!(fmu.ends_with("limbic_jaco.fmu"));
+    let out = run(python().args([
+        "-c",
+        "import sys; from fmpy.validation import validate_fmu; from fmpy import read_model_description; \
+         p = validate_fmu(sys.argv[1]); md = read_model_description(sys.argv[1]); \
+         ins = [v for v in md.modelVariables if v.name.startswith('observation.')]; \
+         outs = [v for v in md.modelVariables if v.name.startswith('action.')]; \
+         print(p, len(ins), len(outs)); sys.exit(1 if p else 0)",
+        fmu.to_str().unwrap(),
+    ]));
+    assert!(out.trim() == "[] 21 6", "{}: {out}", fmu.display());
+}
+
+#[test]
 fn fmpy_validates_both_fmus_and_simulates_the_controller() {
     let (controller, plant) = fmus(&small_task(), "hosts_validate");
     for fmu in [&controller, &plant] {
