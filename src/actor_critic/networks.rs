@@ -200,6 +200,27 @@ impl ActorCritic {
     /// `config.updates_per_episode` steps of eq (10) for the critic and eq (9) for the actor on
     /// minibatches drawn from `data`, each followed by the target critic's Polyak update.
     pub fn train(&mut self, data: &ReplayBuffer, rng: &mut Rng) -> TrainStats {
+        let (parts, critic, actor) = self.split();
+        train_loop(parts, critic, actor, data, rng)
+    }
+
+    /// [`ActorCritic::train`] with the critic's and actor's arithmetic done by `critic` and
+    /// `actor` (holding their parameters: a second backend, e.g. libtorch); the target critic
+    /// and the normaliser stay here. The caller copies the trained parameters back
+    /// ([`ActorCritic::networks_mut`]).
+    pub fn train_on(
+        &mut self,
+        critic: &mut dyn Network,
+        actor: &mut dyn Network,
+        data: &ReplayBuffer,
+        rng: &mut Rng,
+    ) -> TrainStats {
+        let (parts, _, _) = self.split();
+        train_loop(parts, critic, actor, data, rng)
+    }
+
+    /// Disjoint borrows: what training touches besides the two networks, and the networks.
+    fn split(&mut self) -> (TrainingParts<'_>, &mut NativeNetwork, &mut NativeNetwork) {
         let ActorCritic {
             config,
             n,
@@ -224,44 +245,7 @@ impl ActorCritic {
             state_norm,
             scratch,
         };
-        train_loop(parts, critic, actor, data, rng)
-    }
-
-    /// [`ActorCritic::train`] with the critic's and actor's arithmetic done by `critic` and
-    /// `actor` (holding their parameters: a second backend, e.g. libtorch); the target critic
-    /// and the normaliser stay here. The caller copies the trained parameters back
-    /// ([`ActorCritic::networks_mut`]).
-    pub fn train_on(
-        &mut self,
-        critic: &mut dyn Network,
-        actor: &mut dyn Network,
-        data: &ReplayBuffer,
-        rng: &mut Rng,
-    ) -> TrainStats {
-        let ActorCritic {
-            config,
-            n,
-            m,
-            centre,
-            half,
-            target,
-            target_ws,
-            state_norm,
-            scratch,
-            ..
-        } = self;
-        let parts = TrainingParts {
-            config,
-            n: *n,
-            m: *m,
-            centre,
-            half,
-            target,
-            target_ws,
-            state_norm,
-            scratch,
-        };
-        train_loop(parts, critic, actor, data, rng)
+        (parts, critic, actor)
     }
 
     /// The critic and the actor (to take back what a second backend trained).

@@ -5,7 +5,7 @@
 //! catches a derivative perturbed by one part in a million.
 
 use limbic::actor_critic::ActorCritic;
-use limbic::dynamics::{Ensemble, ReplayBuffer};
+use limbic::dynamics::{Ensemble, Normalizer, ReplayBuffer};
 use limbic::gac::{make_negative_definite, GacConfig, GuideProblem};
 use limbic::nn::{Activation, Mlp, MlpSpec};
 use limbic::task::TaskConfig;
@@ -137,24 +137,39 @@ fn mlp_input_jacobian_gradient_and_hessian_match_autograd() {
     }
 }
 
-#[test]
-fn ensemble_mean_jacobians_match_autograd() {
+/// An ensemble trained briefly on random transitions (so its normalisers are not trivial),
+/// its members as tch graphs, and its normalisers.
+fn trained_ensemble(seed: u64) -> (Ensemble, Vec<MlpGraph>, Normalizer, Normalizer, Rng) {
     let t = task();
-    let mut rng = Rng::seed_from_u64(3);
+    let mut rng = Rng::seed_from_u64(seed);
     let mut ens = Ensemble::new(t.dynamics.clone(), 5, 1, &mut rng);
     ens.train(&replay(&mut rng), &mut rng, &mut |_| {}).unwrap();
-    let (inp, out) = ens.normalizers();
-    let members: Vec<MlpGraph> = (0..ens.n_members())
+    let members = (0..ens.n_members())
         .map(|n| MlpGraph::new(ens.member_spec(), ens.member_parameters(n), CPU, false))
         .collect();
+    let (inp, out) = ens.normalizers();
     let (inp, out) = (inp.clone(), out.clone());
-    let g = EnsembleGraph {
-        members: &members,
+    (ens, members, inp, out, rng)
+}
+
+fn ensemble_graph<'a>(
+    members: &'a [MlpGraph],
+    inp: &'a Normalizer,
+    out: &'a Normalizer,
+) -> EnsembleGraph<'a> {
+    EnsembleGraph {
+        members,
         input_mean: &inp.mean,
         input_std: &inp.std,
         output_mean: &out.mean,
         output_std: &out.std,
-    };
+    }
+}
+
+#[test]
+fn ensemble_mean_jacobians_match_autograd() {
+    let (mut ens, members, inp, out, mut rng) = trained_ensemble(3);
+    let g = ensemble_graph(&members, &inp, &out);
     for _ in 0..5 {
         let x = [
             rng.normal(),
@@ -308,22 +323,8 @@ fn gac_dual_gradient_and_hessian_match_autograd() {
 fn a_perturbed_derivative_is_caught() {
     // The ensemble Jacobian of the test above, with one entry off by one part in a million:
     // the comparison must reject it (and accept the unperturbed one).
-    let t = task();
-    let mut rng = Rng::seed_from_u64(6);
-    let mut ens = Ensemble::new(t.dynamics.clone(), 5, 1, &mut rng);
-    ens.train(&replay(&mut rng), &mut rng, &mut |_| {}).unwrap();
-    let (inp, out) = ens.normalizers();
-    let (inp, out) = (inp.clone(), out.clone());
-    let members: Vec<MlpGraph> = (0..ens.n_members())
-        .map(|n| MlpGraph::new(ens.member_spec(), ens.member_parameters(n), CPU, false))
-        .collect();
-    let g = EnsembleGraph {
-        members: &members,
-        input_mean: &inp.mean,
-        input_std: &inp.std,
-        output_mean: &out.mean,
-        output_std: &out.std,
-    };
+    let (mut ens, members, inp, out, _) = trained_ensemble(6);
+    let g = ensemble_graph(&members, &inp, &out);
     let (x, u) = ([0.1, -0.2, 0.5, 0.8, 0.6], [0.3]);
     let (mut next, mut fx, mut fu) = (vec![0.0; 5], vec![0.0; 25], vec![0.0; 5]);
     ens.mean_jacobian(&x, &u, &mut next, &mut fx, &mut fu);
