@@ -179,10 +179,7 @@ fn figure(r: &ExperimentReport) -> Figure {
         );
     }
     let mut fig = Figure::new(
-        &format!(
-            "{} — Fig. {}: {} ({} seeds)",
-            r.task, r.figure, r.caption, r.seeds
-        ),
+        &format!("{} — Fig. {} ({} seeds)", r.task, r.figure, r.seeds),
         1,
     )
     .panel(p);
