@@ -32,7 +32,18 @@ pub fn draw(
     let text = std::fs::read_to_string(&path).map_err(io_error(&path))?;
     let traces: Vec<EmotionTrace> = serde_json::from_str(&text)
         .map_err(|e| JobError::Usage(format!("{}: not a traces file ({e})", path.display())))?;
-    let shown = shown_episodes(wanted, report.episodes.len());
+    // An episode without traces (the random warm-up decides without emotion) is stood in for
+    // by the next one that has them.
+    let shown: Vec<usize> = shown_episodes(wanted, report.episodes.len())
+        .into_iter()
+        .filter_map(|e| {
+            traces
+                .iter()
+                .map(|t| t.episode + 1)
+                .filter(|&k| k >= e)
+                .min()
+        })
+        .collect();
     let mut fig = Figure::new(
         &format!(
             "{} — Fig. {number}: {caption} (seed {})",
