@@ -92,13 +92,24 @@ impl Parameters {
 }
 
 /// An untrained agent for `task` with the FMU's parameters.
-fn build_agent(task: &TaskConfig, params: &Parameters) -> Result<Agent, FmuError> {
+/// An agent for the parameters, starting from `weights` (`resources/weights.json`) if given.
+fn build_agent(
+    task: &TaskConfig,
+    params: &Parameters,
+    weights: Option<&WeightFile>,
+) -> Result<Agent, FmuError> {
     let mut task = task.clone();
     task.controller.emotion.h_max = params.max_horizon as usize;
     task.controller.emotion.k = params.emotion_gain;
     let method = params.method();
-    Agent::new(&task, method, params.seed as u64)
-        .map_err(|e| FmuError::new(format!("cannot build the controller: {e}")))
+    let mut agent = Agent::new(&task, method, params.seed as u64)
+        .map_err(|e| FmuError::new(format!("cannot build the controller: {e}")))?;
+    if let Some(w) = weights {
+        agent
+            .import_weights(w, &format!("resources/{WEIGHTS_FILE}"))
+            .map_err(|e| FmuError::new(e.to_string()))?;
+    }
+    Ok(agent)
 }
 
 /// What the last step produced.
@@ -190,11 +201,8 @@ impl ControllerFmu {
         if self.agent.is_some() {
             log.event("a fixed parameter changed: starting an untrained controller");
         }
-        let mut agent = build_agent(&self.task, &self.params)?;
-        if let Some(w) = &self.weights {
-            agent
-                .import_weights(w, &format!("resources/{WEIGHTS_FILE}"))
-                .map_err(|e| FmuError::new(e.to_string()))?;
+        let mut agent = build_agent(&self.task, &self.params, self.weights.as_ref())?;
+        if self.weights.is_some() {
             log.event(&format!(
                 "the controller starts from resources/{WEIGHTS_FILE}"
             ));
@@ -301,9 +309,7 @@ impl FmuModel for ControllerFmu {
             let w = WeightFile::from_json(&text, &weights.display().to_string())
                 .map_err(|e| FmuError::new(e.to_string()))?;
             // Check it against the controller now, not at the first step.
-            build_agent(&model.task, &model.params)?
-                .import_weights(&w, &weights.display().to_string())
-                .map_err(|e| FmuError::new(e.to_string()))?;
+            build_agent(&model.task, &model.params, Some(&w))?;
             model.weights = Some(w);
         }
         let initial = dir.join(INITIAL_STATE_FILE);

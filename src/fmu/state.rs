@@ -134,7 +134,7 @@ pub(super) fn decode(m: &ControllerFmu, bytes: &[u8]) -> Result<Decoded, FmuErro
     };
     let agent = if r.bool().map_err(bad)? {
         let built_with = read_params(&mut r).map_err(bad)?;
-        let mut agent = build_agent(&m.task, &built_with)?;
+        let mut agent = build_agent(&m.task, &built_with, None)?;
         agent.restore(&mut r).map_err(bad)?;
         Some((agent, built_with))
     } else {

@@ -37,6 +37,27 @@ impl AdamConfig {
             weight_decay: 0.0,
         }
     }
+
+    /// The scalars of step `t` (1-based): what every backend's update multiplies by.
+    pub fn step_scalars(&self, t: u64) -> StepScalars {
+        let bc1 = 1.0 - self.beta1.powf(t as f64);
+        StepScalars {
+            step_size: self.learning_rate / bc1,
+            bc2: 1.0 - self.beta2.powf(t as f64),
+            decay: 1.0 - self.learning_rate * self.weight_decay,
+        }
+    }
+}
+
+/// What an Adam step multiplies by ([`AdamConfig::step_scalars`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepScalars {
+    /// lr / (1 − β₁ᵗ).
+    pub step_size: f64,
+    /// 1 − β₂ᵗ.
+    pub bc2: f64,
+    /// 1 − lr · weight_decay.
+    pub decay: f64,
 }
 
 /// Optimiser state: the moment estimates are part of what a checkpoint saves.
@@ -63,10 +84,11 @@ impl Adam {
         assert_eq!(params.len(), self.m.len());
         let c = self.config;
         self.step += 1;
-        let bc1 = 1.0 - c.beta1.powf(self.step as f64);
-        let bc2 = 1.0 - c.beta2.powf(self.step as f64);
-        let step_size = c.learning_rate / bc1;
-        let decay = 1.0 - c.learning_rate * c.weight_decay;
+        let StepScalars {
+            step_size,
+            bc2,
+            decay,
+        } = c.step_scalars(self.step);
         for i in 0..params.len() {
             let g = grad[i];
             self.m[i] = c.beta1 * self.m[i] + (1.0 - c.beta1) * g;

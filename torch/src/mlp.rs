@@ -130,10 +130,11 @@ impl Network for TorchMlp {
         (out * seed).sum(graph::KIND).backward();
         let c = self.adam;
         self.step += 1;
-        let bc1 = 1.0 - c.beta1.powf(self.step as f64);
-        let bc2 = 1.0 - c.beta2.powf(self.step as f64);
-        let step_size = c.learning_rate / bc1;
-        let decay = 1.0 - c.learning_rate * c.weight_decay;
+        let limbic::nn::adam::StepScalars {
+            step_size,
+            bc2,
+            decay,
+        } = c.step_scalars(self.step);
         tch::no_grad(|| {
             let params: Vec<Tensor> = self.params().map(|p| p.shallow_clone()).collect();
             for (k, p) in params.iter().enumerate() {

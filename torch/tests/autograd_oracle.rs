@@ -166,19 +166,24 @@ fn ensemble_graph<'a>(
     }
 }
 
+/// A state and action on the cart-pole's layout, about where the learners see them.
+fn random_point(rng: &mut Rng) -> ([f64; 5], [f64; 1]) {
+    let x = [
+        rng.normal(),
+        rng.normal(),
+        3.0 * rng.normal(),
+        rng.uniform_in(-1.0, 1.0),
+        rng.uniform_in(-1.0, 1.0),
+    ];
+    (x, [rng.uniform_in(-1.0, 1.0)])
+}
+
 #[test]
 fn ensemble_mean_jacobians_match_autograd() {
     let (mut ens, members, inp, out, mut rng) = trained_ensemble(3);
     let g = ensemble_graph(&members, &inp, &out);
     for _ in 0..5 {
-        let x = [
-            rng.normal(),
-            rng.normal(),
-            3.0 * rng.normal(),
-            rng.uniform_in(-1.0, 1.0),
-            rng.uniform_in(-1.0, 1.0),
-        ];
-        let u = [rng.uniform_in(-1.0, 1.0)];
+        let (x, u) = random_point(&mut rng);
         let (mut next, mut fx, mut fu) = (vec![0.0; 5], vec![0.0; 25], vec![0.0; 5]);
         ens.mean_jacobian(&x, &u, &mut next, &mut fx, &mut fu);
         let (xs, us) = (graph::leaf(&x, CPU), graph::leaf(&u, CPU));
@@ -215,7 +220,7 @@ fn critic_gradient_and_hessians_match_autograd() {
     );
     ac.train(&replay(&mut rng), &mut rng);
     let (critic, norm, centre, half) = ac.critic_parts();
-    let net = MlpGraph::new(&critic.mlp.spec().clone(), critic.mlp.params(), CPU, false);
+    let net = MlpGraph::new(critic.mlp.spec(), critic.mlp.params(), CPU, false);
     let (norm, centre, half) = (norm.clone(), centre.to_vec(), half.to_vec());
     let g = CriticGraph {
         critic: &net,
@@ -225,14 +230,7 @@ fn critic_gradient_and_hessians_match_autograd() {
         action_half: &half,
     };
     for _ in 0..5 {
-        let x = [
-            rng.normal(),
-            rng.normal(),
-            3.0 * rng.normal(),
-            rng.uniform_in(-1.0, 1.0),
-            rng.uniform_in(-1.0, 1.0),
-        ];
-        let u = [rng.uniform_in(-1.0, 1.0)];
+        let (x, u) = random_point(&mut rng);
         let (mut grad, mut hess) = (vec![0.0; 6], vec![0.0; 36]);
         let q = ac.q_derivatives(&x, &u, &mut grad, &mut hess);
         let xu = graph::leaf(&[x.as_slice(), u.as_slice()].concat(), CPU);

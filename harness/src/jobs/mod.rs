@@ -39,3 +39,17 @@ pub(crate) fn io_error(path: &std::path::Path) -> impl FnOnce(std::io::Error) ->
         source,
     }
 }
+
+/// The task file's `experiments.<name>` section, parsed strictly (errors name the file and the
+/// field; a missing section reads as null).
+pub(crate) fn experiment_settings<T: serde::de::DeserializeOwned>(
+    task: &limbic::task::TaskConfig,
+    name: &str,
+) -> Result<T, limbic::ConfigError> {
+    let value = task
+        .experiments
+        .get(name)
+        .cloned()
+        .unwrap_or(serde_json::Value::Null);
+    limbic::config::parse_value(&value, &task.source, &format!("experiments.{name}"))
+}

@@ -149,13 +149,16 @@ pub fn run_with_traces(
     let mut traces: Vec<EmotionTrace> = Vec::new();
     let mut obs = vec![0.0; d];
     let mut next = vec![0.0; d];
-    let mut path = EpisodePath::default();
+    // Every episode overwrites the same rows: the loop allocates no observation copies.
+    let mut path = EpisodePath {
+        episode: 0,
+        observations: vec![vec![0.0; d]; steps + 1],
+    };
     for index in 0..options.episodes {
         plant.reset(seeds.next_u64());
         plant.observe(&mut obs);
         path.episode = index;
-        path.observations.clear();
-        path.observations.push(obs.clone());
+        path.observations[0].copy_from_slice(&obs);
         judge.start_episode();
         let mut times = Vec::with_capacity(steps);
         let (mut horizon_sum, mut iterations) = (0.0, 0.0);
@@ -163,12 +166,12 @@ pub fn run_with_traces(
             episode: index,
             ..EmotionTrace::default()
         };
-        for _ in 0..steps {
+        for k in 0..steps {
             let decision = controller.step(&obs, index as u32)?;
             plant.step(&decision.action)?;
             plant.observe(&mut next);
             judge.observe(&next, plant.touched_limit());
-            path.observations.push(next.clone());
+            path.observations[k + 1].copy_from_slice(&next);
             times.push(decision.seconds * 1e6);
             horizon_sum += decision.horizon as f64;
             if let Some((e, spe, rpe)) = decision.emotion {

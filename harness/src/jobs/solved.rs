@@ -5,7 +5,7 @@
 //! * `reach` (the Jaco arm): the point given by three observation variables ends the episode
 //!   within a distance of a goal.
 
-use limbic::config::{parse_value, Check};
+use limbic::config::Check;
 use limbic::task::TaskConfig;
 use limbic::ConfigError;
 use serde::{Deserialize, Serialize};
@@ -68,12 +68,7 @@ pub struct SolvedJudge {
 
 impl SolvedJudge {
     pub fn from_task(task: &TaskConfig) -> Result<Self, ConfigError> {
-        let value = task
-            .experiments
-            .get("run")
-            .cloned()
-            .unwrap_or(serde_json::Value::Null);
-        let s: RunSettings = parse_value(&value, &task.source, "experiments.run")?;
+        let s: RunSettings = crate::jobs::experiment_settings(task, "run")?;
         let c = Check::new(&task.source).section("experiments.run.solved");
         let find = |field: &str, name: &str| {
             task.observation

@@ -7,15 +7,14 @@ use limbic_harness::master::{Fmi2Library, Slave, UnpackedFmu};
 use std::path::PathBuf;
 use std::sync::Arc;
 
+/// The core tests' fixtures: the same small task and closed-form world.
+#[path = "../../../tests/common/mod.rs"]
+mod core_fixtures;
+pub use core_fixtures::world;
+
+/// The core tests' small cart-pole task, solved after 20 upright steps (episodes are 30).
 pub fn small_task() -> TaskConfig {
-    let mut t = limbic_harness::tasks::load("cartpole").unwrap();
-    t.dynamics.hidden = vec![24, 24];
-    t.controller.actor_critic.hidden = vec![16, 16];
-    t.controller.actor_critic.updates_per_episode = 20;
-    t.controller.model_steps_per_episode = 20;
-    t.controller.emotion.h_max = 3;
-    t.controller.mb_horizon = 2;
-    t.episode_steps = 30;
+    let mut t = core_fixtures::small_task();
     t.experiments["run"]["solved"]["upright"]["consecutive_steps"] = serde_json::json!(20);
     t
 }
@@ -42,20 +41,6 @@ pub fn slave(lib: &Arc<Fmi2Library>, fmu: &UnpackedFmu) -> Slave {
         false,
     )
     .unwrap()
-}
-
-/// A damped, driven pendulum on the cart-pole's observation layout (closed form, no engine).
-pub fn world(x: &[f64], u: f64) -> Vec<f64> {
-    let (th, w) = (x[4].atan2(x[3]), x[2]);
-    let w2 = 0.98 * w + 0.05 * (9.8 * th.sin() + 3.0 * u);
-    let th2 = th + 0.05 * w2;
-    vec![
-        x[0] + 0.05 * x[1],
-        0.9 * x[1] + 0.1 * u,
-        w2,
-        th2.cos(),
-        th2.sin(),
-    ]
 }
 
 pub const HANGING: [f64; 5] = [0.0, 0.0, 0.0, -1.0, 0.0];

@@ -35,27 +35,34 @@ unsafe fn saved<'a>(p: FmuStatePtr) -> Result<&'a mut SavedState, FmuError> {
     Ok(s)
 }
 
+/// Put `bytes` into `*state`: a new state if it is null, else the master's state reused.
+unsafe fn store(
+    state: *mut FmuStatePtr,
+    bytes: Vec<u8>,
+    taken_in: Option<State>,
+) -> Result<Status, FmuError> {
+    if (*state).is_null() {
+        let s = Box::new(SavedState {
+            magic: STATE_MAGIC,
+            taken_in,
+            bytes,
+        });
+        *state = Box::into_raw(s) as FmuStatePtr;
+    } else {
+        let s = saved(*state)?;
+        s.bytes = bytes;
+        s.taken_in = taken_in;
+    }
+    Ok(Status::Ok)
+}
+
 pub unsafe fn get_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) -> Status {
     with::<M>(c, Call::FmuState, |inst| {
         state_offered(inst)?;
         if state.is_null() {
             return Err(FmuError::new("FMUstate is a null pointer"));
         }
-        let bytes = inst.model.save_state();
-        let taken_in = Some(inst.state);
-        if (*state).is_null() {
-            let s = Box::new(SavedState {
-                magic: STATE_MAGIC,
-                taken_in,
-                bytes,
-            });
-            *state = Box::into_raw(s) as FmuStatePtr;
-        } else {
-            let s = saved(*state)?;
-            s.bytes = bytes;
-            s.taken_in = taken_in;
-        }
-        Ok(Status::Ok)
+        store(state, inst.model.save_state(), Some(inst.state))
     })
 }
 
@@ -143,18 +150,6 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
         }
         let src = slice(bytes as *const u8, size, "serializedState")?;
         inst.model.check_state(src)?;
-        if (*state).is_null() {
-            let s = Box::new(SavedState {
-                magic: STATE_MAGIC,
-                taken_in: None,
-                bytes: src.to_vec(),
-            });
-            *state = Box::into_raw(s) as FmuStatePtr;
-        } else {
-            let s = saved(*state)?;
-            s.bytes = src.to_vec();
-            s.taken_in = None;
-        }
-        Ok(Status::Ok)
+        store(state, src.to_vec(), None)
     })
 }

@@ -42,10 +42,7 @@ pub fn figure_spec(task: &TaskConfig, number: u32) -> Result<FigureSpec, ConfigE
         .unwrap_or(serde_json::Value::Null);
     let key = number.to_string();
     let Some(value) = figures.get(&key) else {
-        let known: Vec<String> = figures
-            .as_object()
-            .map(|m| m.keys().cloned().collect())
-            .unwrap_or_default();
+        let known: Vec<String> = figure_numbers(task).iter().map(|n| n.to_string()).collect();
         return Err(ConfigError::Invalid {
             file: task.source.clone(),
             field: "experiments.figures".into(),

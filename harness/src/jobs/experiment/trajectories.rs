@@ -117,41 +117,15 @@ pub fn draw(
         finals.push((label.clone(), d));
     }
     // The goal as a cross in each view.
-    let s = 0.01;
-    let (gu, gv) = project(goal);
-    view = view
-        .line("goal", vec![gu - s, gu + s], vec![gv, gv], BLACK, false)
-        .line("", vec![gu, gu], vec![gv - s, gv + s], BLACK, false);
-    top = top
-        .line(
-            "goal",
-            vec![goal[0] - s, goal[0] + s],
-            vec![goal[1], goal[1]],
-            BLACK,
-            false,
-        )
-        .line(
-            "",
-            vec![goal[0], goal[0]],
-            vec![goal[1] - s, goal[1] + s],
-            BLACK,
-            false,
-        );
-    side = side
-        .line(
-            "goal",
-            vec![goal[0] - s, goal[0] + s],
-            vec![goal[2], goal[2]],
-            BLACK,
-            false,
-        )
-        .line(
-            "",
-            vec![goal[0], goal[0]],
-            vec![goal[2] - s, goal[2] + s],
-            BLACK,
-            false,
-        );
+    let cross = |panel: Panel, (u, v): (f64, f64)| {
+        let s = 0.01;
+        panel
+            .line("goal", vec![u - s, u + s], vec![v, v], BLACK, false)
+            .line("", vec![u, u], vec![v - s, v + s], BLACK, false)
+    };
+    let view = cross(view, project(goal));
+    let top = cross(top, (goal[0], goal[1]));
+    let side = cross(side, (goal[0], goal[2]));
     Figure::new(&format!("{} — Fig. {number}: {caption}", task.name), 3)
         .panel(view)
         .panel(top)

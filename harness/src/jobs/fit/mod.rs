@@ -12,7 +12,7 @@ mod figures;
 use crate::episode::{run_episode, Episode, RandomPolicy};
 use crate::plant::Plant;
 use figures::{rollout_figure, training_figure, trajectory_figure};
-use limbic::config::{parse_value, Check};
+use limbic::config::Check;
 use limbic::dynamics::{Ensemble, EpochStats, ReplayBuffer};
 use limbic::persist::write_atomic;
 use limbic::Rng;
@@ -42,12 +42,7 @@ pub struct RandomPolicySettings {
 
 impl FitSettings {
     pub fn from_task(task: &limbic::task::TaskConfig) -> Result<Self, limbic::ConfigError> {
-        let value = task
-            .experiments
-            .get("fit")
-            .cloned()
-            .unwrap_or(serde_json::Value::Null);
-        let s: FitSettings = parse_value(&value, &task.source, "experiments.fit")?;
+        let s: FitSettings = crate::jobs::experiment_settings(task, "fit")?;
         let c = Check::new(&task.source).section("experiments.fit");
         c.in_range(
             "random_policy.correlation",

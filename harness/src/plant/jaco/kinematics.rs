@@ -93,7 +93,15 @@ impl Kinematics {
 
     /// Centres of mass of the links in the world: link i's frame is Fᵢ₋₁ · Rz(θᵢ).
     pub fn centres_of_mass(&self, q: &[f64; JOINTS]) -> [Vector3<f64>; JOINTS] {
-        let f = self.frames(q);
+        self.centres_in(&self.frames(q), q)
+    }
+
+    /// The centres of mass given the DH frames of q (computed once by the caller).
+    fn centres_in(
+        &self,
+        f: &[Matrix4<f64>; JOINTS + 1],
+        q: &[f64; JOINTS],
+    ) -> [Vector3<f64>; JOINTS] {
         std::array::from_fn(|i| {
             let theta = self.sign[i] * q[i] + self.offset[i];
             let link = f[i] * super::model::rot_z(theta);
@@ -105,7 +113,7 @@ impl Kinematics {
     /// V = −Σⱼ mⱼ g·cⱼ, that is −(±zᵢ₋₁) · Σⱼ≥ᵢ (cⱼ − oᵢ₋₁) × mⱼ g.
     pub fn gravity_torque(&self, q: &[f64; JOINTS]) -> [f64; JOINTS] {
         let f = self.frames(q);
-        let c = self.centres_of_mass(q);
+        let c = self.centres_in(&f, q);
         std::array::from_fn(|i| {
             let o = origin(&f[i]);
             let moment: Vector3<f64> = (i..JOINTS)

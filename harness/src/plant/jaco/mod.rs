@@ -99,6 +99,15 @@ impl JacoArm {
         torque: &[f64; JOINTS],
         physics_steps: usize,
     ) -> Result<(), PlantError> {
+        self.advance(torque, physics_steps).map(|_| ())
+    }
+
+    /// [`JacoArm::apply_torques`], returning the joint angles after the steps.
+    fn advance(
+        &mut self,
+        torque: &[f64; JOINTS],
+        physics_steps: usize,
+    ) -> Result<[f64; JOINTS], PlantError> {
         self.arm.step(torque, physics_steps)?;
         let q = self.arm.read().q;
         self.touched_limit = (0..JOINTS).any(|i| {
@@ -106,7 +115,7 @@ impl JacoArm {
                 .limits(i)
                 .is_some_and(|(lo, hi)| q[i] <= lo + LIMIT_MARGIN || q[i] >= hi - LIMIT_MARGIN)
         });
-        Ok(())
+        Ok(q)
     }
 
     /// The distance from the end-effector to the goal, m.
@@ -162,11 +171,12 @@ impl Plant for JacoArm {
             return self.apply_torques(&command, self.substeps);
         }
         let mut touched = false;
+        let mut q = self.arm.read().q;
         for _ in 0..self.substeps {
-            let g = self.kinematics.gravity_torque(&self.arm.read().q);
+            let g = self.kinematics.gravity_torque(&q);
             let torque: [f64; JOINTS] =
                 std::array::from_fn(|i| (command[i] + g[i]).clamp(-peak[i], peak[i]));
-            self.apply_torques(&torque, 1)?;
+            q = self.advance(&torque, 1)?;
             touched |= self.touched_limit;
         }
         self.touched_limit = touched;
