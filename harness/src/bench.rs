@@ -13,6 +13,8 @@ pub struct BenchRow {
     pub name: String,
     pub micros: f64,
     pub gflops: f64,
+    /// f32 rows are compared with the f32 matrix product, f64 rows with the f64 one.
+    pub f32: bool,
 }
 
 /// Median over `reps` timings of `inner` calls of `f`, in seconds per call.
@@ -38,6 +40,14 @@ fn row(name: impl Into<String>, seconds: f64, flops: f64) -> BenchRow {
         name: name.into(),
         micros: seconds * 1e6,
         gflops: flops / seconds * 1e-9,
+        f32: false,
+    }
+}
+
+fn row32(name: impl Into<String>, seconds: f64, flops: f64) -> BenchRow {
+    BenchRow {
+        f32: true,
+        ..row(name, seconds, flops)
     }
 }
 
@@ -61,6 +71,24 @@ pub fn run(task: &TaskConfig, quick: bool) -> Vec<BenchRow> {
     });
     rows.push(row(
         format!("matmul {n}x{n}x{n} (faer, f64)"),
+        t,
+        2.0 * (n * n * n) as f64,
+    ));
+    let a32 = Mat::<f32>::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f32 * 0.1);
+    let b32 = Mat::<f32>::from_fn(n, n, |i, j| ((i * 5 + j) % 13) as f32 * 0.1);
+    let mut c32 = Mat::<f32>::zeros(n, n);
+    let t = time_per_call(reps.min(9), 1, || {
+        matmul(
+            c32.as_mut(),
+            Accum::Replace,
+            a32.as_ref(),
+            b32.as_ref(),
+            1.0,
+            Par::Seq,
+        )
+    });
+    rows.push(row32(
+        format!("matmul {n}x{n}x{n} (faer, f32)"),
         t,
         2.0 * (n * n * n) as f64,
     ));
@@ -108,6 +136,16 @@ pub fn run(task: &TaskConfig, quick: bool) -> Vec<BenchRow> {
         (per_sample + tangent as f64) * cfg.members as f64,
     ));
 
+    let t = time_per_call(reps, 200, || {
+        ens.mean_next(&states[..d], &actions[..a_dim], &mut next)
+    });
+    rows.push(row(
+        format!("ensemble mean, 1 state, {} members (f64)", cfg.members),
+        t,
+        per_sample * cfg.members as f64,
+    ));
+    planning_rows(&mut ens, &states, &actions, reps, &mut rows);
+
     let (mut mu, mut v) = (vec![0.0; d], vec![0.0; d]);
     let var0 = vec![1e-4; d];
     let t = time_per_call(reps, 20, || {
@@ -128,8 +166,54 @@ pub fn run(task: &TaskConfig, quick: bool) -> Vec<BenchRow> {
     rows
 }
 
+/// The planner's f32 copy of the ensemble mean: one state, a batch of 4 (a line search's
+/// candidates), and one state with its Jacobian in the same pass.
+fn planning_rows(
+    ens: &mut Ensemble,
+    states: &[f64],
+    actions: &[f64],
+    reps: usize,
+    rows: &mut Vec<BenchRow>,
+) {
+    let (d, a) = (ens.state_dim(), ens.action_dim());
+    let members = ens.n_members();
+    let p = ens.planning_model();
+    let (step, jac) = (p.step_flops(), p.jacobian_flops());
+    let mut next = vec![0.0; 4 * d];
+    let t = time_per_call(reps, 400, || {
+        p.step_batch(&states[..d], &actions[..a], 1, &mut next[..d])
+    });
+    rows.push(row32(
+        format!("planning mean, 1 state, {members} members (f32)"),
+        t,
+        step,
+    ));
+    let t = time_per_call(reps, 200, || {
+        p.step_batch(&states[..4 * d], &actions[..4 * a], 4, &mut next)
+    });
+    rows.push(row32(
+        format!("planning mean, 4 states, {members} members (f32)"),
+        t,
+        4.0 * step,
+    ));
+    let (mut fx, mut fu) = (vec![0.0; d * d], vec![0.0; d * a]);
+    let t = time_per_call(reps, 100, || {
+        p.step_with_jacobian(&states[..d], &actions[..a], &mut next[..d], &mut fx, &mut fu)
+    });
+    rows.push(row32(
+        format!("planning mean + Jacobian, 1 point (f32)"),
+        t,
+        jac,
+    ));
+}
+
 pub fn print_table(rows: &[BenchRow]) {
-    let reference = rows.first().map(|r| r.gflops).unwrap_or(f64::NAN);
+    let reference = |f32: bool| {
+        rows.iter()
+            .find(|r| r.f32 == f32)
+            .map(|r| r.gflops)
+            .unwrap_or(f64::NAN)
+    };
     println!(
         "{:<58} {:>12} {:>10} {:>10}",
         "benchmark (one core)", "time [µs]", "GFLOP/s", "of matmul"
@@ -140,121 +224,7 @@ pub fn print_table(rows: &[BenchRow]) {
             r.name,
             r.micros,
             r.gflops,
-            100.0 * r.gflops / reference
-        );
-    }
-}
-
-/// One row of the decision-latency table.
-pub struct DecisionRow {
-    pub method: String,
-    pub horizon: usize,
-    pub median_us: f64,
-    pub p99_us: f64,
-    pub mean_iterations: f64,
-    /// Mean µs per decision in: model Jacobians, backward pass, QP, forward passes, terminal
-    /// value / guide policy.
-    pub breakdown_us: [f64; 5],
-}
-
-/// Decision latency of an agent that has learned from `episodes` episodes of the plant, over
-/// the states of one further episode, for each horizon.
-pub fn decisions(
-    plant: &mut dyn crate::plant::Plant,
-    horizons: &[usize],
-    episodes: usize,
-) -> Result<Vec<DecisionRow>, crate::jobs::JobError> {
-    use limbic::agent::{Agent, Method};
-    let task = plant.task().clone();
-    let d = task.state_dim();
-    let mut agent = Agent::new(&task, Method::Mb { horizon: 6 }, 0)?;
-    let mut obs = vec![0.0; d];
-    let mut next = vec![0.0; d];
-    let mut states = Vec::new();
-    for ep in 0..=episodes {
-        plant.reset(1000 + ep as u64);
-        plant.observe(&mut obs);
-        agent.start_episode();
-        for _ in 0..task.episode_steps {
-            let u = agent.act(&obs, true)?.action;
-            plant.step(&u)?;
-            plant.observe(&mut next);
-            if ep == episodes {
-                states.push(obs.clone());
-            } else {
-                agent.record(&obs, &u, &next, ep as u32)?;
-            }
-            obs.copy_from_slice(&next);
-        }
-        if ep < episodes {
-            agent.end_episode()?;
-        }
-    }
-    let mut rows = Vec::new();
-    for &h in horizons {
-        agent.start_episode();
-        let (mut times, mut iters, mut parts) = (Vec::new(), 0.0, [0.0; 5]);
-        for x in &states {
-            let dcs = agent.decide_with_horizon(x, h)?;
-            times.push(dcs.seconds * 1e6);
-            iters += dcs.iterations as f64;
-            let t = dcs.timings;
-            for (p, v) in parts.iter_mut().zip([
-                t.jacobians,
-                t.backward,
-                t.qp,
-                t.forward - t.terminal_forward,
-                dcs.guide_seconds,
-            ]) {
-                *p += v * 1e6;
-            }
-        }
-        times.sort_by(f64::total_cmp);
-        let n = states.len() as f64;
-        rows.push(DecisionRow {
-            method: if h == 0 {
-                "mf (GAC)".into()
-            } else {
-                "mb".into()
-            },
-            horizon: h,
-            median_us: times[times.len() / 2],
-            p99_us: times[((times.len() - 1) as f64 * 0.99).round() as usize],
-            mean_iterations: iters / n,
-            breakdown_us: parts.map(|p| p / n),
-        });
-    }
-    Ok(rows)
-}
-
-pub fn print_decisions(rows: &[DecisionRow]) {
-    println!(
-        "{:<10} {:>3} {:>11} {:>11} {:>6} | {:>10} {:>10} {:>8} {:>10} {:>10}",
-        "decision",
-        "H",
-        "median µs",
-        "p99 µs",
-        "iters",
-        "jacobians",
-        "backward",
-        "QP",
-        "forward",
-        "terminal"
-    );
-    for r in rows {
-        let b = r.breakdown_us;
-        println!(
-            "{:<10} {:>3} {:>11.0} {:>11.0} {:>6.2} | {:>10.0} {:>10.0} {:>8.0} {:>10.0} {:>10.0}",
-            r.method,
-            r.horizon,
-            r.median_us,
-            r.p99_us,
-            r.mean_iterations,
-            b[0],
-            b[1],
-            b[2],
-            b[3],
-            b[4]
+            100.0 * r.gflops / reference(r.f32)
         );
     }
 }

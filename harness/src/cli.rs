@@ -438,7 +438,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             );
             if learn_episodes > 0 && !horizons.is_empty() {
                 println!();
-                crate::bench::print_decisions(&crate::bench::decisions(
+                crate::bench_decisions::print(&crate::bench_decisions::decisions(
                     plant.as_mut(),
                     &horizons,
                     learn_episodes,

@@ -2,6 +2,7 @@
 //! reach the FMU (rapier, later Bullet and libtorch) lives in this crate.
 
 pub mod bench;
+pub mod bench_decisions;
 pub mod bench_fmi;
 pub mod cli;
 pub mod episode;

@@ -159,6 +159,57 @@ impl ActorCritic {
         q
     }
 
+    /// Q(x, u), its full gradient (n + m) and the Hessian ∇²ᵤQ alone (m × m), through the
+    /// normalisation: what the guide policy of eqs (52–53) needs.
+    pub fn q_action_derivatives(
+        &mut self,
+        x: &[f64],
+        u: &[f64],
+        grad: &mut [f64],
+        hess_uu: &mut [f64],
+    ) -> f64 {
+        let (n, m) = (self.n, self.m);
+        let k = n + m;
+        let mut xu = std::mem::take(&mut self.scratch.single);
+        xu.resize(k, 0.0);
+        self.encode_state(x, &mut xu[..n]);
+        for j in 0..m {
+            xu[n + j] = (u[j] - self.centre[j]) / self.half[j];
+        }
+        let q = self
+            .critic
+            .input_gradient_hessian_from(&xu, n, grad, hess_uu);
+        self.scratch.single = xu;
+        for i in 0..k {
+            grad[i] /= if i < n {
+                self.state_norm.std[i]
+            } else {
+                self.half[i - n]
+            };
+        }
+        for j in 0..m {
+            for i in 0..m {
+                hess_uu[j * m + i] /= self.half[i] * self.half[j];
+            }
+        }
+        q
+    }
+
+    /// Q(x, u) alone (one forward pass of the critic).
+    pub fn q_only(&mut self, x: &[f64], u: &[f64]) -> f64 {
+        let (n, m) = (self.n, self.m);
+        let mut xu = std::mem::take(&mut self.scratch.single);
+        xu.resize(n + m, 0.0);
+        self.encode_state(x, &mut xu[..n]);
+        for j in 0..m {
+            xu[n + j] = (u[j] - self.centre[j]) / self.half[j];
+        }
+        let mut q = [0.0];
+        self.critic.forward(&xu, 1, &mut q);
+        self.scratch.single = xu;
+        q[0]
+    }
+
     pub fn q_value(&mut self, x: &[f64], u: &[f64]) -> f64 {
         let k = self.n + self.m;
         let (mut g, mut h) = (

@@ -40,6 +40,18 @@ impl Method {
     }
 }
 
+/// The arithmetic the planner evaluates the learned model in. Training is always f64.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Precision {
+    /// The f32 planning copy of the ensemble ([`crate::dynamics::PlanningEnsemble`]), rebuilt
+    /// after each fit: predictions and Jacobians in one pass, within 1e-5 of f64.
+    #[default]
+    F32,
+    /// The f64 members themselves (the reference the f32 path is checked against).
+    F64,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
@@ -60,6 +72,17 @@ pub struct ControllerConfig {
     /// the most epochs one episode may use.
     pub model_steps_per_episode: usize,
     pub model_max_epochs: usize,
+    /// The planner's model arithmetic (default f32).
+    #[serde(default)]
+    pub planning_precision: Precision,
+    /// Wall-clock budget of one decision in µs (null: none). Makes the planner anytime and caps
+    /// the emotion's horizon by what fits; decisions then depend on the machine's speed.
+    #[serde(default)]
+    pub decision_budget_us: Option<f64>,
+    /// iLQR iterations per decision (null: `ilqr.max_iterations`): the anytime planner made
+    /// deterministic.
+    #[serde(default)]
+    pub max_iterations_per_decision: Option<usize>,
     pub ilqr: IlqrConfig,
     pub actor_critic: ActorCriticConfig,
     pub emotion: EmotionConfig,
@@ -80,6 +103,12 @@ impl ControllerConfig {
             10_000_000,
         )?;
         c.count("model_max_epochs", self.model_max_epochs, 1, 1_000_000)?;
+        if let Some(b) = self.decision_budget_us {
+            c.in_range("decision_budget_us", b, 1.0, 1e9)?;
+        }
+        if let Some(i) = self.max_iterations_per_decision {
+            c.count("max_iterations_per_decision", i, 0, 10_000)?;
+        }
         self.ilqr.validate(&c.section("ilqr"))?;
         self.emotion
             .validate(&c.section("emotion"), self.max_horizon)?;

@@ -3,16 +3,18 @@
 //! what every front (the harness, the FMU) drives.
 
 mod backend;
+mod budget;
 mod config;
 mod snapshot;
 mod weights;
 
 pub use backend::{NativeTraining, TrainingBackend};
-pub use config::{ControllerConfig, Method};
+pub use budget::{DecisionBudget, DecisionCosts};
+pub use config::{ControllerConfig, Method, Precision};
 
 use crate::actor_critic::{ActorCritic, TrainStats};
 use crate::config::Check;
-use crate::control::{ControlError, Ilqr, IlqrTimings, Terminal};
+use crate::control::{ControlError, Dynamics, Ilqr, IlqrTimings, SolveLimits, Terminal};
 use crate::dynamics::{Ensemble, EpochStats, ReplayBuffer};
 use crate::emotion::modulation::state_prediction_error;
 use crate::emotion::{EmotionModulator, EmotionReading};
@@ -49,6 +51,8 @@ pub struct Decision {
     pub guide_seconds: f64,
     /// The emotion that set the horizon (`Method::Emotion` only).
     pub emotion: Option<EmotionReading>,
+    /// Planning stopped early to keep the decision budget.
+    pub budget_stopped: bool,
 }
 
 /// What learning did at the end of an episode.
@@ -88,6 +92,10 @@ pub struct Agent {
     next_state: Vec<f64>,
     last_control: Vec<f64>,
     u_hat: Vec<f64>,
+    budget: DecisionBudget,
+    decision_costs: DecisionCosts,
+    /// The warm start and the actor's own plan, compared by the anytime planner.
+    candidates: Vec<f64>,
 }
 
 impl Agent {
@@ -139,6 +147,12 @@ impl Agent {
             next_state: vec![0.0; n],
             last_control: vec![0.0; m],
             u_hat: vec![0.0; m],
+            budget: DecisionBudget {
+                seconds: config.decision_budget_us.map(|us| us * 1e-6),
+                max_iterations: config.max_iterations_per_decision,
+            },
+            decision_costs: DecisionCosts::default(),
+            candidates: vec![0.0; 2 * config.max_horizon * m],
             task: task.clone(),
             config,
             method,
@@ -158,6 +172,25 @@ impl Agent {
     /// steps).
     pub fn set_exploration_std(&mut self, std: f64) {
         self.config.exploration_std = std;
+    }
+
+    /// The planner's model arithmetic (for benchmarks and comparisons; learning is unaffected).
+    pub fn set_planning_precision(&mut self, precision: Precision) {
+        if precision != self.config.planning_precision {
+            // Phase costs measured on the other path no longer predict anything.
+            self.ilqr.costs = Default::default();
+            self.decision_costs = DecisionCosts::default();
+        }
+        self.config.planning_precision = precision;
+    }
+
+    /// The decision budget (an FMU parameter that may change between steps).
+    pub fn set_decision_budget(&mut self, budget: DecisionBudget) {
+        self.budget = budget;
+    }
+
+    pub fn decision_budget(&self) -> DecisionBudget {
+        self.budget
     }
 
     pub fn episodes_learned(&self) -> usize {
@@ -182,7 +215,12 @@ impl Agent {
         match self.emotion.as_mut() {
             Some(em) => {
                 let reading = em.step(self.task.control_dt);
-                let mut d = self.decide_with_horizon(x, reading.horizon)?;
+                // A wall-clock budget caps the horizon the emotion asks for by what fits.
+                let h = match self.budget.seconds {
+                    Some(b) => reading.horizon.min(self.decision_costs.longest_fitting(b, reading.horizon)),
+                    None => reading.horizon,
+                };
+                let mut d = self.decide_with_horizon(x, h)?;
                 d.emotion = Some(reading);
                 Ok(d)
             }
@@ -218,39 +256,49 @@ impl Agent {
             // The plan did not act this step: it no longer starts at the next state.
             self.plan_len = 0;
         } else {
-            self.plan_nominal(x, h);
-            let us = &mut self.plan[..h * m];
-            let stats = match self.method {
-                Method::Ilqr { .. } => self.ilqr.solve(
-                    &mut self.ensemble,
-                    &self.task.reward,
-                    self.config.actor_critic.discount,
-                    &mut Terminal::RunningReward,
-                    x,
-                    &self.lower,
-                    &self.upper,
-                    us,
-                )?,
-                Method::Mb { .. } | Method::Emotion => {
-                    let mut terminal = CriticTerminal {
-                        ac: &mut self.actor_critic,
-                        ws: &mut self.guide,
-                        lower: &self.lower,
-                        upper: &self.upper,
-                        u_hat: &mut self.u_hat,
-                    };
-                    self.ilqr.solve(
-                        &mut self.ensemble,
-                        &self.task.reward,
-                        self.config.actor_critic.discount,
-                        &mut Terminal::Value(&mut terminal),
-                        x,
-                        &self.lower,
-                        &self.upper,
-                        us,
-                    )?
-                }
+            let anytime = self.budget.is_active();
+            self.ilqr.limits = SolveLimits {
+                deadline: self.budget.seconds.map(|b| t + std::time::Duration::from_secs_f64(b)),
+                max_iterations: self.budget.max_iterations,
             };
+            if anytime {
+                if !self.anytime_start(x, h, t)? {
+                    // Not even the candidates fit the budget: the actor decides alone.
+                    self.actor_critic.policy(x, &mut d.action);
+                    d.horizon = 0;
+                    d.budget_stopped = true;
+                    self.plan_len = 0;
+                    d.seconds = t.elapsed().as_secs_f64();
+                    return Ok(d);
+                }
+            } else {
+                self.plan_nominal(x, h);
+            }
+            let model = planning_dynamics(&mut self.ensemble, self.config.planning_precision);
+            let mut critic = CriticTerminal {
+                ac: &mut self.actor_critic,
+                ws: &mut self.guide,
+                lower: &self.lower,
+                upper: &self.upper,
+                u_hat: &mut self.u_hat,
+            };
+            let mut terminal = match self.method {
+                Method::Ilqr { .. } => Terminal::RunningReward,
+                Method::Mb { .. } | Method::Emotion => Terminal::Value(&mut critic),
+            };
+            let (reward, discount) = (&self.task.reward, self.config.actor_critic.discount);
+            let us = &mut self.plan[..h * m];
+            let stats = self.ilqr.solve(
+                model,
+                reward,
+                discount,
+                &mut terminal,
+                x,
+                &self.lower,
+                &self.upper,
+                us,
+            )?;
+            d.budget_stopped = stats.budget_stopped;
             d.action.copy_from_slice(&us[..m]);
             d.iterations = stats.iterations;
             d.timings = stats.timings;
@@ -266,7 +314,65 @@ impl Agent {
             self.plan_len = h;
         }
         d.seconds = t.elapsed().as_secs_f64();
+        self.decision_costs.observe(h, d.seconds);
         Ok(d)
+    }
+
+    /// The anytime planner's start: the warm start (its valid prefix, extended by the actor)
+    /// and the actor's own plan rolled out side by side and priced under the model; the better
+    /// one goes into `plan` and is adopted as the solve's start, so that whatever the solve
+    /// returns is never worse than the actor's plan. (Without a valid warm start the two are
+    /// the same plan.) Returns false, having done nothing, when the budget left at `t + now`
+    /// would not cover it.
+    fn anytime_start(&mut self, x: &[f64], h: usize, t: Instant) -> Result<bool, AgentError> {
+        let m = self.task.action_dim();
+        let hm = h * m;
+        let valid = self.plan_len.min(h);
+        let policy_from: &[usize] = if valid > 0 { &[valid, 0] } else { &[0] };
+        let batch = policy_from.len();
+        let predicted = self.decision_costs.predicted_start(h, batch);
+        if let Some(b) = self.budget.seconds {
+            if predicted > b - t.elapsed().as_secs_f64() {
+                self.decision_costs.skipped_start(batch);
+                return Ok(false);
+            }
+        }
+        let t_start = Instant::now();
+        self.candidates[..hm].copy_from_slice(&self.plan[..hm]);
+        let model = planning_dynamics(&mut self.ensemble, self.config.planning_precision);
+        let ac = &mut self.actor_critic;
+        self.ilqr.rollout_candidates(
+            model,
+            x,
+            &mut self.candidates[..batch * hm],
+            policy_from,
+            &mut |s: &[f64], u: &mut [f64]| ac.policy(s, u),
+        )?;
+        let mut critic = CriticTerminal {
+            ac: &mut self.actor_critic,
+            ws: &mut self.guide,
+            lower: &self.lower,
+            upper: &self.upper,
+            u_hat: &mut self.u_hat,
+        };
+        let mut terminal = match self.method {
+            Method::Ilqr { .. } => Terminal::RunningReward,
+            Method::Mb { .. } | Method::Emotion => Terminal::Value(&mut critic),
+        };
+        let mut costs = [0.0; 2];
+        self.ilqr.cost_candidates(
+            &self.task.reward,
+            self.config.actor_critic.discount,
+            &mut terminal,
+            &self.candidates[..batch * hm],
+            &mut costs[..batch],
+        );
+        let best = if batch == 2 && costs[1] < costs[0] { 1 } else { 0 };
+        self.plan[..hm].copy_from_slice(&self.candidates[best * hm..(best + 1) * hm]);
+        self.ilqr.adopt(best, x, &self.plan[..hm], costs[best]);
+        self.decision_costs
+            .observe_start(h, batch, t_start.elapsed().as_secs_f64());
+        Ok(true)
     }
 
     /// The nominal controls: the previous plan shifted, or (Algorithm 1's first loop) the
@@ -279,18 +385,14 @@ impl Agent {
             return;
         }
         self.state.copy_from_slice(x);
+        let model = planning_dynamics(&mut self.ensemble, self.config.planning_precision);
         for k in 0..h {
             let (lo, hi) = (k * m, (k + 1) * m);
             if k >= valid {
                 self.actor_critic
                     .policy(&self.state, &mut self.plan[lo..hi]);
             }
-            crate::control::Dynamics::step(
-                &mut self.ensemble,
-                &self.state,
-                &self.plan[lo..hi],
-                &mut self.next_state,
-            );
+            model.step(&self.state, &self.plan[lo..hi], &mut self.next_state);
             self.state.copy_from_slice(&self.next_state);
         }
     }
@@ -405,12 +507,25 @@ impl Agent {
         self.ensemble.set_epochs(epochs);
         let summary = backend.train_ensemble(&mut self.ensemble, &self.replay, &mut self.rng)?;
         out.model_epochs = summary.epochs;
+        // Build the planner's copy now rather than in the next episode's first decision.
+        if self.config.planning_precision == Precision::F32 {
+            self.ensemble.planning_model();
+        }
         if !matches!(self.method, Method::Ilqr { .. }) {
             out.actor_critic =
                 backend.train_actor_critic(&mut self.actor_critic, &self.replay, &mut self.rng);
         }
         out.seconds = t.elapsed().as_secs_f64();
         Ok(out)
+    }
+}
+
+/// The model the planner rolls out and linearises: the f32 planning copy (rebuilt here if a
+/// fit changed the ensemble) or the f64 ensemble itself.
+fn planning_dynamics(ensemble: &mut Ensemble, precision: Precision) -> &mut dyn Dynamics {
+    match precision {
+        Precision::F32 => ensemble.planning_model(),
+        Precision::F64 => ensemble,
     }
 }
 
@@ -446,7 +561,8 @@ mod tests {
                 agent.actor_critic.policy(&s, &mut u);
                 assert_eq!(&agent.plan[k * m..(k + 1) * m], &u[..], "step {k}");
             }
-            crate::control::Dynamics::step(&mut agent.ensemble, &s, &u, &mut next);
+            planning_dynamics(&mut agent.ensemble, agent.config.planning_precision)
+                .step(&s, &u, &mut next);
             s.copy_from_slice(&next);
         }
         assert!(

@@ -2,7 +2,7 @@
 //! ensemble provides it through its mean μ̄ (eq 2 from a known state); tests plug in linear
 //! systems and the true cart-pole equations.
 
-use crate::dynamics::Ensemble;
+use crate::dynamics::{Ensemble, PlanningEnsemble};
 
 pub trait Dynamics {
     fn state_dim(&self) -> usize;
@@ -20,6 +20,95 @@ pub trait Dynamics {
         fx: &mut [f64],
         fu: &mut [f64],
     );
+    /// x′ = f(x, u) for `batch` independent states (sample after sample): the candidates of a
+    /// line search side by side. Each result equals what `step` gives for that state alone.
+    fn step_batch(&mut self, xs: &[f64], us: &[f64], batch: usize, next: &mut [f64]) {
+        let (n, m) = (self.state_dim(), self.action_dim());
+        for s in 0..batch {
+            self.step(
+                &xs[s * n..(s + 1) * n],
+                &us[s * m..(s + 1) * m],
+                &mut next[s * n..(s + 1) * n],
+            );
+        }
+    }
+    /// Roll `us` (h controls) out from xs[0..n] into xs (h + 1 states) and linearise along
+    /// the way: fx, fu at (x_k, u_k) for k < h. Models that compute the Jacobian in the same
+    /// pass as the prediction override this; the states equal those of `step`.
+    /// `next` is scratch of h · n values.
+    fn rollout_linearize(
+        &mut self,
+        us: &[f64],
+        h: usize,
+        xs: &mut [f64],
+        next: &mut [f64],
+        fx: &mut [f64],
+        fu: &mut [f64],
+    ) {
+        let (n, m) = (self.state_dim(), self.action_dim());
+        for k in 0..h {
+            let (done, rest) = xs.split_at_mut((k + 1) * n);
+            self.step(&done[k * n..], &us[k * m..(k + 1) * m], &mut rest[..n]);
+        }
+        self.linearize(&xs[..h * n], &us[..h * m], h, next, fx, fu);
+    }
+}
+
+/// The planner's f32 copy of μ̄ (built from the ensemble after each fit).
+impl Dynamics for PlanningEnsemble {
+    fn state_dim(&self) -> usize {
+        PlanningEnsemble::state_dim(self)
+    }
+    fn action_dim(&self) -> usize {
+        PlanningEnsemble::action_dim(self)
+    }
+    fn step(&mut self, x: &[f64], u: &[f64], next: &mut [f64]) {
+        self.step_batch(x, u, 1, next)
+    }
+    fn step_batch(&mut self, xs: &[f64], us: &[f64], batch: usize, next: &mut [f64]) {
+        PlanningEnsemble::step_batch(self, xs, us, batch, next)
+    }
+    fn linearize(
+        &mut self,
+        xs: &[f64],
+        us: &[f64],
+        steps: usize,
+        next: &mut [f64],
+        fx: &mut [f64],
+        fu: &mut [f64],
+    ) {
+        let (n, m) = (self.state_dim(), self.action_dim());
+        for s in 0..steps {
+            self.step_with_jacobian(
+                &xs[s * n..(s + 1) * n],
+                &us[s * m..(s + 1) * m],
+                &mut next[s * n..(s + 1) * n],
+                &mut fx[s * n * n..(s + 1) * n * n],
+                &mut fu[s * n * m..(s + 1) * n * m],
+            );
+        }
+    }
+    fn rollout_linearize(
+        &mut self,
+        us: &[f64],
+        h: usize,
+        xs: &mut [f64],
+        _next: &mut [f64],
+        fx: &mut [f64],
+        fu: &mut [f64],
+    ) {
+        let (n, m) = (self.state_dim(), self.action_dim());
+        for k in 0..h {
+            let (done, rest) = xs.split_at_mut((k + 1) * n);
+            self.step_with_jacobian(
+                &done[k * n..],
+                &us[k * m..(k + 1) * m],
+                &mut rest[..n],
+                &mut fx[k * n * n..(k + 1) * n * n],
+                &mut fu[k * n * m..(k + 1) * n * m],
+            );
+        }
+    }
 }
 
 /// The learned model's mean, μ̄(x, u) = 1/N Σ_n μ_n(x, u).

@@ -7,4 +7,7 @@ pub mod linalg;
 
 pub use box_qp::{BoxQp, QpError, QpSolver};
 pub use dynamics::{Dynamics, LinearDynamics};
-pub use ilqr::{ControlError, Ilqr, IlqrConfig, IlqrStats, IlqrTimings, Terminal, TerminalValue};
+pub use ilqr::{
+    ControlError, Ilqr, IlqrConfig, IlqrStats, IlqrTimings, PhaseCosts, SolveLimits, Terminal,
+    TerminalValue,
+};

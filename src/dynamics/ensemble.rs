@@ -12,6 +12,7 @@
 use super::config::EnsembleConfig;
 use super::moment_matching::moment_match;
 use super::normalizer::Normalizer;
+use super::planning::PlanningEnsemble;
 use crate::error::{check_finite, check_len, DataError};
 use crate::nn::{AdamConfig, MlpSpec, NativeNetwork, Network};
 use crate::rng::Rng;
@@ -36,6 +37,10 @@ pub struct Ensemble {
     pub(super) input_norm: Normalizer,
     pub(super) output_norm: Normalizer,
     scratch: Scratch,
+    /// Bumped by everything that changes parameters or normalisers, so that derived copies
+    /// (the planner's f32 model) know when to rebuild.
+    version: u64,
+    planning: PlanningEnsemble,
 }
 
 /// Buffers reused across calls so that prediction and propagation allocate nothing once warm.
@@ -71,7 +76,29 @@ impl Ensemble {
             input_norm: Normalizer::identity(state_dim + action_dim),
             output_norm: Normalizer::identity(state_dim),
             scratch: Scratch::default(),
+            version: 0,
+            planning: PlanningEnsemble::default(),
         }
+    }
+
+    /// Changes with every change of the parameters or normalisers.
+    pub fn version(&self) -> u64 {
+        self.version
+    }
+
+    pub(super) fn touch(&mut self) {
+        self.version += 1;
+    }
+
+    /// The planner's f32 copy of μ̄ ([`PlanningEnsemble`]), rebuilt first if the ensemble
+    /// changed since it was last built.
+    pub fn planning_model(&mut self) -> &mut PlanningEnsemble {
+        if !self.planning.is_current(self) {
+            let mut planning = std::mem::take(&mut self.planning);
+            planning.rebuild(self);
+            self.planning = planning;
+        }
+        &mut self.planning
     }
 
     pub fn config(&self) -> &EnsembleConfig {
@@ -106,6 +133,7 @@ impl Ensemble {
 
     /// Member n's network, to take back what a second backend trained.
     pub fn member_mut(&mut self, n: usize) -> &mut NativeNetwork {
+        self.touch();
         &mut self.members[n]
     }
 
@@ -357,6 +385,7 @@ impl crate::persist::Snapshot for Ensemble {
                 "ensemble member count".into(),
             ));
         }
+        self.touch();
         for m in &mut self.members {
             m.restore(r)?;
         }

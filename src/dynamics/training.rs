@@ -138,6 +138,7 @@ impl Ensemble {
         }
         check_finite("training inputs", &raw_in)?;
         check_finite("training targets", &raw_out)?;
+        self.touch();
         self.input_norm = Normalizer::fit(&raw_in, n_in);
         self.output_norm = Normalizer::fit(&raw_out, d);
         let mut inputs = vec![0.0; n * n_in];

@@ -40,6 +40,7 @@ impl Ensemble {
         let (d, a) = (self.state_dim, self.action_dim);
         let input = normalizer(w, "ensemble.input", d + a, file)?;
         let output = normalizer(w, "ensemble.output", d, file)?;
+        self.touch();
         for (n, p) in params {
             self.members[n].set_parameters(&p);
         }

@@ -13,7 +13,7 @@
 mod state;
 pub mod variables;
 
-use crate::agent::{Agent, Method};
+use crate::agent::{Agent, DecisionBudget, Method};
 use crate::fmi::{FmuError, FmuModel, Logger, Variable};
 use crate::nn::interchange::WeightFile;
 use crate::task::TaskConfig;
@@ -44,6 +44,10 @@ pub struct Parameters {
     pub exploration_std: f64,
     pub learning: bool,
     pub external_reward: bool,
+    /// Seconds per decision, 0 = no budget (tunable).
+    pub decision_budget: f64,
+    /// iLQR iterations per decision, -1 = no cap (tunable).
+    pub max_iterations: i32,
 }
 
 impl Parameters {
@@ -62,6 +66,15 @@ impl Parameters {
             exploration_std: c.exploration_std,
             learning: true,
             external_reward: false,
+            decision_budget: c.decision_budget_us.map_or(0.0, |us| us * 1e-6),
+            max_iterations: c.max_iterations_per_decision.map_or(-1, |i| i as i32),
+        }
+    }
+
+    fn budget(&self) -> DecisionBudget {
+        DecisionBudget {
+            seconds: (self.decision_budget > 0.0).then_some(self.decision_budget),
+            max_iterations: usize::try_from(self.max_iterations).ok(),
         }
     }
 
@@ -219,6 +232,7 @@ impl ControllerFmu {
         let episode = self.out.episodes as u32;
         let (agent, _) = self.agent.as_mut().expect("ensured above");
         agent.set_exploration_std(params.exploration_std);
+        agent.set_decision_budget(params.budget());
         let previous = self.pending.take();
         if let Some((x, u)) = &previous {
             let r = if params.external_reward {
@@ -349,6 +363,7 @@ impl FmuModel for ControllerFmu {
             ERS => self.out.ers,
             EXPLORATION_STD => self.params.exploration_std,
             EMOTION_GAIN => self.params.emotion_gain,
+            DECISION_BUDGET => self.params.decision_budget,
             _ => f64::NAN,
         }
     }
@@ -360,6 +375,7 @@ impl FmuModel for ControllerFmu {
             ILQR_HORIZON => self.params.ilqr_horizon,
             MAX_HORIZON => self.params.max_horizon,
             SEED => self.params.seed,
+            MAX_ITERATIONS => self.params.max_iterations,
             HORIZON_USED => self.out.horizon_used,
             ITERATIONS => self.out.iterations,
             EPISODES => self.out.episodes,
@@ -386,6 +402,7 @@ impl FmuModel for ControllerFmu {
             REWARD_IN => self.reward_in = value,
             EXPLORATION_STD => self.params.exploration_std = value,
             EMOTION_GAIN => self.params.emotion_gain = value,
+            DECISION_BUDGET => self.params.decision_budget = value,
             _ => return Err(FmuError::new(format!("Real {vr} cannot be set"))),
         }
         Ok(())
@@ -398,6 +415,7 @@ impl FmuModel for ControllerFmu {
             ILQR_HORIZON => self.params.ilqr_horizon = value,
             MAX_HORIZON => self.params.max_horizon = value,
             SEED => self.params.seed = value,
+            MAX_ITERATIONS => self.params.max_iterations = value,
             _ => return Err(FmuError::new(format!("Integer {vr} cannot be set"))),
         }
         Ok(())

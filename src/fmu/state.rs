@@ -8,7 +8,7 @@ use crate::fmi::FmuError;
 use crate::persist::{Reader, Snapshot, Writer};
 
 const MAGIC: &[u8; 8] = b"LMBCFMUS";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 /// A state decoded and checked, ready to swap in.
 pub(super) struct Decoded {
@@ -29,6 +29,8 @@ fn write_params(w: &mut Writer, p: &Parameters) {
     w.f64(p.exploration_std);
     w.bool(p.learning);
     w.bool(p.external_reward);
+    w.f64(p.decision_budget);
+    w.u32(p.max_iterations as u32);
 }
 
 fn read_params(r: &mut Reader) -> Result<Parameters, crate::PersistError> {
@@ -42,6 +44,8 @@ fn read_params(r: &mut Reader) -> Result<Parameters, crate::PersistError> {
         exploration_std: r.f64()?,
         learning: r.bool()?,
         external_reward: r.bool()?,
+        decision_budget: r.f64()?,
+        max_iterations: r.u32()? as i32,
     })
 }
 

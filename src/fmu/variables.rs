@@ -19,11 +19,13 @@ pub const CRITIC_LOSS: u32 = 306;
 pub const ERS: u32 = 307;
 pub const EXPLORATION_STD: u32 = 400;
 pub const EMOTION_GAIN: u32 = 401;
+pub const DECISION_BUDGET: u32 = 402;
 pub const METHOD: u32 = 500;
 pub const HORIZON: u32 = 501;
 pub const MAX_HORIZON: u32 = 502;
 pub const SEED: u32 = 503;
 pub const ILQR_HORIZON: u32 = 504;
+pub const MAX_ITERATIONS: u32 = 505;
 pub const HORIZON_USED: u32 = 600;
 pub const ITERATIONS: u32 = 601;
 pub const EPISODES: u32 = 602;
@@ -219,6 +221,37 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
         )
         .start(format!("{:?}", c.exploration_std))
         .range(Some(0.0), None),
+    );
+    b.push(
+        Variable::new(
+            "decision_budget",
+            DECISION_BUDGET,
+            Real,
+            (Parameter, Tunable),
+            "Wall-clock budget of one decision (0 = none): planning stops before it would be \
+         exceeded and returns the best plan so far (never worse under the model than the \
+         actor's); method emotion caps its horizon by what fits. Decisions then depend on the \
+         machine's speed",
+        )
+        .start(format!("{:?}", c.decision_budget_us.map_or(0.0, |us| us * 1e-6)))
+        .unit(Some("s"))
+        .range(Some(0.0), None),
+    );
+    b.push(
+        Variable::new(
+            "max_iterations_per_decision",
+            MAX_ITERATIONS,
+            Integer,
+            (Parameter, Tunable),
+            "iLQR iterations per decision (-1 = the task's ilqr.max_iterations): the anytime \
+         planner, deterministic",
+        )
+        .start(
+            c.max_iterations_per_decision
+                .map_or(-1, |i| i as i64)
+                .to_string(),
+        )
+        .range(Some(-1.0), None),
     );
     b.push(
         Variable::new(

@@ -48,9 +48,8 @@ impl GuideWorkspace {
         action: &mut [f64],
     ) -> Guide {
         let (n, m) = (self.n, self.m);
-        let k = n + m;
         ac.policy(x, &mut self.u0);
-        ac.q_derivatives(x, &self.u0, &mut self.grad, &mut self.hess);
+        ac.q_action_derivatives(x, &self.u0, &mut self.grad, &mut self.hess[..m * m]);
         let p = &mut self.problem;
         let var = ac.guide_variance();
         for i in 0..m {
@@ -58,7 +57,7 @@ impl GuideWorkspace {
             p.sigma2[i] = var;
             p.g0[i] = self.grad[n + i];
             for j in 0..m {
-                p.h0[j * m + i] = self.hess[(n + j) * k + n + i];
+                p.h0[j * m + i] = self.hess[j * m + i];
             }
         }
         make_negative_definite(&mut p.h0, m, ac.config.gac.min_curvature);
@@ -100,6 +99,12 @@ impl TerminalValue for CriticTerminal<'_> {
         }
         make_negative_definite(hess, n, 0.0);
         v
+    }
+
+    fn value_only(&mut self, x: &[f64], _grad: &mut [f64], _hess: &mut [f64]) -> f64 {
+        self.ws
+            .guide_action(self.ac, x, self.lower, self.upper, self.u_hat);
+        self.ac.q_only(x, self.u_hat)
     }
 }
 

@@ -92,13 +92,30 @@ impl Mlp {
         grad: &mut [f64],
         hess: &mut [f64],
     ) -> f64 {
-        let n = self.n_inputs();
+        self.input_gradient_hessian_from(ws, x, 0, grad, hess)
+    }
+
+    /// [`Mlp::input_gradient_hessian`] with the Hessian of the trailing inputs x[first..] only
+    /// ((n_in − first)², column-major); the gradient is still the full ∇ₓy. Forward tangents are
+    /// carried for those directions alone, so the guide policy's ∇²ᵤQ costs m tangent columns
+    /// instead of n + m.
+    pub fn input_gradient_hessian_from(
+        &self,
+        ws: &mut MlpWorkspace,
+        x: &[f64],
+        first: usize,
+        grad: &mut [f64],
+        hess: &mut [f64],
+    ) -> f64 {
+        let n_all = self.n_inputs();
         assert_eq!(
             self.n_outputs(),
             1,
             "gradient/Hessian need a scalar-output network"
         );
-        assert_eq!(grad.len(), n, "gradient buffer size");
+        assert!(first < n_all, "Hessian block start beyond the inputs");
+        let n = n_all - first;
+        assert_eq!(grad.len(), n_all, "gradient buffer size");
         assert_eq!(hess.len(), n * n, "Hessian buffer size");
         let y = self.forward(ws, x, 1)[0];
         self.reserve_tangents(ws, 1);
@@ -115,7 +132,8 @@ impl Mlp {
         for l in 0..last {
             let (n_in, n_out) = self.layer_dims(l);
             if l == 0 {
-                col_major_mut(&mut ws.layer_tangents[0], n_out, n).copy_from(self.weight_of(0));
+                col_major_mut(&mut ws.layer_tangents[0], n_out, n)
+                    .copy_from(self.weight_of(0).subcols(first, n));
             } else {
                 let (before, after) = ws.layer_tangents.split_at_mut(l);
                 let s_prev = &mut ws.scratch;

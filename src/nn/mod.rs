@@ -2,10 +2,12 @@
 //! input derivatives, trained by Adam.
 
 pub mod activation;
+pub mod activation32;
 pub mod adam;
 mod derivatives;
 pub mod fastexp;
 pub mod interchange;
+pub mod kernel;
 pub mod mlp;
 pub mod network;
 

@@ -21,6 +21,25 @@ pub trait Network {
     fn input_jacobian(&mut self, x: &[f64], batch: usize, y: &mut [f64], jac: &mut [f64]);
     /// Scalar-output networks only: value, ∇ₓ and ∇²ₓ at one input.
     fn input_gradient_hessian(&mut self, x: &[f64], grad: &mut [f64], hess: &mut [f64]) -> f64;
+    /// Value, the full ∇ₓ, and the Hessian of the inputs x[first..] only ((n − first)²).
+    fn input_gradient_hessian_from(
+        &mut self,
+        x: &[f64],
+        first: usize,
+        grad: &mut [f64],
+        hess: &mut [f64],
+    ) -> f64 {
+        let n = x.len();
+        let k = n - first;
+        let mut full = vec![0.0; n * n];
+        let y = self.input_gradient_hessian(x, grad, &mut full);
+        for j in 0..k {
+            for i in 0..k {
+                hess[j * k + i] = full[(first + j) * n + first + i];
+            }
+        }
+        y
+    }
     fn parameters(&self) -> &[f64];
     fn set_parameters(&mut self, params: &[f64]);
 }
@@ -90,6 +109,17 @@ impl Network for NativeNetwork {
 
     fn input_gradient_hessian(&mut self, x: &[f64], grad: &mut [f64], hess: &mut [f64]) -> f64 {
         self.mlp.input_gradient_hessian(&mut self.ws, x, grad, hess)
+    }
+
+    fn input_gradient_hessian_from(
+        &mut self,
+        x: &[f64],
+        first: usize,
+        grad: &mut [f64],
+        hess: &mut [f64],
+    ) -> f64 {
+        self.mlp
+            .input_gradient_hessian_from(&mut self.ws, x, first, grad, hess)
     }
 
     fn parameters(&self) -> &[f64] {

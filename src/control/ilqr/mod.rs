@@ -14,7 +14,11 @@
 use super::box_qp::{BoxQp, QpError, QpSolver};
 
 mod backward;
+mod budget;
+mod evaluate;
 use super::dynamics::Dynamics;
+use budget::{fits, Phase};
+pub use budget::{PhaseCosts, SolveLimits, Spread};
 
 use crate::config::Check;
 use crate::error::ConfigError;
@@ -75,6 +79,12 @@ pub enum ControlError {
 /// semi-definite), to be maximised.
 pub trait TerminalValue {
     fn value(&mut self, x: &[f64], grad: &mut [f64], hess: &mut [f64]) -> f64;
+    /// V(x) alone, for rollouts and line searches that need no derivatives (`grad` and
+    /// `hess` are scratch). Implementations may skip the derivative work; the value must be
+    /// the one `value` returns.
+    fn value_only(&mut self, x: &[f64], grad: &mut [f64], hess: &mut [f64]) -> f64 {
+        self.value(x, grad, hess)
+    }
 }
 
 pub enum Terminal<'a> {
@@ -101,6 +111,8 @@ pub struct IlqrTimings {
 pub struct IlqrStats {
     pub iterations: usize,
     pub converged: bool,
+    /// The solve stopped early because the next phase would not have fitted its deadline.
+    pub budget_stopped: bool,
     pub initial_cost: f64,
     pub cost: f64,
     pub timings: IlqrTimings,
@@ -141,6 +153,15 @@ pub struct Ilqr {
     qp: BoxQp,
     mu: f64,
     timings: IlqrTimings,
+    /// Limits of the next solves (none by default); see [`SolveLimits`].
+    pub limits: SolveLimits,
+    /// Measured phase costs that predict what fits a deadline.
+    pub costs: PhaseCosts,
+    batch_xs: Vec<f64>,
+    batch_us: Vec<f64>,
+    batch_plans: usize,
+    adopted: evaluate::Adopted,
+    evaluation_timings: IlqrTimings,
 }
 
 impl Ilqr {
@@ -179,6 +200,13 @@ impl Ilqr {
             free_rhs: z(n.max(m)),
             qp: BoxQp::new(m),
             timings: IlqrTimings::default(),
+            limits: SolveLimits::default(),
+            costs: PhaseCosts::default(),
+            batch_xs: Vec::new(),
+            batch_us: Vec::new(),
+            batch_plans: 0,
+            adopted: evaluate::Adopted::default(),
+            evaluation_timings: IlqrTimings::default(),
         }
     }
 
@@ -251,26 +279,76 @@ impl Ilqr {
         }
         let mut stats = IlqrStats::default();
         self.timings = IlqrTimings::default();
-        let t = Instant::now();
-        self.xs[..n].copy_from_slice(x0);
-        let mut cost = self.rollout(model, reward, discount, terminal, us);
-        stats.timings.forward += t.elapsed().as_secs_f64();
+        // The plan evaluation that chose an adopted start belongs to this decision.
+        let evaluation = std::mem::take(&mut self.evaluation_timings);
+        stats.timings.forward += evaluation.forward;
+        self.timings.terminal += evaluation.terminal;
+        self.timings.terminal_forward += evaluation.terminal_forward;
+        let limits = self.limits;
+        // Whether fx, fu belong to the current trajectory (after a rejected line search they
+        // still do: the trajectory did not change).
+        let mut linearized;
+        let mut cost = match self.take_adopted(x0, us) {
+            // An evaluated start (anytime planning): its rollout is in xs already.
+            Some(cost) => {
+                linearized = false;
+                cost
+            }
+            None => {
+                // The initial rollout and the first linearisation in one pass of the model.
+                let t = Instant::now();
+                self.xs[..n].copy_from_slice(x0);
+                model.rollout_linearize(
+                    us,
+                    h,
+                    &mut self.xs,
+                    &mut self.next,
+                    &mut self.fx,
+                    &mut self.fu,
+                );
+                stats.timings.jacobians += t.elapsed().as_secs_f64();
+                linearized = true;
+                let t = Instant::now();
+                let c = self.trajectory_cost(reward, discount, terminal, us);
+                stats.timings.forward += t.elapsed().as_secs_f64();
+                c
+            }
+        };
         stats.initial_cost = cost;
         self.mu = self.config.mu_init;
-        for iter in 1..=self.config.max_iterations {
+        let max_iterations = limits
+            .max_iterations
+            .map_or(self.config.max_iterations, |l| l.min(self.config.max_iterations));
+        for iter in 1..=max_iterations {
+            let needed: &[Phase] = if linearized {
+                &[Phase::Backward, Phase::Trial]
+            } else {
+                &[Phase::Linearize, Phase::Backward, Phase::Trial]
+            };
+            if !fits(&limits, self.costs.predict(needed, h)) {
+                self.costs.skipped(needed);
+                stats.budget_stopped = true;
+                break;
+            }
             stats.iterations = iter;
-            let t = Instant::now();
-            model.linearize(
-                &self.xs[..h * n],
-                us,
-                h,
-                &mut self.next,
-                &mut self.fx,
-                &mut self.fu,
-            );
-            stats.timings.jacobians += t.elapsed().as_secs_f64();
+            if !linearized {
+                let t = Instant::now();
+                model.linearize(
+                    &self.xs[..h * n],
+                    us,
+                    h,
+                    &mut self.next,
+                    &mut self.fx,
+                    &mut self.fu,
+                );
+                let s = t.elapsed().as_secs_f64();
+                stats.timings.jacobians += s;
+                self.costs.observe(Phase::Linearize, s, h);
+                linearized = true;
+            }
 
             // Backward pass, raising μ until every QP Hessian is positive definite.
+            let t_backward = Instant::now();
             let (dv1, dv2) = loop {
                 match self.backward(
                     reward,
@@ -293,15 +371,26 @@ impl Ilqr {
                     Err(e) => return Err(e),
                 }
             };
+            self.costs
+                .observe(Phase::Backward, t_backward.elapsed().as_secs_f64(), h);
 
             // Forward pass with a backtracking line search on the actual cost.
             let t = Instant::now();
             let mut accepted = None;
             let mut alpha = 1.0;
-            for _ in 0..self.config.line_search_steps {
+            for trial in 0..self.config.line_search_steps {
+                // (the first trial was part of the iteration that was judged to fit)
+                if trial > 0 && !fits(&limits, self.costs.predict(&[Phase::Trial], h)) {
+                    self.costs.skipped(&[Phase::Trial]);
+                    stats.budget_stopped = true;
+                    break;
+                }
+                let t_trial = Instant::now();
                 let new_cost = self.forward(
                     model, reward, discount, terminal, us, lower, upper, h, alpha,
                 );
+                self.costs
+                    .observe(Phase::Trial, t_trial.elapsed().as_secs_f64(), h);
                 let expected = -(alpha * dv1 + alpha * alpha * dv2);
                 let improvement = cost - new_cost;
                 if new_cost.is_finite()
@@ -318,6 +407,7 @@ impl Ilqr {
                 Some(new_cost) => {
                     us.copy_from_slice(&self.new_us[..h * m]);
                     std::mem::swap(&mut self.xs, &mut self.new_xs);
+                    linearized = false;
                     let relative = (cost - new_cost) / cost.abs().max(1e-12);
                     cost = new_cost;
                     self.mu /= self.config.mu_factor;
@@ -329,6 +419,7 @@ impl Ilqr {
                         break;
                     }
                 }
+                None if stats.budget_stopped => break,
                 None => {
                     // No improving step: converged if the expected improvement is negligible,
                     // otherwise regularise more and try again.
@@ -353,8 +444,8 @@ impl Ilqr {
         -reward.reward(x, u)
     }
 
-    /// c_H(x): the discounted state cost, or −γ^H V(x) (derivatives go to the scratch
-    /// buffers); the time spent in a value function is added to `timings`.
+    /// c_H(x): the discounted state cost, or −γ^H V(x) (no derivatives: `grad` and `hess`
+    /// are scratch); the time spent in a value function is added to `timings`.
     fn timed_terminal_cost(
         reward: &QuadraticReward,
         scale: f64,
@@ -368,7 +459,7 @@ impl Ilqr {
             Terminal::RunningReward => scale * reward.state_cost(x),
             Terminal::Value(v) => {
                 let t = Instant::now();
-                let c = -scale * v.value(x, grad, hess);
+                let c = -scale * v.value_only(x, grad, hess);
                 let s = t.elapsed().as_secs_f64();
                 timings.terminal += s;
                 timings.terminal_forward += s;
@@ -377,10 +468,9 @@ impl Ilqr {
         }
     }
 
-    /// Simulate `us` from xs[0] into `xs`, returning the cost.
-    fn rollout(
+    /// The cost of the states in `xs` under the controls `us` (the rollout already done).
+    fn trajectory_cost(
         &mut self,
-        model: &mut dyn Dynamics,
         reward: &QuadraticReward,
         discount: f64,
         terminal: &mut Terminal,
@@ -390,26 +480,20 @@ impl Ilqr {
         let h = us.len() / m;
         let mut cost = 0.0;
         let mut scale = 1.0;
-        let mut xs = std::mem::take(&mut self.xs);
         for k in 0..h {
-            let (done, rest) = xs.split_at_mut((k + 1) * n);
-            let x = &done[k * n..];
-            let u = &us[k * m..(k + 1) * m];
-            cost += scale * Self::stage_cost(reward, x, u);
-            model.step(x, u, &mut rest[..n]);
+            let x = &self.xs[k * n..(k + 1) * n];
+            cost += scale * Self::stage_cost(reward, x, &us[k * m..(k + 1) * m]);
             scale *= discount;
         }
-        cost += Self::timed_terminal_cost(
+        cost + Self::timed_terminal_cost(
             reward,
             scale,
             terminal,
-            &xs[h * n..(h + 1) * n],
+            &self.xs[h * n..(h + 1) * n],
             &mut self.term_grad,
             &mut self.term_hess,
             &mut self.timings,
-        );
-        self.xs = xs;
-        cost
+        )
     }
 
     #[allow(clippy::too_many_arguments)]
