@@ -14,6 +14,7 @@ pub struct DecisionRow {
     pub median_us: f64,
     pub p99_us: f64,
     pub mean_iterations: f64,
+    pub mean_trials: f64,
     /// Mean µs per decision in: model Jacobians, backward pass, QP, forward passes, terminal
     /// value / guide policy.
     pub breakdown_us: [f64; 5],
@@ -122,10 +123,12 @@ fn time(
 ) -> Result<DecisionRow, JobError> {
     agent.start_episode();
     let (mut times, mut iters, mut parts, mut stopped) = (Vec::new(), 0.0, [0.0; 5], 0.0);
+    let mut trials = 0.0;
     for x in states {
         let dcs = agent.decide_with_horizon(x, h)?;
         times.push(dcs.seconds * 1e6);
         iters += dcs.iterations as f64;
+        trials += dcs.trials as f64;
         stopped += f64::from(u8::from(dcs.budget_stopped));
         let t = dcs.timings;
         for (p, v) in parts.iter_mut().zip([
@@ -146,6 +149,7 @@ fn time(
         median_us: times[times.len() / 2],
         p99_us: times[((times.len() - 1) as f64 * 0.99).round() as usize],
         mean_iterations: iters / n,
+        mean_trials: trials / n,
         breakdown_us: parts.map(|p| p / n),
         stopped: stopped / n,
     })
@@ -212,19 +216,20 @@ fn linear_fit(rows: &[DecisionRow]) -> Option<(f64, f64, f64)> {
 
 pub fn print(table: &DecisionTable) {
     println!(
-        "{:<26} {:>3} {:>10} {:>10} {:>6} {:>7} | {:>9} {:>8} {:>6} {:>8} {:>8} | target (µs, median)",
-        "decision", "H", "median µs", "p99 µs", "iters", "stopped", "jacobians", "backward", "QP",
+        "{:<26} {:>3} {:>10} {:>10} {:>6} {:>6} {:>7} | {:>9} {:>8} {:>6} {:>8} {:>8} | target (µs, median)",
+        "decision", "H", "median µs", "p99 µs", "iters", "trials", "stopped", "jacobians", "backward", "QP",
         "forward", "terminal"
     );
     for r in &table.rows {
         let b = r.breakdown_us;
         println!(
-            "{:<26} {:>3} {:>10.0} {:>10.0} {:>6.2} {:>6.0}% | {:>9.0} {:>8.0} {:>6.0} {:>8.0} {:>8.0} | {}",
+            "{:<26} {:>3} {:>10.0} {:>10.0} {:>6.2} {:>6.2} {:>6.0}% | {:>9.0} {:>8.0} {:>6.0} {:>8.0} {:>8.0} | {}",
             r.label,
             r.horizon,
             r.median_us,
             r.p99_us,
             r.mean_iterations,
+            r.mean_trials,
             100.0 * r.stopped,
             b[0],
             b[1],

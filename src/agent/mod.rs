@@ -53,6 +53,8 @@ pub struct Decision {
     pub emotion: Option<EmotionReading>,
     /// Planning stopped early to keep the decision budget.
     pub budget_stopped: bool,
+    /// Line-search trials of the planner.
+    pub trials: usize,
 }
 
 /// What learning did at the end of an episode.
@@ -96,6 +98,8 @@ pub struct Agent {
     decision_costs: DecisionCosts,
     /// The warm start and the actor's own plan, compared by the anytime planner.
     candidates: Vec<f64>,
+    /// The controls the last planned decision found (before the shift for the next one).
+    solved_plan: Vec<f64>,
 }
 
 impl Agent {
@@ -153,6 +157,7 @@ impl Agent {
             },
             decision_costs: DecisionCosts::default(),
             candidates: vec![0.0; 2 * config.max_horizon * m],
+            solved_plan: Vec::with_capacity(config.max_horizon * m),
             task: task.clone(),
             config,
             method,
@@ -191,6 +196,15 @@ impl Agent {
 
     pub fn decision_budget(&self) -> DecisionBudget {
         self.budget
+    }
+
+    /// The H controls of the last planned decision (H ≥ 1), as the planner returned them.
+    pub fn last_plan(&self) -> &[f64] {
+        &self.solved_plan
+    }
+
+    pub fn planning_precision(&self) -> Precision {
+        self.config.planning_precision
     }
 
     pub fn episodes_learned(&self) -> usize {
@@ -299,6 +313,9 @@ impl Agent {
                 us,
             )?;
             d.budget_stopped = stats.budget_stopped;
+            d.trials = stats.trials;
+            self.solved_plan.clear();
+            self.solved_plan.extend_from_slice(us);
             d.action.copy_from_slice(&us[..m]);
             d.iterations = stats.iterations;
             d.timings = stats.timings;

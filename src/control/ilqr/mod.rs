@@ -113,6 +113,8 @@ pub struct IlqrStats {
     pub converged: bool,
     /// The solve stopped early because the next phase would not have fitted its deadline.
     pub budget_stopped: bool,
+    /// Line-search trials (forward passes after the initial rollout).
+    pub trials: usize,
     pub initial_cost: f64,
     pub cost: f64,
     pub timings: IlqrTimings,
@@ -386,6 +388,7 @@ impl Ilqr {
                     break;
                 }
                 let t_trial = Instant::now();
+                stats.trials += 1;
                 let new_cost = self.forward(
                     model, reward, discount, terminal, us, lower, upper, h, alpha,
                 );

@@ -23,10 +23,13 @@ fn state_offered<M: FmuModel>(inst: &Instance<M>) -> Result<(), FmuError> {
 }
 
 unsafe fn saved<'a>(p: FmuStatePtr) -> Result<&'a mut SavedState, FmuError> {
-    if p.is_null() || !(p as usize).is_multiple_of(std::mem::align_of::<SavedState>()) {
-        return Err(FmuError::new("FMUstate is not a state of this FMU"));
+    if !registry::STATES.contains(p as *const ()) {
+        return Err(FmuError::new(
+            "FMUstate is not a state of this FMU (or freed)",
+        ));
     }
-    let s = &mut *(p as *mut SavedState);
+    // SAFETY: `p` is a live state made by `store` (the registry says so).
+    let s = unsafe { &mut *(p as *mut SavedState) };
     if s.magic != STATE_MAGIC {
         return Err(FmuError::new(
             "FMUstate is not a state of this FMU (or freed)",
@@ -48,6 +51,7 @@ unsafe fn store(
             bytes,
         });
         *state = Box::into_raw(s) as FmuStatePtr;
+        registry::STATES.insert(*state as *const ());
     } else {
         let s = saved(*state)?;
         s.bytes = bytes;
@@ -93,6 +97,7 @@ pub unsafe fn free_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr)
             return Ok(Status::Ok);
         }
         let s = saved(*state)?;
+        registry::STATES.remove(*state as *const ());
         s.magic = FREED_MAGIC;
         drop(Box::from_raw(s as *mut SavedState));
         *state = std::ptr::null_mut();

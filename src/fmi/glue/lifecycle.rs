@@ -67,7 +67,9 @@ pub unsafe fn instantiate<M: FmuModel>(
                     by_vr,
                     last_successful_time: 0.0,
                 });
-                Box::into_raw(inst) as Component
+                let c = Box::into_raw(inst) as Component;
+                registry::INSTANCES.insert(c as *const ());
+                c
             }
             Err(e) => {
                 log.error(&format!("fmi2Instantiate: {}", e.message));
@@ -84,6 +86,7 @@ pub unsafe fn free_instance<M: FmuModel>(c: Component) {
     let Some(inst) = instance::<M>(c) else {
         return;
     };
+    registry::INSTANCES.remove(c as *const ());
     inst.magic = FREED_MAGIC;
     let boxed = Box::from_raw(inst as *mut Instance<M>);
     let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));

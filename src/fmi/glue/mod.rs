@@ -59,13 +59,15 @@ impl<M: FmuModel> Instance<M> {
     }
 }
 
-/// The instance behind `c`, if `c` is one (null and foreign or freed pointers are refused; with
-/// no instance there is no logger to tell, so the status says it).
+/// The instance behind `c`, if `c` is one (null, foreign and freed pointers are refused by the
+/// registry before anything is read through them; with no instance there is no logger to
+/// tell, so the status says it).
 unsafe fn instance<'a, M>(c: Component) -> Option<&'a mut Instance<M>> {
-    if c.is_null() || !(c as usize).is_multiple_of(std::mem::align_of::<Instance<M>>()) {
+    if !registry::INSTANCES.contains(c as *const ()) {
         return None;
     }
-    let inst = &mut *(c as *mut Instance<M>);
+    // SAFETY: `c` is a live instance made by `instantiate` (the registry says so).
+    let inst = unsafe { &mut *(c as *mut Instance<M>) };
     (inst.magic == INSTANCE_MAGIC).then_some(inst)
 }
 
@@ -158,6 +160,7 @@ unsafe fn c_str<'a>(p: FmiString, what: &str) -> Result<&'a str, FmuError> {
 
 mod fmu_state;
 mod lifecycle;
+mod registry;
 mod status;
 mod values;
 
