@@ -160,4 +160,3 @@ fn the_copy_follows_the_ensemble_through_fits_and_restores() {
     ens2.planning_model().step(&x, &u, &mut after);
     assert_eq!(before, after, "a restore rebuilds the copy");
 }
-

@@ -11,6 +11,7 @@
 //! `train` call); the actor's output is squashed into the action box, u = c + h ⊙ tanh(y).
 
 mod config;
+mod inference;
 mod networks;
 
 pub use config::ActorCriticConfig;

@@ -20,6 +20,9 @@ pub struct ActorCritic {
     pub(crate) actor: NativeNetwork,
     pub(crate) state_norm: Normalizer,
     scratch: Scratch,
+    /// Bumped by every change of the networks (their f32 copies follow it).
+    pub(super) version: u64,
+    pub(super) inference: super::inference::Inference,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -92,6 +95,8 @@ impl ActorCritic {
             actor,
             state_norm: Normalizer::identity(n),
             scratch: Scratch::default(),
+            version: 0,
+            inference: Default::default(),
             config,
         }
     }
@@ -116,11 +121,19 @@ impl ActorCritic {
         let mut xn = std::mem::take(&mut self.scratch.single);
         xn.resize(n, 0.0);
         self.encode_state(x, &mut xn);
-        self.scratch.out.resize(m, 0.0);
-        self.actor.forward(&xn, 1, &mut self.scratch.out);
-        for j in 0..m {
-            u[j] = self.centre[j] + self.half[j] * self.scratch.out[j].tanh();
+        let mut out = std::mem::take(&mut self.scratch.out);
+        out.resize(m, 0.0);
+        if let Some(f) = self.fast() {
+            for (o, &y) in out.iter_mut().zip(f.actor.forward(&xn)) {
+                *o = y as f64;
+            }
+        } else {
+            self.actor.forward(&xn, 1, &mut out);
         }
+        for j in 0..m {
+            u[j] = self.centre[j] + self.half[j] * out[j].tanh();
+        }
+        self.scratch.out = out;
         self.scratch.single = xn;
     }
 
@@ -141,7 +154,7 @@ impl ActorCritic {
         for j in 0..m {
             xu[n + j] = (u[j] - self.centre[j]) / self.half[j];
         }
-        let q = self.critic.input_gradient_hessian(&xu, grad, hess);
+        let q = self.critic_derivatives(&xu, 0, grad, hess);
         self.scratch.single = xu;
         let scale = |i: usize| {
             if i < n {
@@ -176,9 +189,7 @@ impl ActorCritic {
         for j in 0..m {
             xu[n + j] = (u[j] - self.centre[j]) / self.half[j];
         }
-        let q = self
-            .critic
-            .input_gradient_hessian_from(&xu, n, grad, hess_uu);
+        let q = self.critic_derivatives(&xu, n, grad, hess_uu);
         self.scratch.single = xu;
         for i in 0..k {
             grad[i] /= if i < n {
@@ -205,9 +216,28 @@ impl ActorCritic {
             xu[n + j] = (u[j] - self.centre[j]) / self.half[j];
         }
         let mut q = [0.0];
-        self.critic.forward(&xu, 1, &mut q);
+        if let Some(f) = self.fast() {
+            q[0] = f.critic.forward(&xu)[0] as f64;
+        } else {
+            self.critic.forward(&xu, 1, &mut q);
+        }
         self.scratch.single = xu;
         q[0]
+    }
+
+    /// The critic's value, gradient and Hessian of inputs[first..] at a normalised input, in
+    /// the inference precision.
+    fn critic_derivatives(
+        &mut self,
+        xu: &[f64],
+        first: usize,
+        grad: &mut [f64],
+        hess: &mut [f64],
+    ) -> f64 {
+        match self.fast() {
+            Some(f) => f.critic.gradient_hessian_from(xu, first, grad, hess),
+            None => self.critic.input_gradient_hessian_from(xu, first, grad, hess),
+        }
     }
 
     pub fn q_value(&mut self, x: &[f64], u: &[f64]) -> f64 {
@@ -251,6 +281,7 @@ impl ActorCritic {
     /// `config.updates_per_episode` steps of eq (10) for the critic and eq (9) for the actor on
     /// minibatches drawn from `data`, each followed by the target critic's Polyak update.
     pub fn train(&mut self, data: &ReplayBuffer, rng: &mut Rng) -> TrainStats {
+        self.touch();
         let (parts, critic, actor) = self.split();
         train_loop(parts, critic, actor, data, rng)
     }
@@ -266,6 +297,7 @@ impl ActorCritic {
         data: &ReplayBuffer,
         rng: &mut Rng,
     ) -> TrainStats {
+        self.touch();
         let (parts, _, _) = self.split();
         train_loop(parts, critic, actor, data, rng)
     }
@@ -284,6 +316,7 @@ impl ActorCritic {
             actor,
             state_norm,
             scratch,
+            ..
         } = self;
         let parts = TrainingParts {
             config,
@@ -301,6 +334,7 @@ impl ActorCritic {
 
     /// The critic and the actor (to take back what a second backend trained).
     pub fn networks_mut(&mut self) -> (&mut NativeNetwork, &mut NativeNetwork) {
+        self.touch();
         (&mut self.critic, &mut self.actor)
     }
 }
@@ -427,6 +461,7 @@ impl Snapshot for ActorCritic {
         &mut self,
         r: &mut crate::persist::Reader<'_>,
     ) -> Result<(), crate::error::PersistError> {
+        self.touch();
         self.critic.restore(r)?;
         self.target.restore(r)?;
         self.actor.restore(r)?;

@@ -5,6 +5,7 @@ use crate::config::Check;
 use crate::control::IlqrConfig;
 use crate::emotion::EmotionConfig;
 use crate::error::ConfigError;
+pub use crate::nn::Precision;
 use serde::{Deserialize, Serialize};
 
 /// Which controller decides.
@@ -38,18 +39,6 @@ impl Method {
             Method::Emotion => "emotion",
         }
     }
-}
-
-/// The arithmetic the planner evaluates the learned model in. Training is always f64.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Precision {
-    /// The f32 planning copy of the ensemble ([`crate::dynamics::PlanningEnsemble`]), rebuilt
-    /// after each fit: predictions and Jacobians in one pass, within 1e-5 of f64.
-    #[default]
-    F32,
-    /// The f64 members themselves (the reference the f32 path is checked against).
-    F64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -132,8 +132,9 @@ impl Agent {
         let (lower, upper) = task.action_bounds();
         let mut rng = Rng::seed_from_u64(seed);
         let ensemble = Ensemble::new(task.dynamics.clone(), n, m, &mut rng);
-        let actor_critic =
+        let mut actor_critic =
             ActorCritic::new(config.actor_critic.clone(), n, &lower, &upper, &mut rng);
+        actor_critic.set_inference_precision(config.planning_precision);
         let emotion = matches!(method, Method::Emotion)
             .then(|| EmotionModulator::new(config.emotion.clone(), &mut rng));
         Ok(Agent {
@@ -187,6 +188,7 @@ impl Agent {
             self.decision_costs = DecisionCosts::default();
         }
         self.config.planning_precision = precision;
+        self.actor_critic.set_inference_precision(precision);
     }
 
     /// The decision budget (an FMU parameter that may change between steps).

@@ -44,6 +44,7 @@ impl Agent {
         // The ensemble checks its part completely before changing anything.
         self.ensemble.import_weights(w, file)?;
         let ac = &mut self.actor_critic;
+        ac.touch();
         if let Some(p) = actor {
             ac.actor.set_parameters(&p);
         }

@@ -63,6 +63,29 @@ pub fn value_and_first(act: Activation, z: f32) -> (f32, f32) {
     }
 }
 
+/// σ'(z) and σ''(z) in f32 (the Hessian of a scalar network).
+#[inline(always)]
+pub fn first_and_second(act: Activation, z: f32) -> (f32, f32) {
+    match act {
+        Activation::Tanh => {
+            let t = 1.0 - 2.0 / (exp_f32(2.0 * z) + 1.0);
+            let d = 1.0 - t * t;
+            (d, -2.0 * t * d)
+        }
+        Activation::Silu => {
+            let s = sigmoid(z);
+            (
+                s * (1.0 + z * (1.0 - s)),
+                s * (1.0 - s) * (2.0 + z * (1.0 - 2.0 * s)),
+            )
+        }
+        Activation::Softplus => {
+            let s = sigmoid(z);
+            (s, s * (1.0 - s))
+        }
+    }
+}
+
 /// `a[i] = σ(z[i])` in place over the primal entries of a layer.
 pub fn apply(act: Activation, z: &[f32], a: &mut [f32]) {
     dispatch(act, z, a, Op::Value)
@@ -74,9 +97,16 @@ pub fn apply_with_first(act: Activation, z: &[f32], a: &mut [f32], d: &mut [f32]
     dispatch(act, z, a, Op::Both(d))
 }
 
+/// `d1[i] = σ'(z[i])` and `d2[i] = σ''(z[i])`.
+pub fn first_and_second_into(act: Activation, z: &[f32], d1: &mut [f32], d2: &mut [f32]) {
+    assert_eq!(z.len(), d2.len(), "activation buffers");
+    dispatch(act, z, d1, Op::Curvature(d2))
+}
+
 enum Op<'a> {
     Value,
     Both(&'a mut [f32]),
+    Curvature(&'a mut [f32]),
 }
 
 fn dispatch(act: Activation, z: &[f32], a: &mut [f32], op: Op) {
@@ -123,6 +153,13 @@ fn map_portable(act: Activation, z: &[f32], a: &mut [f32], op: Op) {
                         *d = f;
                     }
                 }
+                Op::Curvature(d2) => {
+                    for ((d1, d2), &z) in a.iter_mut().zip(d2.iter_mut()).zip(z) {
+                        let (f, s) = first_and_second($act, z);
+                        *d1 = f;
+                        *d2 = s;
+                    }
+                }
             }
         };
     }
@@ -165,6 +202,9 @@ mod tests {
                 let zi = z[i] as f64;
                 assert!((s as f64 - act.value(zi)).abs() < 1e-6 * (1.0 + act.value(zi).abs()));
                 assert!((f as f64 - act.first(zi)).abs() < 1e-6);
+                let (f2, s2) = first_and_second(act, z[i]);
+                assert_eq!(f2.to_bits(), f.to_bits());
+                assert!((s2 as f64 - act.second(zi)).abs() < 1e-6);
             }
         }
     }

@@ -69,56 +69,100 @@ pub fn gemm_acc(out: &mut [f32], ldo: usize, w: View, x: View) {
         }
     }
     // SAFETY: bounds were checked above.
-    unsafe { gemm_blocked::<8, 4>(out, ldo, w, x) }
+    unsafe { gemm_blocked::<8, 16, 32, 4>(out, ldo, w, x) }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 unsafe fn gemm_avx512(out: &mut [f32], ldo: usize, w: View, x: View) {
     // SAFETY: forwarded; the caller checked the bounds.
-    unsafe { gemm_blocked::<32, 8>(out, ldo, w, x) }
+    unsafe { gemm_blocked::<32, 64, 128, 8>(out, ldo, w, x) }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn gemm_avx2(out: &mut [f32], ldo: usize, w: View, x: View) {
     // SAFETY: forwarded; the caller checked the bounds.
-    unsafe { gemm_blocked::<16, 6>(out, ldo, w, x) }
+    unsafe { gemm_blocked::<16, 32, 64, 6>(out, ldo, w, x) }
 }
 
-/// Rows in blocks of RB (then 8, then one at a time), columns in blocks of up to CB.
+/// Columns in blocks of up to CB; rows in blocks of RB (then 8, then one at a time). A block
+/// of few columns has few independent accumulators, and each k step of one accumulator waits
+/// for the previous fused multiply-add (4 cycles), so narrow column blocks take taller row
+/// blocks (4·RB rows for one column, 2·RB for two or three): enough independent chains to keep
+/// the FMA units busy without changing any element's order of operations.
 ///
 /// # Safety
 /// `w`, `x` and `out` (with `ldo`) must hold the elements their shapes address.
 #[inline(always)]
-unsafe fn gemm_blocked<const RB: usize, const CB: usize>(
+unsafe fn gemm_blocked<const RB: usize, const RB2: usize, const RB4: usize, const CB: usize>(
     out: &mut [f32],
     ldo: usize,
     w: View,
     x: View,
 ) {
-    let (rows, k, cols) = (w.rows, w.cols, x.cols);
-    let o = out.as_mut_ptr();
-    let (wp, xp) = (w.data.as_ptr(), x.data.as_ptr());
+    debug_assert!(RB2 == 2 * RB && RB4 == 4 * RB);
+    let cols = x.cols;
     let mut c0 = 0;
     while c0 < cols {
         let cb = CB.min(cols - c0);
-        let mut r0 = 0;
-        // SAFETY (all calls below): row blocks stay below `rows`, column blocks below `cols`,
-        // so every address is inside the checked shapes.
-        while r0 + RB <= rows {
-            unsafe { block_dispatch::<RB, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0) };
-            r0 += RB;
-        }
-        while r0 + 8 <= rows {
-            unsafe { block_dispatch::<8, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0) };
-            r0 += 8;
-        }
-        while r0 < rows {
-            unsafe { block_dispatch::<1, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0) };
-            r0 += 1;
+        // SAFETY (all three): the column block c0..c0+cb is inside `x` and `out`.
+        unsafe {
+            match cb {
+                1 => rows_loop::<RB, RB4, CB>(out, ldo, w, x, c0, cb),
+                2 | 3 => rows_loop::<RB, RB2, CB>(out, ldo, w, x, c0, cb),
+                _ => rows_loop::<RB, RB, CB>(out, ldo, w, x, c0, cb),
+            }
         }
         c0 += cb;
+    }
+}
+
+/// The rows of one column block: blocks of TALL rows, then RB, then 8, then the rest.
+///
+/// # Safety
+/// As [`gemm_blocked`], with the column block c0..c0+cb inside the operands.
+#[inline(always)]
+unsafe fn rows_loop<const RB: usize, const TALL: usize, const CB: usize>(
+    out: &mut [f32],
+    ldo: usize,
+    w: View,
+    x: View,
+    c0: usize,
+    cb: usize,
+) {
+    let (rows, k) = (w.rows, w.cols);
+    let o = out.as_mut_ptr();
+    let (wp, xp) = (w.data.as_ptr(), x.data.as_ptr());
+    let mut r0 = 0;
+    // SAFETY (all calls below): row blocks stay below `rows`, so every address is inside the
+    // checked shapes.
+    if TALL > RB {
+        while r0 + TALL <= rows {
+            unsafe { block_dispatch::<TALL, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0) };
+            r0 += TALL;
+        }
+    }
+    while r0 + RB <= rows {
+        unsafe { block_dispatch::<RB, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0) };
+        r0 += RB;
+    }
+    while r0 + 8 <= rows {
+        unsafe { block_dispatch::<8, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0) };
+        r0 += 8;
+    }
+    // The last rows (fewer than 8) together, as independent chains.
+    unsafe {
+        match rows - r0 {
+            0 => {}
+            1 => block_dispatch::<1, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0),
+            2 => block_dispatch::<2, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0),
+            3 => block_dispatch::<3, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0),
+            4 => block_dispatch::<4, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0),
+            5 => block_dispatch::<5, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0),
+            6 => block_dispatch::<6, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0),
+            _ => block_dispatch::<7, CB>(cb, o, ldo, wp, w.ld, xp, x.ld, k, r0, c0),
+        }
     }
 }
 
@@ -264,7 +308,7 @@ mod tests {
             assert!(fast.iter().zip(&single).all(|(a, b)| a.to_bits() == b.to_bits()));
             // And the portable blocking agrees with the vector ones.
             let mut portable = init.clone();
-            unsafe { gemm_blocked::<8, 4>(&mut portable, ldo, w, x) };
+            unsafe { gemm_blocked::<8, 16, 32, 4>(&mut portable, ldo, w, x) };
             assert!(fast.iter().zip(&portable).all(|(a, b)| a.to_bits() == b.to_bits()));
         }
     }

@@ -9,9 +9,13 @@ pub mod fastexp;
 pub mod interchange;
 pub mod kernel;
 pub mod mlp;
+pub mod mlp32;
 pub mod network;
+mod precision;
 
 pub use activation::Activation;
 pub use adam::{Adam, AdamConfig};
 pub use mlp::{Mlp, MlpSpec, MlpWorkspace};
+pub use mlp32::Mlp32;
 pub use network::{NativeNetwork, Network};
+pub use precision::Precision;

@@ -16,6 +16,7 @@ use super::box_qp::{BoxQp, QpError, QpSolver};
 mod backward;
 mod budget;
 mod evaluate;
+mod forward;
 use super::dynamics::Dynamics;
 use budget::{fits, Phase};
 pub use budget::{PhaseCosts, SolveLimits, Spread};
@@ -164,7 +165,17 @@ pub struct Ilqr {
     batch_plans: usize,
     adopted: evaluate::Adopted,
     evaluation_timings: IlqrTimings,
+    /// The line search's candidates of the last batched pass (states [k][c][n], controls).
+    cand_xs: Vec<f64>,
+    cand_us: Vec<f64>,
+    cand_count: usize,
 }
+
+/// Line-search step sizes evaluated together. Measured (`limbic bench`, cart-pole H = 6): about
+/// two trials per iteration, but a pair evaluated side by side was no faster than trials one at
+/// a time — the model pass of two candidates costs 1.2× one, and every candidate's terminal
+/// value must be priced — so the search tries one step size at a time.
+const LINE_SEARCH_BATCH: usize = 1;
 
 impl Ilqr {
     pub fn new(config: IlqrConfig, n: usize, m: usize) -> Self {
@@ -209,6 +220,9 @@ impl Ilqr {
             batch_plans: 0,
             adopted: evaluate::Adopted::default(),
             evaluation_timings: IlqrTimings::default(),
+            cand_xs: Vec::new(),
+            cand_us: Vec::new(),
+            cand_count: 0,
         }
     }
 
@@ -376,34 +390,57 @@ impl Ilqr {
             self.costs
                 .observe(Phase::Backward, t_backward.elapsed().as_secs_f64(), h);
 
-            // Forward pass with a backtracking line search on the actual cost.
+            // Forward pass with a backtracking line search on the actual cost: step sizes
+            // 1, 1/2, 1/4, ..., LINE_SEARCH_BATCH of them per batched pass (the first step
+            // size that is accepted wins, as in a sequential search).
             let t = Instant::now();
             let mut accepted = None;
             let mut alpha = 1.0;
-            for trial in 0..self.config.line_search_steps {
-                // (the first trial was part of the iteration that was judged to fit)
+            let mut trial = 0;
+            while trial < self.config.line_search_steps && accepted.is_none() {
+                // (the first pass was part of the iteration that was judged to fit)
                 if trial > 0 && !fits(&limits, self.costs.predict(&[Phase::Trial], h)) {
                     self.costs.skipped(&[Phase::Trial]);
                     stats.budget_stopped = true;
                     break;
                 }
+                let pair = (self.config.line_search_steps - trial).min(LINE_SEARCH_BATCH);
+                let mut alphas = [0.0; LINE_SEARCH_BATCH];
+                for (c, a) in alphas.iter_mut().enumerate() {
+                    *a = alpha * 0.5f64.powi(c as i32);
+                }
+                let mut costs = [0.0; LINE_SEARCH_BATCH];
                 let t_trial = Instant::now();
-                stats.trials += 1;
-                let new_cost = self.forward(
-                    model, reward, discount, terminal, us, lower, upper, h, alpha,
+                stats.trials += pair;
+                self.forward_batch(
+                    model,
+                    reward,
+                    discount,
+                    terminal,
+                    us,
+                    lower,
+                    upper,
+                    h,
+                    &alphas[..pair],
+                    &mut costs,
                 );
                 self.costs
                     .observe(Phase::Trial, t_trial.elapsed().as_secs_f64(), h);
-                let expected = -(alpha * dv1 + alpha * alpha * dv2);
-                let improvement = cost - new_cost;
-                if new_cost.is_finite()
-                    && improvement > 0.0
-                    && (expected <= 0.0 || improvement / expected > 1e-4)
-                {
-                    accepted = Some(new_cost);
-                    break;
+                for c in 0..pair {
+                    let (a, new_cost) = (alphas[c], costs[c]);
+                    let expected = -(a * dv1 + a * a * dv2);
+                    let improvement = cost - new_cost;
+                    if new_cost.is_finite()
+                        && improvement > 0.0
+                        && (expected <= 0.0 || improvement / expected > 1e-4)
+                    {
+                        self.take_candidate(c, h);
+                        accepted = Some(new_cost);
+                        break;
+                    }
                 }
-                alpha *= 0.5;
+                trial += pair;
+                alpha *= 0.5f64.powi(pair as i32);
             }
             stats.timings.forward += t.elapsed().as_secs_f64();
             match accepted {
@@ -441,110 +478,6 @@ impl Ilqr {
         stats.timings.terminal += self.timings.terminal;
         stats.timings.terminal_forward += self.timings.terminal_forward;
         Ok(stats)
-    }
-
-    fn stage_cost(reward: &QuadraticReward, x: &[f64], u: &[f64]) -> f64 {
-        -reward.reward(x, u)
-    }
-
-    /// c_H(x): the discounted state cost, or −γ^H V(x) (no derivatives: `grad` and `hess`
-    /// are scratch); the time spent in a value function is added to `timings`.
-    fn timed_terminal_cost(
-        reward: &QuadraticReward,
-        scale: f64,
-        terminal: &mut Terminal,
-        x: &[f64],
-        grad: &mut [f64],
-        hess: &mut [f64],
-        timings: &mut IlqrTimings,
-    ) -> f64 {
-        match terminal {
-            Terminal::RunningReward => scale * reward.state_cost(x),
-            Terminal::Value(v) => {
-                let t = Instant::now();
-                let c = -scale * v.value_only(x, grad, hess);
-                let s = t.elapsed().as_secs_f64();
-                timings.terminal += s;
-                timings.terminal_forward += s;
-                c
-            }
-        }
-    }
-
-    /// The cost of the states in `xs` under the controls `us` (the rollout already done).
-    fn trajectory_cost(
-        &mut self,
-        reward: &QuadraticReward,
-        discount: f64,
-        terminal: &mut Terminal,
-        us: &[f64],
-    ) -> f64 {
-        let (n, m) = (self.n, self.m);
-        let h = us.len() / m;
-        let mut cost = 0.0;
-        let mut scale = 1.0;
-        for k in 0..h {
-            let x = &self.xs[k * n..(k + 1) * n];
-            cost += scale * Self::stage_cost(reward, x, &us[k * m..(k + 1) * m]);
-            scale *= discount;
-        }
-        cost + Self::timed_terminal_cost(
-            reward,
-            scale,
-            terminal,
-            &self.xs[h * n..(h + 1) * n],
-            &mut self.term_grad,
-            &mut self.term_hess,
-            &mut self.timings,
-        )
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn forward(
-        &mut self,
-        model: &mut dyn Dynamics,
-        reward: &QuadraticReward,
-        discount: f64,
-        terminal: &mut Terminal,
-        us: &[f64],
-        lower: &[f64],
-        upper: &[f64],
-        h: usize,
-        alpha: f64,
-    ) -> f64 {
-        let (n, m) = (self.n, self.m);
-        self.new_xs[..n].copy_from_slice(&self.xs[..n]);
-        let mut new_us = std::mem::take(&mut self.new_us);
-        // Controls depend on the new states, so build them while stepping.
-        let mut cost = 0.0;
-        let mut scale = 1.0;
-        for k in 0..h {
-            for j in 0..m {
-                let mut v = us[k * m + j] + alpha * self.k[k * m + j];
-                for i in 0..n {
-                    v += self.gain[k * m * n + i * m + j]
-                        * (self.new_xs[k * n + i] - self.xs[k * n + i]);
-                }
-                new_us[k * m + j] = v.clamp(lower[j], upper[j]);
-            }
-            let (done, rest) = self.new_xs.split_at_mut((k + 1) * n);
-            let x = &done[k * n..];
-            let u = &new_us[k * m..(k + 1) * m];
-            cost += scale * Self::stage_cost(reward, x, u);
-            model.step(x, u, &mut rest[..n]);
-            scale *= discount;
-        }
-        self.new_us = new_us;
-        let x_h = &self.new_xs[h * n..(h + 1) * n];
-        cost + Self::timed_terminal_cost(
-            reward,
-            scale,
-            terminal,
-            x_h,
-            &mut self.term_grad,
-            &mut self.term_hess,
-            &mut self.timings,
-        )
     }
 }
 
