@@ -15,7 +15,8 @@
  *   Parameters      500 method (0 mf, 1 mb, 2 ilqr, 3 emotion), 501 horizon, 502 max_horizon,
  *                   503 seed, 504 ilqr_horizon, 400 exploration_std, 401 emotion_gain, 800 learning,
  *                   801 external_reward; tunable: 402 decision_budget [s] (0 = none),
- *                   505 max_iterations_per_decision (-1 = none)
+ *                   505 max_iterations_per_decision (-1 = none); 506 emotion_variant (0 paper,
+ *                   1 limbic), 403 ers_gain
  *
  * Each fmi2DoStep(t, h) reads the observation set for time t and outputs the action to apply
  * over [t, t + h]: call the controller before the plant in every communication step.
@@ -170,12 +171,14 @@ enum {
     LIMBIC_VR_EXPLORATION_STD = 400,
     LIMBIC_VR_EMOTION_GAIN = 401,
     LIMBIC_VR_DECISION_BUDGET = 402,
+    LIMBIC_VR_ERS_GAIN = 403,
     LIMBIC_VR_METHOD = 500,
     LIMBIC_VR_HORIZON = 501,
     LIMBIC_VR_MAX_HORIZON = 502,
     LIMBIC_VR_SEED = 503,
     LIMBIC_VR_ILQR_HORIZON = 504,
     LIMBIC_VR_MAX_ITERATIONS_PER_DECISION = 505,
+    LIMBIC_VR_EMOTION_VARIANT = 506,
     LIMBIC_VR_HORIZON_USED = 600,
     LIMBIC_VR_ITERATIONS = 601,
     LIMBIC_VR_EPISODES = 602,

@@ -25,6 +25,11 @@ pub enum FmuCommand {
     Build {
         #[arg(long, default_value = "cartpole")]
         task: String,
+        /// Override a task-file field by its dotted path, e.g. `--set emotion.k=40` or
+        /// `--set controller.ilqr.max_iterations=3` (the value is JSON; a bare word is a
+        /// string). Repeatable.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
         #[arg(long, default_value = "results/fmu")]
         out: PathBuf,
         /// The controller library (default: liblimbic_fmu.so next to this executable).
@@ -48,6 +53,11 @@ pub enum Command {
         /// A built-in task name (cartpole) or the path of a task file.
         #[arg(long, default_value = "cartpole")]
         task: String,
+        /// Override a task-file field by its dotted path, e.g. `--set emotion.k=40` or
+        /// `--set controller.ilqr.max_iterations=3` (the value is JSON; a bare word is a
+        /// string). Repeatable.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
         #[arg(long, default_value_t = 20)]
         episodes: usize,
         #[arg(long, default_value_t = 0)]
@@ -66,6 +76,11 @@ pub enum Command {
     Run {
         #[arg(long, default_value = "cartpole")]
         task: String,
+        /// Override a task-file field by its dotted path, e.g. `--set emotion.k=40` or
+        /// `--set controller.ilqr.max_iterations=3` (the value is JSON; a bare word is a
+        /// string). Repeatable.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
         /// Default: the task file's `controller.method` (emotion for the cart-pole).
         #[arg(long, value_enum)]
         method: Option<MethodArg>,
@@ -107,8 +122,14 @@ pub enum Command {
         name: Option<String>,
         #[arg(long, default_value = "cartpole")]
         task: String,
+        /// Override a task-file field by its dotted path, e.g. `--set emotion.k=40` or
+        /// `--set controller.ilqr.max_iterations=3` (the value is JSON; a bare word is a
+        /// string). Repeatable.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+        /// A figure the task file defines: a number, or `change` (the plant changes mid-run).
         #[arg(long)]
-        figure: Option<u32>,
+        figure: Option<String>,
         #[arg(long, default_value_t = 5)]
         seeds: usize,
         #[arg(long, default_value_t = 50)]
@@ -123,6 +144,11 @@ pub enum Command {
     Bench {
         #[arg(long, default_value = "cartpole")]
         task: String,
+        /// Override a task-file field by its dotted path, e.g. `--set emotion.k=40` or
+        /// `--set controller.ilqr.max_iterations=3` (the value is JSON; a bare word is a
+        /// string). Repeatable.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
         /// Fewer repetitions.
         #[arg(long)]
         quick: bool,
@@ -206,13 +232,14 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
     match cli.command {
         Command::Fit {
             task,
+            set,
             episodes,
             seed,
             epochs,
             out,
             quiet,
         } => {
-            let task = tasks::load(&task)?;
+            let task = tasks::load_with(&task, &set)?;
             let mut plant = plant_for(task)?;
             let options = fit::FitOptions {
                 episodes,
@@ -242,6 +269,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
         }
         Command::Run {
             task,
+            set,
             method,
             horizon,
             episodes,
@@ -252,7 +280,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             backend,
             device,
         } => {
-            let task = tasks::load(&task)?;
+            let task = tasks::load_with(&task, &set)?;
             let method = method_for(&task, method, horizon)?;
             let backend = if backend == "torch" {
                 println!(
@@ -277,6 +305,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 seed,
                 quiet,
                 stop_when_solved: false,
+                plant_change: None,
                 backend,
             };
             let r = run_job::run(plant.as_mut(), &options, &out)?;
@@ -309,13 +338,14 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             command:
                 FmuCommand::Build {
                     task,
+                    set,
                     out,
                     library,
                     state,
                     weights,
                 },
         } => {
-            let task = tasks::load(&task)?;
+            let task = tasks::load_with(&task, &set)?;
             let library = match library {
                 Some(l) => l,
                 None => crate::fmu_build::locate_library(crate::fmu_build::CONTROLLER_LIBRARY)
@@ -362,15 +392,16 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
         Command::Experiment {
             name,
             task,
+            set,
             figure,
             seeds,
             episodes,
             threads,
             out,
         } => {
-            let task = tasks::load(&task)?;
-            let number = match (name.as_deref(), figure) {
-                (Some("fear-conditioning"), None) | (None, Some(5)) => {
+            let task = tasks::load_with(&task, &set)?;
+            let number = match (name.as_deref(), figure.as_deref()) {
+                (Some("fear-conditioning"), None) | (None, Some("5")) => {
                     crate::jobs::experiment::run_fear_conditioning(&out)?;
                     println!(
                         "wrote {}/fear_conditioning.svg and fear_conditioning.json",
@@ -378,9 +409,9 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     );
                     return Ok(());
                 }
-                (None, Some(n)) => n,
+                (None, Some(n)) => n.to_string(),
                 _ => {
-                    let known = crate::jobs::experiment::figure_numbers(&task);
+                    let known = crate::jobs::experiment::figure_keys(&task);
                     return Err(JobError::Usage(format!(
                         "choose `limbic experiment fear-conditioning` or `limbic experiment --task {} --figure N` with N one of {known:?}",
                         task.name
@@ -392,17 +423,25 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     "--seeds and --episodes must be positive".into(),
                 ));
             }
-            use crate::jobs::experiment::{run_figure, table, FigureOutcome};
-            match run_figure(&task, number, seeds, episodes, threads, &out)? {
+            use crate::jobs::experiment::{file_stem, run_figure, table, FigureOutcome};
+            let stem = file_stem(&number);
+            match run_figure(&task, &number, seeds, episodes, threads, &out)? {
                 FigureOutcome::Returns(r) => {
                     print!("{}", table(&r));
                     println!(
-                        "wrote {0}/figure{number}.svg, figure{number}.json, figure{number}.md and one folder per run",
+                        "wrote {0}/{stem}.svg, {stem}.json, {stem}.md and one folder per run",
+                        out.display()
+                    );
+                }
+                FigureOutcome::Change(r) => {
+                    print!("{}", crate::jobs::experiment::change::table(&r));
+                    println!(
+                        "wrote {0}/{stem}.svg, {stem}.json, {stem}.md and one folder per run",
                         out.display()
                     );
                 }
                 FigureOutcome::Traces(shown) => println!(
-                    "wrote {}/figure{number}.svg (episodes {shown:?} of the seed-0 emotion run)",
+                    "wrote {}/{stem}.svg (episodes {shown:?} of the seed-0 emotion run)",
                     out.display()
                 ),
                 FigureOutcome::Trajectories(finals) => {
@@ -412,21 +451,19 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                             d * 100.0
                         );
                     }
-                    println!(
-                        "wrote {0}/figure{number}.svg and figure{number}.json",
-                        out.display()
-                    );
+                    println!("wrote {0}/{stem}.svg and {stem}.json", out.display());
                 }
             }
             Ok(())
         }
         Command::Bench {
             task,
+            set,
             quick,
             horizons,
             learn_episodes,
         } => {
-            let task = tasks::load(&task)?;
+            let task = tasks::load_with(&task, &set)?;
             crate::bench::print_table(&crate::bench::run(&task, quick));
             println!();
             crate::bench_fmi::print(&crate::bench_fmi::run(&task, quick)?);

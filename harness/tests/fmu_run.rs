@@ -28,6 +28,7 @@ fn the_fmu_run_equals_the_in_process_run() {
                 seed: 4,
                 quiet: true,
                 stop_when_solved: false,
+                plant_change: None,
                 backend,
             };
             run(&mut plant, &options, &base.join(dir)).unwrap()

@@ -157,6 +157,7 @@ fn the_fmpy_master_loop_reproduces_limbic_run_bit_for_bit() {
         seed: 5,
         quiet: true,
         stop_when_solved: false,
+        plant_change: None,
     };
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hosts_cosim_exact/run");
     let report = limbic_harness::jobs::run::run(&mut cartpole, &options, &out).unwrap();

@@ -28,6 +28,7 @@ fn mb_with_horizon_4_brings_the_end_effector_closer_to_the_goal() {
         seed: 0,
         quiet: false,
         stop_when_solved: false,
+        plant_change: None,
         backend: Backend::Fmu(fmu),
     };
     let report = run(&mut plant, &options, &out).unwrap();

@@ -19,11 +19,11 @@ fn out_dir(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name)
 }
 
-/// `mb` with H = 6 learns the swing-up from scratch within 20 episodes. Measured with seed 0
-/// and the default configuration: the first solved episode is the 4th (episode 1 is the
-/// random warm-up; by episode 4 the pole stays upright for 165 consecutive steps).
+/// `mb` with H = 6 learns the swing-up from scratch. Measured with seed 0 and the default
+/// configuration: the first solved episode is the 4th (episode 1 is the random warm-up); the
+/// test allows twice that.
 #[test]
-fn mb_with_horizon_6_solves_the_swing_up_within_20_episodes() {
+fn mb_with_horizon_6_solves_the_swing_up_by_episode_8() {
     let mut plant = CartPole::new(tasks::load("cartpole").unwrap()).unwrap();
     let out = out_dir("learning-mb6");
     let options = RunOptions {
@@ -32,15 +32,13 @@ fn mb_with_horizon_6_solves_the_swing_up_within_20_episodes() {
         seed: 0,
         quiet: false,
         stop_when_solved: true,
+        plant_change: None,
         backend: fmu_backend(&out),
     };
     let report = run(&mut plant, &options, &out).unwrap();
     let first = report.first_solved_episode.map(|e| e + 1);
     println!("first solved episode: {first:?}");
-    assert!(
-        first.is_some_and(|e| e <= 20),
-        "not solved within 20 episodes"
-    );
+    assert!(first.is_some_and(|e| e <= 8), "not solved by episode 8");
     let last = report.episodes.last().unwrap();
     assert!(last.solved && last.longest_upright >= 50);
     assert!(last.mean_horizon == 6.0);
@@ -68,6 +66,7 @@ fn the_emotion_modulated_controller_solves_within_20_episodes_and_modulates() {
         seed: 0,
         quiet: false,
         stop_when_solved: true,
+        plant_change: None,
         backend: fmu_backend(&out),
     };
     let report = run(&mut plant, &options, &out).unwrap();

@@ -23,6 +23,7 @@ fn torch_trained_weights_reach_a_native_agent_and_an_fmu() {
         seed: 0,
         quiet: true,
         stop_when_solved: false,
+        plant_change: None,
         backend: Backend::Torch {
             device: "cpu".into(),
         },

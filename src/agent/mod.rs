@@ -16,7 +16,9 @@ use crate::actor_critic::{ActorCritic, TrainStats};
 use crate::config::Check;
 use crate::control::{ControlError, Dynamics, Ilqr, IlqrTimings, SolveLimits, Terminal};
 use crate::dynamics::{Ensemble, EpochStats, ReplayBuffer};
+use crate::emotion::errors::state_prediction_error_against;
 use crate::emotion::modulation::state_prediction_error;
+use crate::emotion::Variant;
 use crate::emotion::{EmotionModulator, EmotionReading};
 use crate::error::{check_finite, check_len, ConfigError, DataError};
 use crate::gac::{CriticTerminal, GuideWorkspace};
@@ -478,12 +480,18 @@ impl Agent {
         if let Some(em) = self.emotion.as_mut() {
             self.ensemble
                 .predict(x, u, &mut self.pred_mean, &mut self.pred_var);
-            let spe = state_prediction_error(
-                &self.pred_mean,
-                &self.pred_var,
-                next,
-                em.config.observation_std,
-            );
+            let spe = match (em.config.variant, self.ensemble.residual_variance()) {
+                (Variant::Limbic, Some(res)) => {
+                    state_prediction_error_against(&self.pred_mean, &self.pred_var, next, res)
+                }
+                // Before the first fit (and in the paper's wiring): σ_obs.
+                _ => state_prediction_error(
+                    &self.pred_mean,
+                    &self.pred_var,
+                    next,
+                    em.config.observation_std,
+                ),
+            };
             let rpe = self.actor_critic.squared_td_error(x, u, r, next);
             em.observe_errors(spe, rpe);
         }

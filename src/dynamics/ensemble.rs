@@ -41,6 +41,9 @@ pub struct Ensemble {
     /// (the planner's f32 model) know when to rebuild.
     version: u64,
     planning: PlanningEnsemble,
+    /// Per dimension, the held-out mean squared error of μ̄ after the last fit (None before
+    /// one): the residual noise level the emotion's SPE is measured against.
+    pub(super) residual_var: Option<Vec<f64>>,
 }
 
 /// Buffers reused across calls so that prediction and propagation allocate nothing once warm.
@@ -78,7 +81,13 @@ impl Ensemble {
             scratch: Scratch::default(),
             version: 0,
             planning: PlanningEnsemble::default(),
+            residual_var: None,
         }
+    }
+
+    /// The held-out residual variance of μ̄ per dimension after the last fit (None before one).
+    pub fn residual_variance(&self) -> Option<&[f64]> {
+        self.residual_var.as_deref()
     }
 
     /// Changes with every change of the parameters or normalisers.
@@ -375,6 +384,10 @@ impl crate::persist::Snapshot for Ensemble {
         }
         self.input_norm.save(w);
         self.output_norm.save(w);
+        w.bool(self.residual_var.is_some());
+        if let Some(r) = &self.residual_var {
+            w.f64s(r);
+        }
     }
     fn restore(
         &mut self,
@@ -390,6 +403,14 @@ impl crate::persist::Snapshot for Ensemble {
             m.restore(r)?;
         }
         self.input_norm.restore(r)?;
-        self.output_norm.restore(r)
+        self.output_norm.restore(r)?;
+        self.residual_var = if r.bool()? {
+            let mut v = vec![0.0; self.state_dim];
+            r.f64s_into("model residual variance", &mut v)?;
+            Some(v)
+        } else {
+            None
+        };
+        Ok(())
     }
 }

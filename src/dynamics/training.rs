@@ -248,6 +248,7 @@ impl Ensemble {
             for (member, (_, _, params)) in nets.iter_mut().zip(&best) {
                 member.set_parameters(params);
             }
+            self.residual_var = Some(self.holdout_residual(nets, &hx, &hy, batch));
             best.iter().map(|b| b.1).collect()
         } else {
             vec![0; n_members]
@@ -258,6 +259,46 @@ impl Ensemble {
             epochs,
             best_epoch,
         })
+    }
+}
+
+impl Ensemble {
+    /// Per dimension, the mean squared error of the ensemble mean μ̄ (eq 2 from a known state)
+    /// on the held-out transitions, in physical units: how far off the fitted model usually is.
+    /// The emotion's SPE measures a transition against it.
+    fn holdout_residual(
+        &self,
+        nets: &mut [&mut dyn Network],
+        hx: &[f64],
+        hy: &[f64],
+        chunk: usize,
+    ) -> Vec<f64> {
+        let d = self.state_dim;
+        let n_in = d + self.action_dim;
+        let n = hy.len() / d;
+        let mut mean = vec![0.0; n * d];
+        let mut out = vec![0.0; chunk.max(1) * 2 * d];
+        let inv = 1.0 / nets.len() as f64;
+        for member in nets.iter_mut() {
+            for start in (0..n).step_by(chunk.max(1)) {
+                let end = (start + chunk).min(n);
+                let o = &mut out[..(end - start) * 2 * d];
+                member.forward(&hx[start * n_in..end * n_in], end - start, o);
+                for s in start..end {
+                    for k in 0..d {
+                        mean[s * d + k] += inv * o[(s - start) * 2 * d + k];
+                    }
+                }
+            }
+        }
+        let mut residual = vec![0.0; d];
+        for s in 0..n {
+            for k in 0..d {
+                let e = self.output_norm.std[k] * (mean[s * d + k] - hy[s * d + k]);
+                residual[k] += e * e / n as f64;
+            }
+        }
+        residual
     }
 }
 

@@ -2,8 +2,10 @@
 //! planning horizon.
 
 pub mod amygdala;
+pub mod errors;
 pub mod fear_conditioning;
 pub mod modulation;
 
 pub use amygdala::{Amygdala, AmygdalaConfig};
+pub use errors::Variant;
 pub use modulation::{EmotionConfig, EmotionModulator, EmotionReading};

@@ -19,6 +19,7 @@
 //!   k = 5e-3 stays reachable through the configuration.
 
 use super::amygdala::{oja_episode_update, Amygdala, AmygdalaConfig, Coincidences};
+use super::errors::{squash, RunningLog, Variant};
 use crate::config::Check;
 use crate::error::ConfigError;
 use crate::persist::Snapshot;
@@ -42,6 +43,30 @@ pub struct EmotionConfig {
     pub ers_scale: f64,
     /// α of the moving reward baseline (eq 41).
     pub baseline_rate: f64,
+    /// How the errors reach the network ([`Variant`]; `paper` is the paper's exact wiring).
+    #[serde(default)]
+    pub variant: Variant,
+    /// Steps over which the running statistics of the errors average (variant `limbic`).
+    #[serde(default = "default_window")]
+    pub window: usize,
+    /// The squashing σ(slope · (z − offset)) of the errors' z-scores (variant `limbic`).
+    #[serde(default = "default_slope")]
+    pub surprise_slope: f64,
+    #[serde(default = "default_offset")]
+    pub surprise_offset: f64,
+    /// Tonic E_ILv through the next episode per unit of negative ERS (variant `limbic`).
+    #[serde(default)]
+    pub ers_gain: f64,
+}
+
+fn default_window() -> usize {
+    1000
+}
+fn default_slope() -> f64 {
+    2.0
+}
+fn default_offset() -> f64 {
+    1.0
 }
 
 impl EmotionConfig {
@@ -55,6 +80,10 @@ impl EmotionConfig {
         c.non_negative("rpe_gain", self.rpe_gain)?;
         c.positive("ers_scale", self.ers_scale)?;
         c.in_range("baseline_rate", self.baseline_rate, 1e-6, 1.0)?;
+        c.count("window", self.window, 2, 100_000_000)?;
+        c.in_range("surprise_slope", self.surprise_slope, 1e-3, 1e3)?;
+        c.in_range("surprise_offset", self.surprise_offset, -10.0, 10.0)?;
+        c.in_range("ers_gain", self.ers_gain, 0.0, 1e6)?;
         let a = c.section("amygdala");
         a.count("cells", self.amygdala.cells, 1, 10_000)?;
         a.count("inputs", self.amygdala.inputs, 1, 1)?;
@@ -84,7 +113,15 @@ pub struct EmotionModulator {
     steps_this_episode: usize,
     /// R̄ of eq (41); None before the first episode ends.
     pub baseline: Option<f64>,
-    pending: (f64, f64),
+    /// The raw SPE and RPE of the last transition, not yet fed to the network.
+    pending: Option<(f64, f64)>,
+    /// Running statistics of ln SPE and ln RPE (variant `limbic`).
+    pub spe_stats: RunningLog,
+    pub rpe_stats: RunningLog,
+    /// The ERS of the last episode's end (0 before one).
+    pub last_ers: f64,
+    /// Running mean absolute deviation of the returns about R̄ (variant `limbic`).
+    pub return_deviation: Option<f64>,
 }
 
 /// KL(N(μ̂, diag σ̂²) ‖ N(x, σ_o² I)).
@@ -113,13 +150,52 @@ impl EmotionModulator {
             config,
             steps_this_episode: 0,
             baseline: None,
-            pending: (0.0, 0.0),
+            pending: None,
+            spe_stats: RunningLog::default(),
+            rpe_stats: RunningLog::default(),
+            last_ers: 0.0,
+            return_deviation: None,
         }
     }
 
     /// Remember the prediction errors of the transition just observed (raw SPE and RPE).
     pub fn observe_errors(&mut self, spe: f64, rpe: f64) {
-        self.pending = (spe, rpe);
+        self.pending = Some((spe, rpe));
+    }
+
+    /// The squashed SPE and RPE of the pending errors, and the network's inputs (LA stimulus
+    /// E, E_ILv) they give. Consumes the pending errors (and, for `limbic`, adds them to the
+    /// running statistics after judging them).
+    fn inputs(&mut self) -> (f64, f64, f64, f64) {
+        let cfg = &self.config;
+        match cfg.variant {
+            Variant::Paper => {
+                let (raw_s, raw_r) = self.pending.take().unwrap_or((0.0, 0.0));
+                let spe = (raw_s / cfg.spe_scale).tanh();
+                let rpe = (raw_r / cfg.rpe_scale).tanh();
+                (spe, rpe, spe, cfg.rpe_gain * rpe)
+            }
+            Variant::Limbic => {
+                // No transition yet this episode: the errors are as usual (z = 0).
+                let (zs, zr) = match self.pending.take() {
+                    Some((raw_s, raw_r)) => {
+                        let z = (self.spe_stats.z(raw_s), self.rpe_stats.z(raw_r));
+                        self.spe_stats.update(raw_s, cfg.window);
+                        self.rpe_stats.update(raw_r, cfg.window);
+                        z
+                    }
+                    None => (0.0, 0.0),
+                };
+                let spe = squash(zs, cfg.surprise_slope, cfg.surprise_offset);
+                let rpe = squash(zr, cfg.surprise_slope, cfg.surprise_offset);
+                // Either error unusually large is a surprise. Calm excites the habit's pathway
+                // (LA → BA → CeM); surprise and a failed last episode drive the top-down
+                // inhibition (ITCv) that lowers e and lengthens the horizon.
+                let surprise = spe.max(rpe);
+                let e_ilv = cfg.rpe_gain * surprise + cfg.ers_gain * (-self.last_ers).max(0.0);
+                (spe, rpe, 1.0 - surprise, e_ilv)
+            }
+        }
     }
 
     /// eq (47).
@@ -131,16 +207,14 @@ impl EmotionModulator {
     /// Drive the network for one control period with the pending errors; returns the reading
     /// whose horizon the controller should use.
     pub fn step(&mut self, control_dt: f64) -> EmotionReading {
+        let (spe, rpe, stimulus, e_ilv) = self.inputs();
         let cfg = &self.config;
-        let spe = (self.pending.0 / cfg.spe_scale).tanh();
-        let rpe = (self.pending.1 / cfg.rpe_scale).tanh();
-        let e_ilv = cfg.rpe_gain * rpe;
         let substeps = (control_dt / cfg.network_dt).round().max(1.0) as usize;
         let dt = control_dt / substeps as f64;
         for _ in 0..substeps {
-            self.network.step(&[spe], 0.0, e_ilv, dt);
+            self.network.step(&[stimulus], 0.0, e_ilv, dt);
         }
-        self.coincidences.accumulate(&self.network, &[spe]);
+        self.coincidences.accumulate(&self.network, &[stimulus]);
         self.steps_this_episode += 1;
         let emotion = self.network.cem;
         EmotionReading {
@@ -153,9 +227,33 @@ impl EmotionModulator {
 
     /// End of an episode with return R: ERS against R̄ (eqs 40–41), the weight update, and a
     /// fresh accumulation. Returns the ERS.
+    ///
+    /// The paper's ERS is tanh((R − R̄)/ers_scale). In the `limbic` variant the scale is the
+    /// running mean absolute deviation of the returns about R̄ (same rate α as eq 41; until
+    /// it exists, ers_scale), so that "worse than usual" means the same on any task and at any
+    /// stage of learning; and an episode in which the emotion made no decision (the random
+    /// warm-up) leaves the baseline alone: it says nothing about the controller.
     pub fn end_episode(&mut self, episode_return: f64, control_dt: f64) -> f64 {
+        let limbic = self.config.variant == Variant::Limbic;
+        if limbic && self.steps_this_episode == 0 {
+            self.pending = None;
+            self.last_ers = 0.0;
+            return 0.0;
+        }
         let baseline = self.baseline.unwrap_or(episode_return);
-        let ers = ((episode_return - baseline) / self.config.ers_scale).tanh();
+        let scale = match (limbic, self.return_deviation) {
+            (true, Some(dev)) => dev.max(1e-9),
+            _ => self.config.ers_scale,
+        };
+        let ers = ((episode_return - baseline) / scale).tanh();
+        if limbic && self.baseline.is_some() {
+            let a = self.config.baseline_rate;
+            let dev = (episode_return - baseline).abs();
+            self.return_deviation = Some(match self.return_deviation {
+                None => dev,
+                Some(old) => (1.0 - a) * old + a * dev,
+            });
+        }
         if self.steps_this_episode > 0 {
             oja_episode_update(
                 &mut self.network,
@@ -169,7 +267,8 @@ impl EmotionModulator {
         self.baseline = Some((1.0 - a) * baseline + a * episode_return);
         self.coincidences = Coincidences::zeros(&self.network);
         self.steps_this_episode = 0;
-        self.pending = (0.0, 0.0);
+        self.pending = None;
+        self.last_ers = ers;
         ers
     }
 }
@@ -180,8 +279,14 @@ impl Snapshot for EmotionModulator {
         self.coincidences.save(w);
         w.u64(self.steps_this_episode as u64);
         w.opt_f64(self.baseline);
-        w.f64(self.pending.0);
-        w.f64(self.pending.1);
+        w.bool(self.pending.is_some());
+        let (s, r) = self.pending.unwrap_or((0.0, 0.0));
+        w.f64(s);
+        w.f64(r);
+        self.spe_stats.save(w);
+        self.rpe_stats.save(w);
+        w.f64(self.last_ers);
+        w.opt_f64(self.return_deviation);
     }
     fn restore(
         &mut self,
@@ -191,7 +296,13 @@ impl Snapshot for EmotionModulator {
         self.coincidences.restore(r)?;
         self.steps_this_episode = r.usize()?;
         self.baseline = r.opt_f64()?;
-        self.pending = (r.f64()?, r.f64()?);
+        let has = r.bool()?;
+        let p = (r.f64()?, r.f64()?);
+        self.pending = has.then_some(p);
+        self.spe_stats.restore(r)?;
+        self.rpe_stats.restore(r)?;
+        self.last_ers = r.f64()?;
+        self.return_deviation = r.opt_f64()?;
         Ok(())
     }
 }

@@ -48,6 +48,9 @@ pub struct Parameters {
     pub decision_budget: f64,
     /// iLQR iterations per decision, -1 = no cap (tunable).
     pub max_iterations: i32,
+    /// 0 = the paper's emotion wiring, 1 = limbic's.
+    pub emotion_variant: i32,
+    pub ers_gain: f64,
 }
 
 impl Parameters {
@@ -68,6 +71,11 @@ impl Parameters {
             external_reward: false,
             decision_budget: c.decision_budget_us.map_or(0.0, |us| us * 1e-6),
             max_iterations: c.max_iterations_per_decision.map_or(-1, |i| i as i32),
+            emotion_variant: match c.emotion.variant {
+                crate::emotion::Variant::Paper => 0,
+                crate::emotion::Variant::Limbic => 1,
+            },
+            ers_gain: c.emotion.ers_gain,
         }
     }
 
@@ -79,7 +87,7 @@ impl Parameters {
     }
 
     /// The ones that shape the agent (the tunable ones take effect at any step).
-    fn structural(&self) -> (i32, i32, i32, i32, u64, i32) {
+    fn structural(&self) -> (i32, i32, i32, i32, u64, i32, i32, u64) {
         (
             self.method,
             self.horizon,
@@ -87,6 +95,8 @@ impl Parameters {
             self.max_horizon,
             self.emotion_gain.to_bits(),
             self.seed,
+            self.emotion_variant,
+            self.ers_gain.to_bits(),
         )
     }
 
@@ -114,6 +124,12 @@ fn build_agent(
     let mut task = task.clone();
     task.controller.emotion.h_max = params.max_horizon as usize;
     task.controller.emotion.k = params.emotion_gain;
+    task.controller.emotion.variant = if params.emotion_variant == 0 {
+        crate::emotion::Variant::Paper
+    } else {
+        crate::emotion::Variant::Limbic
+    };
+    task.controller.emotion.ers_gain = params.ers_gain;
     let method = params.method();
     let mut agent = Agent::new(&task, method, params.seed as u64)
         .map_err(|e| FmuError::new(format!("cannot build the controller: {e}")))?;
@@ -364,6 +380,7 @@ impl FmuModel for ControllerFmu {
             EXPLORATION_STD => self.params.exploration_std,
             EMOTION_GAIN => self.params.emotion_gain,
             DECISION_BUDGET => self.params.decision_budget,
+            ERS_GAIN => self.params.ers_gain,
             _ => f64::NAN,
         }
     }
@@ -376,6 +393,7 @@ impl FmuModel for ControllerFmu {
             MAX_HORIZON => self.params.max_horizon,
             SEED => self.params.seed,
             MAX_ITERATIONS => self.params.max_iterations,
+            EMOTION_VARIANT => self.params.emotion_variant,
             HORIZON_USED => self.out.horizon_used,
             ITERATIONS => self.out.iterations,
             EPISODES => self.out.episodes,
@@ -403,6 +421,7 @@ impl FmuModel for ControllerFmu {
             EXPLORATION_STD => self.params.exploration_std = value,
             EMOTION_GAIN => self.params.emotion_gain = value,
             DECISION_BUDGET => self.params.decision_budget = value,
+            ERS_GAIN => self.params.ers_gain = value,
             _ => return Err(FmuError::new(format!("Real {vr} cannot be set"))),
         }
         Ok(())
@@ -416,6 +435,7 @@ impl FmuModel for ControllerFmu {
             MAX_HORIZON => self.params.max_horizon = value,
             SEED => self.params.seed = value,
             MAX_ITERATIONS => self.params.max_iterations = value,
+            EMOTION_VARIANT => self.params.emotion_variant = value,
             _ => return Err(FmuError::new(format!("Integer {vr} cannot be set"))),
         }
         Ok(())

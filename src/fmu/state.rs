@@ -31,6 +31,8 @@ fn write_params(w: &mut Writer, p: &Parameters) {
     w.bool(p.external_reward);
     w.f64(p.decision_budget);
     w.u32(p.max_iterations as u32);
+    w.u32(p.emotion_variant as u32);
+    w.f64(p.ers_gain);
 }
 
 fn read_params(r: &mut Reader) -> Result<Parameters, crate::PersistError> {
@@ -46,6 +48,8 @@ fn read_params(r: &mut Reader) -> Result<Parameters, crate::PersistError> {
         external_reward: r.bool()?,
         decision_budget: r.f64()?,
         max_iterations: r.u32()? as i32,
+        emotion_variant: r.u32()? as i32,
+        ers_gain: r.f64()?,
     })
 }
 

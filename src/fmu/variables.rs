@@ -20,12 +20,14 @@ pub const ERS: u32 = 307;
 pub const EXPLORATION_STD: u32 = 400;
 pub const EMOTION_GAIN: u32 = 401;
 pub const DECISION_BUDGET: u32 = 402;
+pub const ERS_GAIN: u32 = 403;
 pub const METHOD: u32 = 500;
 pub const HORIZON: u32 = 501;
 pub const MAX_HORIZON: u32 = 502;
 pub const SEED: u32 = 503;
 pub const ILQR_HORIZON: u32 = 504;
 pub const MAX_ITERATIONS: u32 = 505;
+pub const EMOTION_VARIANT: u32 = 506;
 pub const HORIZON_USED: u32 = 600;
 pub const ITERATIONS: u32 = 601;
 pub const EPISODES: u32 = 602;
@@ -199,6 +201,35 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
             "k of eq (47): H = clamp(round(H_max - k e), 0, H_max)",
         )
         .start(format!("{:?}", c.emotion.k))
+        .range(Some(0.0), None),
+    );
+    b.push(
+        Variable::new(
+            "emotion_variant",
+            EMOTION_VARIANT,
+            Integer,
+            (Parameter, Fixed),
+            "How the prediction errors reach the amygdala: 0 = the paper's wiring (tanh-squashed \
+         SPE against observation_std excites LA, RPE drives E_ILv), 1 = limbic's (errors \
+         normalised by the model's residual and running statistics; surprise and failed \
+         episodes lengthen the horizon)",
+        )
+        .start(match c.emotion.variant {
+            crate::emotion::Variant::Paper => "0",
+            crate::emotion::Variant::Limbic => "1",
+        })
+        .range(Some(0.0), Some(1.0)),
+    );
+    b.push(
+        Variable::new(
+            "ers_gain",
+            ERS_GAIN,
+            Real,
+            (Parameter, Fixed),
+            "Variant 1: tonic E_ILv through the next episode per unit of negative episodic \
+         reinforcing signal (an episode worse than usual makes the next one plan more)",
+        )
+        .start(format!("{:?}", c.emotion.ers_gain))
         .range(Some(0.0), None),
     );
     b.push(

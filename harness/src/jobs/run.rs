@@ -43,6 +43,18 @@ pub struct RunOptions {
     pub quiet: bool,
     /// End the run after the first solved episode (regression tests).
     pub stop_when_solved: bool,
+    /// Change the plant from this episode on (the change experiment; the controller is not
+    /// told).
+    pub plant_change: Option<PlantChange>,
+}
+
+/// A change of the plant's physics during a run: from episode `episode` (1-based) on, the
+/// fields of `plant` replace those of the task's `plant` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlantChange {
+    pub episode: usize,
+    pub plant: serde_json::Map<String, serde_json::Value>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -70,6 +82,22 @@ pub struct EpisodeReport {
     pub horizon_counts: Vec<usize>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ers: Option<f64>,
+    /// Emotion-modulated runs: p10, p50 and p90 over the episode's steps of the squashed SPE
+    /// and RPE that reached the amygdala.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spe_percentiles: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rpe_percentiles: Option<[f64; 3]>,
+}
+
+/// p10, p50, p90 of `values` (None if empty).
+fn deciles(values: &[f64]) -> Option<[f64; 3]> {
+    if values.is_empty() {
+        return None;
+    }
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    Some([percentile(&v, 0.1), percentile(&v, 0.5), percentile(&v, 0.9)])
 }
 
 /// Per-step emotion traces of one episode (written to `traces.json`).
@@ -155,6 +183,11 @@ pub fn run_with_traces(
         observations: vec![vec![0.0; d]; steps + 1],
     };
     for index in 0..options.episodes {
+        if let Some(change) = &options.plant_change {
+            if index + 1 == change.episode {
+                plant.reconfigure(&change.plant)?;
+            }
+        }
         plant.reset(seeds.next_u64());
         plant.observe(&mut obs);
         path.episode = index;
@@ -209,6 +242,8 @@ pub fn run_with_traces(
                     .collect()
             },
             ers: learning.ers,
+            spe_percentiles: deciles(&trace.spe),
+            rpe_percentiles: deciles(&trace.rpe),
         };
         if !trace.emotion.is_empty() {
             traces.push(trace);
@@ -251,6 +286,7 @@ pub fn run_with_traces(
             "dynamics": task.dynamics,
             "method": options.method,
             "episodes": options.episodes,
+            "plant_change": options.plant_change,
         }),
         first_solved_episode: episodes.iter().find(|e| e.solved).map(|e| e.index),
         episodes,

@@ -155,6 +155,14 @@ impl Plant for CartPole {
         &self.task
     }
 
+    fn reconfigure(
+        &mut self,
+        patch: &serde_json::Map<String, serde_json::Value>,
+    ) -> Result<(), PlantError> {
+        *self = CartPole::new(super::patched_task(&self.task, patch)?)?;
+        Ok(())
+    }
+
     fn touched_limit(&self) -> bool {
         self.touched_limit
     }

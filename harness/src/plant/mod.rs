@@ -68,6 +68,36 @@ pub trait Plant {
     fn reward(&self, obs: &[f64], action: &[f64]) -> f64 {
         self.task().reward.reward(obs, action)
     }
+
+    /// Change the plant's physics: `patch` replaces fields of the task's `plant` section (the
+    /// change experiment: a longer, heavier pole; a payload in the hand). The controller is
+    /// not told. Takes effect at the next `reset`.
+    fn reconfigure(
+        &mut self,
+        patch: &serde_json::Map<String, serde_json::Value>,
+    ) -> Result<(), PlantError>;
+}
+
+/// `task` with `patch` applied to its `plant` section.
+pub fn patched_task(
+    task: &TaskConfig,
+    patch: &serde_json::Map<String, serde_json::Value>,
+) -> Result<TaskConfig, PlantError> {
+    let mut t = task.clone();
+    let Some(plant) = t.plant.as_object_mut() else {
+        return Err(PlantError::Engine("the task's plant section is not an object".into()));
+    };
+    for (k, v) in patch {
+        if !plant.contains_key(k) {
+            return Err(PlantError::Config(limbic::ConfigError::Invalid {
+                file: task.source.clone(),
+                field: format!("plant.{k}"),
+                message: "a plant change names a field the plant does not have".into(),
+            }));
+        }
+        plant.insert(k.clone(), v.clone());
+    }
+    Ok(t)
 }
 
 /// Check an action and clamp it into the task's box; used by every plant's `step`.

@@ -31,23 +31,30 @@ pub enum FigureSpec {
         position: [String; 3],
         goal: [f64; 3],
     },
+    /// The change experiment: from episode `at_episode` (1-based) on, the fields of `plant`
+    /// replace the task's plant parameters; returns and mean horizons per episode around it.
+    Change {
+        caption: String,
+        methods: Vec<Method>,
+        at_episode: usize,
+        plant: serde_json::Map<String, serde_json::Value>,
+    },
 }
 
 /// The figure `number` of `task`, or an error listing the ones it defines.
-pub fn figure_spec(task: &TaskConfig, number: u32) -> Result<FigureSpec, ConfigError> {
+pub fn figure_spec(task: &TaskConfig, key: &str) -> Result<FigureSpec, ConfigError> {
     let figures = task
         .experiments
         .get("figures")
         .cloned()
         .unwrap_or(serde_json::Value::Null);
-    let key = number.to_string();
-    let Some(value) = figures.get(&key) else {
-        let known: Vec<String> = figure_numbers(task).iter().map(|n| n.to_string()).collect();
+    let Some(value) = figures.get(key) else {
+        let known = figure_keys(task);
         return Err(ConfigError::Invalid {
             file: task.source.clone(),
             field: "experiments.figures".into(),
             message: format!(
-                "task {} defines no figure {number} (it defines: {})",
+                "task {} defines no figure {key} (it defines: {})",
                 task.name,
                 if known.is_empty() {
                     "none".to_string()
@@ -76,7 +83,9 @@ pub fn figure_spec(task: &TaskConfig, number: u32) -> Result<FigureSpec, ConfigE
         _ => Ok(()),
     };
     match &spec {
-        FigureSpec::Returns { methods, .. } | FigureSpec::Trajectories { methods, .. } => {
+        FigureSpec::Returns { methods, .. }
+        | FigureSpec::Trajectories { methods, .. }
+        | FigureSpec::Change { methods, .. } => {
             if methods.is_empty() {
                 return Err(fail("lists no methods".into()));
             }
@@ -90,6 +99,18 @@ pub fn figure_spec(task: &TaskConfig, number: u32) -> Result<FigureSpec, ConfigE
             }
         }
     }
+    if let FigureSpec::Change {
+        at_episode, plant, ..
+    } = &spec
+    {
+        if *at_episode < 2 {
+            return Err(fail("at_episode must be 2 or later (1-based)".into()));
+        }
+        let section = task.plant.as_object();
+        if let Some(k) = plant.keys().find(|k| !section.is_some_and(|s| s.contains_key(*k))) {
+            return Err(fail(format!("the plant has no parameter {k:?} to change")));
+        }
+    }
     if let FigureSpec::Trajectories { position, .. } = &spec {
         for name in position {
             if !task.observation.iter().any(|v| &v.name == name) {
@@ -100,14 +121,23 @@ pub fn figure_spec(task: &TaskConfig, number: u32) -> Result<FigureSpec, ConfigE
     Ok(spec)
 }
 
-/// The numbers of the figures a task defines, in order.
-pub fn figure_numbers(task: &TaskConfig) -> Vec<u32> {
-    let mut n: Vec<u32> = task
+/// The keys of the figures a task defines: numbers in order, then named ones (`change`).
+pub fn figure_keys(task: &TaskConfig) -> Vec<String> {
+    let mut keys: Vec<String> = task
         .experiments
         .get("figures")
         .and_then(|f| f.as_object())
-        .map(|m| m.keys().filter_map(|k| k.parse().ok()).collect())
+        .map(|m| m.keys().cloned().collect())
         .unwrap_or_default();
-    n.sort_unstable();
-    n
+    keys.sort_by_key(|k| (k.parse::<u64>().map_or(u64::MAX, |n| n), k.clone()));
+    keys
+}
+
+/// The file stem of figure `key`'s outputs: `figure7`, or the name itself (`change`).
+pub fn file_stem(key: &str) -> String {
+    if key.parse::<u64>().is_ok() {
+        format!("figure{key}")
+    } else {
+        key.to_string()
+    }
 }

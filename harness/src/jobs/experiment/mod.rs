@@ -8,6 +8,7 @@
 //! emotion run is Fig. 13's and Fig. 14's) and interrupted experiments cost nothing twice.
 //! Runs are spread over threads without changing any result.
 
+pub mod change;
 pub mod fear;
 pub mod figures;
 pub mod returns;
@@ -15,26 +16,40 @@ pub mod traces;
 pub mod trajectories;
 
 pub use fear::run_fear_conditioning;
-pub use figures::{figure_numbers, figure_spec, FigureSpec};
+pub use figures::{figure_keys, figure_spec, file_stem, FigureSpec};
 pub use returns::{table, ExperimentReport, MethodSummary};
 
-use super::run::{run, Backend, RunOptions, RunReport};
+use super::run::{run, Backend, PlantChange, RunOptions, RunReport};
 use super::JobError;
 use limbic::agent::Method;
 use limbic::task::TaskConfig;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-/// The report of a finished run in `dir` if it was made with this configuration.
+/// The report of a finished run in `dir` if it was made with this configuration: the same
+/// task, seed, episodes, method, plant change, model and controller settings (the emotion's
+/// settings only for the emotion-modulated method: the others never read them).
 fn previous_run(dir: &Path, task: &TaskConfig, options: &RunOptions) -> Option<RunReport> {
     let text = std::fs::read_to_string(dir.join("report.json")).ok()?;
     let r: RunReport = serde_json::from_str(&text).ok()?;
+    let relevant = |mut c: serde_json::Value| {
+        if options.method != Method::Emotion {
+            if let Some(o) = c.as_object_mut() {
+                o.remove("emotion");
+            }
+        }
+        c
+    };
+    let null = serde_json::Value::Null;
     let same = r.task == task.name
         && r.seed == options.seed
         && r.episodes.len() == options.episodes
-        && r.configuration["controller"] == serde_json::to_value(&task.controller).ok()?
+        && relevant(r.configuration["controller"].clone())
+            == relevant(serde_json::to_value(&task.controller).ok()?)
         && r.configuration["dynamics"] == serde_json::to_value(&task.dynamics).ok()?
-        && r.configuration["method"] == serde_json::to_value(options.method).ok()?;
+        && r.configuration["method"] == serde_json::to_value(options.method).ok()?
+        && *r.configuration.get("plant_change").unwrap_or(&null)
+            == serde_json::to_value(&options.plant_change).ok()?;
     same.then_some(r)
 }
 
@@ -53,6 +68,13 @@ pub fn label(m: &Method) -> String {
     }
 }
 
+/// Where the run of `method` with `seed` under a plant change lives (beside the unchanged
+/// runs, never mixed with them).
+pub fn change_run_dir(out: &Path, method: &Method, seed: u64) -> PathBuf {
+    out.join(format!("{}_h{}_change", method.name(), method.horizon()))
+        .join(format!("seed{seed}"))
+}
+
 /// Run (or reuse) every (method, seed) pair on `threads` threads; results in job order.
 fn run_all(
     task: &TaskConfig,
@@ -60,6 +82,18 @@ fn run_all(
     episodes: usize,
     threads: usize,
     out: &Path,
+) -> Result<Vec<RunReport>, JobError> {
+    run_all_with(task, jobs, episodes, threads, out, None)
+}
+
+/// [`run_all`], with the plant changed during every run if `change` is given.
+fn run_all_with(
+    task: &TaskConfig,
+    jobs: &[(Method, u64)],
+    episodes: usize,
+    threads: usize,
+    out: &Path,
+    change: Option<&PlantChange>,
 ) -> Result<Vec<RunReport>, JobError> {
     let queue = Mutex::new(jobs.iter().copied().enumerate());
     let results: Mutex<Vec<(usize, RunReport)>> = Mutex::new(Vec::new());
@@ -70,13 +104,17 @@ fn run_all(
                 let Some((k, (method, seed))) = queue.lock().expect("queue").next() else {
                     break;
                 };
-                let dir = run_dir(out, &method, seed);
+                let dir = match change {
+                    None => run_dir(out, &method, seed),
+                    Some(_) => change_run_dir(out, &method, seed),
+                };
                 let options = RunOptions {
                     method,
                     episodes,
                     seed,
                     quiet: true,
                     stop_when_solved: false,
+                    plant_change: change.cloned(),
                     backend: Backend::InProcess,
                 };
                 let outcome = match previous_run(&dir, task, &options) {
@@ -121,13 +159,14 @@ pub enum FigureOutcome {
     Traces(Vec<usize>),
     /// Per method, the final distance of the point to the goal, m.
     Trajectories(Vec<(String, f64)>),
+    Change(change::ChangeReport),
 }
 
 /// Run figure `number` of `task` into `out` (`seeds` applies to return figures; the others
 /// draw seed 0).
 pub fn run_figure(
     task: &TaskConfig,
-    number: u32,
+    number: &str,
     seeds: usize,
     episodes: usize,
     threads: usize,
@@ -170,6 +209,40 @@ pub fn run_figure(
                 .collect();
             let finals = trajectories::draw(task, number, &caption, &dirs, &position, goal, out)?;
             Ok(FigureOutcome::Trajectories(finals))
+        }
+        FigureSpec::Change {
+            caption,
+            methods,
+            at_episode,
+            plant,
+        } => {
+            if at_episode > episodes {
+                return Err(JobError::Usage(format!(
+                    "the plant changes at episode {at_episode}: run at least that many episodes"
+                )));
+            }
+            let jobs: Vec<(Method, u64)> = methods
+                .iter()
+                .flat_map(|&m| (0..seeds as u64).map(move |s| (m, s)))
+                .collect();
+            let spec = PlantChange {
+                episode: at_episode,
+                plant: plant.clone(),
+            };
+            let runs = run_all_with(task, &jobs, episodes, threads, out, Some(&spec))?;
+            let per_method: Vec<Vec<RunReport>> = runs.chunks(seeds).map(|c| c.to_vec()).collect();
+            let report = change::summarise(
+                &task.name,
+                number,
+                &caption,
+                &methods,
+                &per_method,
+                episodes,
+                at_episode,
+                &plant,
+            );
+            change::write(&report, out)?;
+            Ok(FigureOutcome::Change(report))
         }
     }
 }

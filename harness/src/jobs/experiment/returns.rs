@@ -36,7 +36,7 @@ pub struct MethodSummary {
 
 #[derive(Debug, Clone, Serialize)]
 pub struct ExperimentReport {
-    pub figure: u32,
+    pub figure: String,
     pub caption: String,
     pub task: String,
     pub seeds: usize,
@@ -62,7 +62,7 @@ fn tail_mean(r: &RunReport, f: impl Fn(&crate::jobs::run::EpisodeReport) -> f64)
 /// `runs[i]` holds the runs (one per seed) of `methods[i]`.
 pub fn summarise(
     task: &TaskConfig,
-    number: u32,
+    number: &str,
     caption: &str,
     methods: &[Method],
     runs: &[Vec<RunReport>],
@@ -128,7 +128,7 @@ pub fn summarise(
         });
     }
     ExperimentReport {
-        figure: number,
+        figure: number.to_string(),
         caption: caption.to_string(),
         task: task.name.clone(),
         seeds: runs.first().map_or(0, |r| r.len()),
@@ -139,13 +139,13 @@ pub fn summarise(
 
 /// `figureN.json`, `figureN.svg` and `figureN.md` in `out`.
 pub fn write(report: &ExperimentReport, out: &Path) -> Result<(), JobError> {
-    let n = report.figure;
+    let n = super::file_stem(&report.figure);
     let json = serde_json::to_string_pretty(report).expect("report serialises");
-    write_atomic(&out.join(format!("figure{n}.json")), json.as_bytes())?;
+    write_atomic(&out.join(format!("{n}.json")), json.as_bytes())?;
     figure(report)
-        .save(&out.join(format!("figure{n}.svg")))
+        .save(&out.join(format!("{n}.svg")))
         .map_err(io_error(out))?;
-    std::fs::write(out.join(format!("figure{n}.md")), table(report)).map_err(io_error(out))?;
+    write_atomic(&out.join(format!("{n}.md")), table(report).as_bytes())?;
     Ok(())
 }
 

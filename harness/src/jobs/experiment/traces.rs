@@ -1,5 +1,6 @@
-//! Emotion-trace figures (Figs. 9 and 13): the emotion e and the horizon H over the steps of
-//! chosen episodes of the seed-0 emotion-modulated run (its `traces.json`).
+//! Emotion-trace figures (Figs. 9 and 13): the emotion e, the squashed SPE and RPE that drive
+//! it, and the horizon H over the steps of chosen episodes of the seed-0 emotion-modulated run
+//! (its `traces.json`).
 
 use super::super::{io_error, JobError};
 use crate::jobs::run::{EmotionTrace, RunReport};
@@ -21,7 +22,7 @@ fn shown_episodes(wanted: &[usize], episodes: usize) -> Vec<usize> {
 /// Draw `figureN.svg` from the run in `run_dir`; returns the episodes shown (1-based).
 pub fn draw(
     task: &TaskConfig,
-    number: u32,
+    number: &str,
     caption: &str,
     report: &RunReport,
     run_dir: &Path,
@@ -49,32 +50,31 @@ pub fn draw(
             "{} — Fig. {number}: {caption} (seed {})",
             task.name, report.seed
         ),
-        2,
+        3,
     );
     for &episode in &shown {
         let Some(t) = traces.iter().find(|t| t.episode + 1 == episode) else {
             continue;
         };
         let steps: Vec<f64> = (0..t.emotion.len()).map(|k| k as f64).collect();
-        let scaled = |v: &[f64]| v.iter().map(|x| x / 10.0).collect::<Vec<_>>();
         fig = fig
             .panel(
-                Panel::new(&format!("episode {episode}: emotion"), "step", "e = x_CeM")
-                    .line("e", steps.clone(), t.emotion.clone(), RED, false)
-                    .line(
-                        "squashed SPE / 10",
-                        steps.clone(),
-                        scaled(&t.spe),
-                        BLUE,
-                        true,
-                    )
-                    .line(
-                        "squashed RPE / 10",
-                        steps.clone(),
-                        scaled(&t.rpe),
-                        GREEN,
-                        true,
-                    ),
+                Panel::new(&format!("episode {episode}: emotion"), "step", "e = x_CeM").line(
+                    "e",
+                    steps.clone(),
+                    t.emotion.clone(),
+                    RED,
+                    false,
+                ),
+            )
+            .panel(
+                Panel::new(
+                    &format!("episode {episode}: prediction errors"),
+                    "step",
+                    "squashed, in (0, 1)",
+                )
+                .line("SPE", steps.clone(), t.spe.clone(), BLUE, false)
+                .line("RPE", steps.clone(), t.rpe.clone(), GREEN, true),
             )
             .panel(
                 Panel::new(&format!("episode {episode}: horizon"), "step", "H").line(
@@ -86,7 +86,7 @@ pub fn draw(
                 ),
             );
     }
-    fig.save(&out.join(format!("figure{number}.svg")))
+    fig.save(&out.join(format!("{}.svg", super::file_stem(number))))
         .map_err(io_error(out))?;
     Ok(shown)
 }

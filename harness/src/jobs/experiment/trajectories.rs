@@ -21,7 +21,7 @@ fn project(p: [f64; 3]) -> (f64, f64) {
 /// Draw `figureN.svg` and `figureN.json`; returns each method's final distance to the goal.
 pub fn draw(
     task: &TaskConfig,
-    number: u32,
+    number: &str,
     caption: &str,
     runs: &[(String, PathBuf)],
     position: &[String; 3],
@@ -130,7 +130,7 @@ pub fn draw(
         .panel(view)
         .panel(top)
         .panel(side)
-        .save(&out.join(format!("figure{number}.svg")))
+        .save(&out.join(format!("{}.svg", super::file_stem(number))))
         .map_err(io_error(out))?;
     let json = serde_json::json!({
         "figure": number,
@@ -139,7 +139,7 @@ pub fn draw(
         "final_distance": finals.iter().map(|(l, d)| serde_json::json!({"method": l, "distance": d})).collect::<Vec<_>>(),
     });
     limbic::persist::write_atomic(
-        &out.join(format!("figure{number}.json")),
+        &out.join(format!("{}.json", super::file_stem(number))),
         serde_json::to_string_pretty(&json)
             .expect("json")
             .as_bytes(),

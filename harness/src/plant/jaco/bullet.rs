@@ -74,6 +74,29 @@ pub struct BulletArm {
 // so an arm may move to another thread (experiments run one plant per thread).
 unsafe impl Send for BulletArm {}
 
+/// A link of mass m, centre c and principal moments I (along the link frame's axes) that also
+/// carries a point mass m_p at t: the combined mass, centre and moments about the new centre by
+/// the parallel-axis theorem. The products of inertia it introduces (the point is off the
+/// principal axes) are left out: for the 0.5 kg payload at the end-effector they are below
+/// 2e-3 kg·m², against the hand's armature of 0.03.
+pub fn with_point_mass(
+    m: f64,
+    c: [f64; 3],
+    inertia: [f64; 3],
+    m_p: f64,
+    t: nalgebra::Vector3<f64>,
+) -> (f64, [f64; 3], [f64; 3]) {
+    let total = m + m_p;
+    let centre: [f64; 3] = std::array::from_fn(|k| (m * c[k] + m_p * t[k]) / total);
+    let shift = |p: [f64; 3], k: usize| {
+        let d: [f64; 3] = std::array::from_fn(|j| p[j] - centre[j]);
+        d.iter().map(|v| v * v).sum::<f64>() - d[k] * d[k]
+    };
+    let tp = [t.x, t.y, t.z];
+    let moments = std::array::from_fn(|k| inertia[k] + m * shift(c, k) + m_p * shift(tp, k));
+    (total, centre, moments)
+}
+
 impl BulletArm {
     pub fn new(p: &JacoParams) -> Result<Self, BulletError> {
         let frames = p.joint_frames();
@@ -88,14 +111,19 @@ impl BulletArm {
                         rotation[3 * r + c] = f.rotation[(r, c)];
                     }
                 }
+                let (mass, com, inertia) = if i == JOINTS - 1 && p.payload > 0.0 {
+                    with_point_mass(l.mass, l.com, l.inertia, p.payload, p.tool_point())
+                } else {
+                    (l.mass, l.com, l.inertia)
+                };
                 LinkSpec {
                     origin: [f.origin.x, f.origin.y, f.origin.z],
                     rotation,
                     axis: [f.axis.x, f.axis.y, f.axis.z],
-                    mass: l.mass,
-                    com: l.com,
+                    mass,
+                    com,
                     // The joint axis is the link frame's ±z (`joint_frames`).
-                    inertia: [l.inertia[0], l.inertia[1], l.inertia[2] + l.armature],
+                    inertia: [inertia[0], inertia[1], inertia[2] + l.armature],
                     lower,
                     upper,
                     damping: l.damping,

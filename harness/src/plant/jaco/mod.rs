@@ -137,6 +137,14 @@ impl Plant for JacoArm {
         &self.task
     }
 
+    fn reconfigure(
+        &mut self,
+        patch: &serde_json::Map<String, serde_json::Value>,
+    ) -> Result<(), PlantError> {
+        *self = JacoArm::new(super::patched_task(&self.task, patch)?)?;
+        Ok(())
+    }
+
     fn reset(&mut self, seed: u64) {
         let mut rng = Rng::seed_from_u64(seed);
         let q: [f64; JOINTS] = std::array::from_fn(|i| {

@@ -78,6 +78,11 @@ pub struct JacoParams {
     pub initial_std: f64,
     /// The reaching goal in the world, m.
     pub goal: [f64; 3],
+    /// A point mass (kg) the hand carries at the end-effector point (the change experiment's
+    /// payload). Bullet's hand link gets it; the gravity compensation, which models the arm
+    /// alone as Kinova's firmware does, does not.
+    #[serde(default)]
+    pub payload: f64,
 }
 
 /// One row of the classic DH table: Tᵢ = Rz(θᵢ) · Tz(d) · Tx(a) · Rx(α).
@@ -179,6 +184,7 @@ impl JacoParams {
         c.all_finite("start_pose", &self.start_pose)?;
         c.in_range("initial_std", self.initial_std, 0.0, 1.0)?;
         c.all_finite("goal", &self.goal)?;
+        c.in_range("payload", self.payload, 0.0, 20.0)?;
         Ok(())
     }
 

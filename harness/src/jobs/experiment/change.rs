@@ -1,0 +1,220 @@
+//! The change experiment (beyond the paper): the plant changes in the middle of the run — a
+//! longer, heavier pole; a payload in the hand — and nobody tells the controller. Does the
+//! emotion do what the paper says it is for: plan again when the habit fails, and return to
+//! habit when skill returns?
+//!
+//! Per method (mean ± std over seeds) the return and the mean horizon per episode, with the
+//! change marked, and a table: episodes to solve again after the change, the mean H of the 5
+//! episodes before and after it, the mean return of the 5 after, and the decision time.
+
+use super::super::{io_error, JobError};
+use super::{file_stem, label};
+use crate::jobs::run::RunReport;
+use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
+use limbic::agent::Method;
+use limbic::persist::write_atomic;
+use serde::Serialize;
+use std::path::Path;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ChangeSummary {
+    pub method: String,
+    /// Per seed: episodes after the change until the first solved one (1 = the first episode
+    /// with the changed plant was solved), None if never.
+    pub resolve_after: Vec<Option<usize>>,
+    /// Mean over seeds of the mean horizon of the 5 episodes before and after the change.
+    pub horizon_before: f64,
+    pub horizon_after: f64,
+    /// Mean over seeds of the mean return of the 5 episodes before and after the change.
+    pub return_before: f64,
+    pub return_after: f64,
+    /// Median of the per-episode decision medians after the warm-up (µs).
+    pub decision_us_median: f64,
+    pub return_mean: Vec<f64>,
+    pub return_std: Vec<f64>,
+    pub horizon_mean: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct ChangeReport {
+    pub figure: String,
+    pub caption: String,
+    pub task: String,
+    pub seeds: usize,
+    pub episodes: usize,
+    /// The first episode (1-based) with the changed plant, and what changed.
+    pub change_episode: usize,
+    pub change: serde_json::Map<String, serde_json::Value>,
+    pub methods: Vec<ChangeSummary>,
+}
+
+fn mean_std(v: &[f64]) -> (f64, f64) {
+    let n = v.len().max(1) as f64;
+    let m = v.iter().sum::<f64>() / n;
+    (m, (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt())
+}
+
+/// Mean of `f` over the episodes with 0-based indices in `range` (clipped to the run).
+fn window_mean(
+    r: &RunReport,
+    range: std::ops::Range<usize>,
+    f: impl Fn(&crate::jobs::run::EpisodeReport) -> f64,
+) -> f64 {
+    let eps = &r.episodes[range.start.min(r.episodes.len())..range.end.min(r.episodes.len())];
+    eps.iter().map(f).sum::<f64>() / eps.len().max(1) as f64
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn summarise(
+    task: &str,
+    key: &str,
+    caption: &str,
+    methods: &[Method],
+    runs: &[Vec<RunReport>],
+    episodes: usize,
+    change_episode: usize,
+    change: &serde_json::Map<String, serde_json::Value>,
+) -> ChangeReport {
+    let at = change_episode - 1; // 0-based index of the first changed episode
+    let summaries = methods
+        .iter()
+        .zip(runs)
+        .map(|(m, runs)| {
+            let per_episode = |f: &dyn Fn(&crate::jobs::run::EpisodeReport) -> f64| {
+                (0..episodes)
+                    .map(|e| mean_std(&runs.iter().map(|r| f(&r.episodes[e])).collect::<Vec<_>>()))
+                    .collect::<Vec<_>>()
+            };
+            let returns = per_episode(&|e| e.total_reward);
+            let horizons = per_episode(&|e| e.mean_horizon);
+            let mean_over_seeds = |range: std::ops::Range<usize>, horizon: bool| {
+                mean_std(
+                    &runs
+                        .iter()
+                        .map(|r| {
+                            window_mean(r, range.clone(), |e| {
+                                if horizon {
+                                    e.mean_horizon
+                                } else {
+                                    e.total_reward
+                                }
+                            })
+                        })
+                        .collect::<Vec<_>>(),
+                )
+                .0
+            };
+            let before = at.saturating_sub(5)..at;
+            let after = at..at + 5;
+            let mut medians: Vec<f64> = runs
+                .iter()
+                .flat_map(|r| r.episodes.iter().skip(1).map(|e| e.decision_us_median))
+                .collect();
+            medians.sort_by(f64::total_cmp);
+            ChangeSummary {
+                method: label(m),
+                resolve_after: runs
+                    .iter()
+                    .map(|r| {
+                        r.episodes
+                            .iter()
+                            .skip(at)
+                            .position(|e| e.solved)
+                            .map(|k| k + 1)
+                    })
+                    .collect(),
+                horizon_before: mean_over_seeds(before.clone(), true),
+                horizon_after: mean_over_seeds(after.clone(), true),
+                return_before: mean_over_seeds(before, false),
+                return_after: mean_over_seeds(after, false),
+                decision_us_median: medians.get(medians.len() / 2).copied().unwrap_or(f64::NAN),
+                return_mean: returns.iter().map(|p| p.0).collect(),
+                return_std: returns.iter().map(|p| p.1).collect(),
+                horizon_mean: horizons.iter().map(|p| p.0).collect(),
+            }
+        })
+        .collect();
+    ChangeReport {
+        figure: key.to_string(),
+        caption: caption.to_string(),
+        task: task.to_string(),
+        seeds: runs.first().map_or(0, |r| r.len()),
+        episodes,
+        change_episode,
+        change: change.clone(),
+        methods: summaries,
+    }
+}
+
+/// `<key>.json`, `<key>.svg` and `<key>.md` in `out`.
+pub fn write(report: &ChangeReport, out: &Path) -> Result<(), JobError> {
+    let stem = file_stem(&report.figure);
+    let json = serde_json::to_string_pretty(report).expect("report serialises");
+    write_atomic(&out.join(format!("{stem}.json")), json.as_bytes())?;
+    figure(report)
+        .save(&out.join(format!("{stem}.svg")))
+        .map_err(io_error(out))?;
+    write_atomic(&out.join(format!("{stem}.md")), table(report).as_bytes())?;
+    Ok(())
+}
+
+fn figure(r: &ChangeReport) -> Figure {
+    let colours = [BLACK, BLUE, GREEN, ORANGE, RED];
+    let e: Vec<f64> = (1..=r.episodes).map(|k| k as f64).collect();
+    let at = r.change_episode as f64 - 0.5;
+    let mut ret = Panel::new(
+        &format!("return per episode (mean ± std); the plant changes at episode {}", r.change_episode),
+        "episode",
+        "return",
+    );
+    let mut hor = Panel::new("mean planning horizon per episode (mean over seeds)", "episode", "H");
+    let (mut lo_all, mut hi_all, mut h_max) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for (m, c) in r.methods.iter().zip(colours) {
+        let lo: Vec<f64> = m.return_mean.iter().zip(&m.return_std).map(|(a, s)| a - s).collect();
+        let hi: Vec<f64> = m.return_mean.iter().zip(&m.return_std).map(|(a, s)| a + s).collect();
+        lo_all = lo.iter().copied().fold(lo_all, f64::min);
+        hi_all = hi.iter().copied().fold(hi_all, f64::max);
+        h_max = m.horizon_mean.iter().copied().fold(h_max, f64::max);
+        ret = ret
+            .band("", e.clone(), lo, hi, c)
+            .line(&m.method, e.clone(), m.return_mean.clone(), c, false);
+        hor = hor.line(&m.method, e.clone(), m.horizon_mean.clone(), c, false);
+    }
+    // The change as a vertical dashed line in both panels.
+    ret = ret.line("plant changes", vec![at, at], vec![lo_all, hi_all], RED, true);
+    hor = hor.line("", vec![at, at], vec![0.0, h_max.max(1.0)], RED, true);
+    Figure::new(
+        &format!("{} — {} ({} seeds)", r.task, r.caption, r.seeds),
+        1,
+    )
+    .panel(ret)
+    .panel(hor)
+}
+
+/// The Markdown table of the summary.
+pub fn table(r: &ChangeReport) -> String {
+    let mut s = format!(
+        "Plant change at episode {} of {}: {}.\n\n| method | episodes to solve again, per seed | mean H, 5 episodes before → after | mean return, 5 before → after | decision median |\n|---|---|---|---|---:|\n",
+        r.change_episode,
+        r.episodes,
+        serde_json::Value::Object(r.change.clone())
+    );
+    for m in &r.methods {
+        let again: Vec<String> = m
+            .resolve_after
+            .iter()
+            .map(|e| e.map_or("—".into(), |e| e.to_string()))
+            .collect();
+        s += &format!(
+            "| {} | {} | {:.2} → {:.2} | {:.1} → {:.1} | {:.3} ms |\n",
+            m.method,
+            again.join(", "),
+            m.horizon_before,
+            m.horizon_after,
+            m.return_before,
+            m.return_after,
+            m.decision_us_median * 1e-3
+        );
+    }
+    s
+}
