@@ -70,7 +70,10 @@ fn an_f32_decision_agrees_with_the_f64_one() {
             worst = worst.max(this);
         }
         eprintln!("{name}: {interior} planned controls inside the box");
-        assert!(interior > 0, "{name}: every control saturated, nothing compared");
+        assert!(
+            interior > 0,
+            "{name}: every control saturated, nothing compared"
+        );
         eprintln!(
             "{name}: f32 vs f64 decisions: {close} of {} plans within 1e-5, worst {worst:.2e}",
             states.len()
@@ -79,7 +82,11 @@ fn an_f32_decision_agrees_with_the_f64_one() {
         // except where a 1e-7 difference flips one of iLQR's discrete choices (a line-search
         // step accepted or not, a bound active or not). Measured with these seeds: one plan of
         // the 60 (worst 1.5e-3).
-        assert!(close + 2 >= states.len(), "{name}: {close} of {}", states.len());
+        assert!(
+            close + 2 >= states.len(),
+            "{name}: {close} of {}",
+            states.len()
+        );
         assert!(worst < 5e-3, "{name}: worst {worst}");
     }
 }
@@ -182,8 +189,14 @@ fn the_budgeted_planner_is_never_worse_than_the_actor() {
         }
     }
     eprintln!("{checked} budgeted plans checked, {better} strictly better than the actor's");
-    assert!(checked > 3 * states.len() / 2, "only {checked} plans checked");
-    assert!(better > 0, "the planner never improved on the actor: a vacuous check");
+    assert!(
+        checked > 3 * states.len() / 2,
+        "only {checked} plans checked"
+    );
+    assert!(
+        better > 0,
+        "the planner never improved on the actor: a vacuous check"
+    );
 }
 
 #[test]

@@ -85,20 +85,33 @@ fn falling_returns_and_rising_errors_raise_the_horizon_and_recovery_lowers_it() 
     let mut m = modulator_with(Variant::Limbic);
     let mut rng = Rng::seed_from_u64(7);
     // Skilled: usual errors, steady returns.
-    let skilled: Vec<f64> = (0..15).map(|_| episode(&mut m, &mut rng, 1.0, -60.0)).collect();
+    let skilled: Vec<f64> = (0..15)
+        .map(|_| episode(&mut m, &mut rng, 1.0, -60.0))
+        .collect();
     // Trouble: errors five times their usual size, returns falling.
     let trouble: Vec<f64> = (0..3)
         .map(|k| episode(&mut m, &mut rng, 5.0, -150.0 - 50.0 * k as f64))
         .collect();
     // Recovery: the errors and the returns back to normal.
-    let recovered: Vec<f64> = (0..15).map(|_| episode(&mut m, &mut rng, 1.0, -60.0)).collect();
+    let recovered: Vec<f64> = (0..15)
+        .map(|_| episode(&mut m, &mut rng, 1.0, -60.0))
+        .collect();
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let (before, during, after) = (mean(&skilled[10..]), mean(&trouble), mean(&recovered[10..]));
     println!("mean H skilled {before:.2}, in trouble {during:.2}, recovered {after:.2}");
     // Measured with this seed: 2.11 → 5.35 → 1.30.
-    assert!(during > before + 2.0, "trouble must lengthen the horizon: {before} → {during}");
-    assert!(after < during - 2.0, "recovery must shorten it again: {during} → {after}");
-    assert!(after <= before + 0.5, "back to the skilled level: {before} vs {after}");
+    assert!(
+        during > before + 2.0,
+        "trouble must lengthen the horizon: {before} → {during}"
+    );
+    assert!(
+        after < during - 2.0,
+        "recovery must shorten it again: {during} → {after}"
+    );
+    assert!(
+        after <= before + 0.5,
+        "back to the skilled level: {before} vs {after}"
+    );
 }
 
 #[test]
@@ -107,12 +120,19 @@ fn in_the_limbic_wiring_a_surprise_in_either_error_lengthens_the_horizon() {
         let mut m = modulator_with(Variant::Limbic);
         let mut rng = Rng::seed_from_u64(8);
         for _ in 0..2_000 {
-            m.observe_errors((0.4 * rng.normal()).exp(), 0.01 * (0.4 * rng.normal()).exp());
+            m.observe_errors(
+                (0.4 * rng.normal()).exp(),
+                0.01 * (0.4 * rng.normal()).exp(),
+            );
             m.step(0.05);
         }
         m.observe_errors(1.0, 0.01);
         let calm = m.step(0.05);
-        let (spe, rpe) = if which == "spe" { (20.0, 0.01) } else { (1.0, 0.2) };
+        let (spe, rpe) = if which == "spe" {
+            (20.0, 0.01)
+        } else {
+            (1.0, 0.2)
+        };
         m.observe_errors(spe, rpe);
         let surprised = m.step(0.05);
         println!("{which}: calm {calm:?}, surprised {surprised:?}");
@@ -135,7 +155,9 @@ fn the_normalisers_save_and_restore_bit_for_bit() {
     m.save(&mut w);
     let bytes = w.seal(b"EMOTEST1", 1);
     let mut other = modulator_with(Variant::Limbic);
-    other.restore(&mut Reader::open(&bytes, b"EMOTEST1", "test", 1).unwrap()).unwrap();
+    other
+        .restore(&mut Reader::open(&bytes, b"EMOTEST1", "test", 1).unwrap())
+        .unwrap();
     assert_eq!(other.spe_stats, m.spe_stats);
     assert_eq!(other.rpe_stats, m.rpe_stats);
     for _ in 0..50 {
@@ -144,6 +166,9 @@ fn the_normalisers_save_and_restore_bit_for_bit() {
         other.observe_errors(s, r);
         let (a, b) = (m.step(0.05), other.step(0.05));
         assert_eq!(a.emotion.to_bits(), b.emotion.to_bits());
-        assert_eq!((a.spe.to_bits(), a.rpe.to_bits()), (b.spe.to_bits(), b.rpe.to_bits()));
+        assert_eq!(
+            (a.spe.to_bits(), a.rpe.to_bits()),
+            (b.spe.to_bits(), b.rpe.to_bits())
+        );
     }
 }

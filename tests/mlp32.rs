@@ -17,7 +17,12 @@ fn value_gradient_and_hessian_agree_with_f64() {
     let mut rng = Rng::seed_from_u64(4);
     let mut worst = 0.0f64;
     for act in [Activation::Tanh, Activation::Silu, Activation::Softplus] {
-        for sizes in [vec![6, 128, 128, 1], vec![27, 128, 128, 1], vec![5, 1], vec![4, 9, 1]] {
+        for sizes in [
+            vec![6, 128, 128, 1],
+            vec![27, 128, 128, 1],
+            vec![5, 1],
+            vec![4, 9, 1],
+        ] {
             let mlp = Mlp::new(MlpSpec::new(sizes.clone(), act), &mut rng);
             let mut fast = Mlp32::from_mlp(&mlp);
             let mut ws = mlp.workspace();
@@ -27,15 +32,23 @@ fn value_gradient_and_hessian_agree_with_f64() {
                 for _ in 0..5 {
                     let x: Vec<f64> = (0..n).map(|_| 1.5 * rng.normal()).collect();
                     let (mut g64, mut h64) = (vec![0.0; n], vec![0.0; nd * nd]);
-                    let y64 = mlp.input_gradient_hessian_from(&mut ws, &x, first, &mut g64, &mut h64);
+                    let y64 =
+                        mlp.input_gradient_hessian_from(&mut ws, &x, first, &mut g64, &mut h64);
                     let (mut g32, mut h32) = (vec![0.0; n], vec![0.0; nd * nd]);
                     let y32 = fast.gradient_hessian_from(&x, first, &mut g32, &mut h32);
                     let ey = (y32 - y64).abs() / y64.abs().max(1.0);
                     let eg = rel_err(&g32, &g64);
                     let eh = rel_err(&h32, &h64);
                     worst = worst.max(ey).max(eg).max(eh);
-                    assert!(ey < 1e-5 && eg < 1e-5 && eh < 1e-5, "{act:?} {sizes:?} first {first}: {ey:e} {eg:e} {eh:e}");
-                    assert_eq!(fast.forward(&x)[0] as f64, y32, "the value is the forward pass's");
+                    assert!(
+                        ey < 1e-5 && eg < 1e-5 && eh < 1e-5,
+                        "{act:?} {sizes:?} first {first}: {ey:e} {eg:e} {eh:e}"
+                    );
+                    assert_eq!(
+                        fast.forward(&x)[0] as f64,
+                        y32,
+                        "the value is the forward pass's"
+                    );
                 }
             }
         }
@@ -46,8 +59,14 @@ fn value_gradient_and_hessian_agree_with_f64() {
 #[test]
 fn a_multi_output_forward_agrees_and_refresh_follows_the_weights() {
     let mut rng = Rng::seed_from_u64(5);
-    let mut mlp = Mlp::new(MlpSpec::new(vec![5, 128, 128, 1], Activation::Silu), &mut rng);
-    let actor = Mlp::new(MlpSpec::new(vec![21, 128, 128, 6], Activation::Silu), &mut rng);
+    let mut mlp = Mlp::new(
+        MlpSpec::new(vec![5, 128, 128, 1], Activation::Silu),
+        &mut rng,
+    );
+    let actor = Mlp::new(
+        MlpSpec::new(vec![21, 128, 128, 6], Activation::Silu),
+        &mut rng,
+    );
     let mut fast = Mlp32::from_mlp(&actor);
     let mut ws = actor.workspace();
     let x: Vec<f64> = (0..21).map(|_| rng.normal()).collect();

@@ -65,7 +65,10 @@ fn worst_errors(ens: &mut Ensemble, points: usize) -> (f64, f64) {
         p.step_with_jacobian(&x, &u, &mut n32, &mut fx32, &mut fu32);
         let mut plain = vec![0.0; d];
         p.step(&x, &u, &mut plain);
-        assert_eq!(plain, n32, "the Jacobian pass predicts the same bits as a step");
+        assert_eq!(
+            plain, n32,
+            "the Jacobian pass predicts the same bits as a step"
+        );
         let rel = |a: &[f64], b: &[f64]| {
             let scale = b.iter().fold(1.0f64, |s, v| s.max(v.abs()));
             a.iter()
@@ -92,8 +95,8 @@ fn predictions_and_jacobians_agree_with_the_f64_ensemble() {
 
 #[test]
 fn the_jaco_sizes_agree_too() {
-    let task = TaskConfig::from_json(include_str!("../models/jaco.json"), "models/jaco.json")
-        .unwrap();
+    let task =
+        TaskConfig::from_json(include_str!("../models/jaco.json"), "models/jaco.json").unwrap();
     let mut rng = Rng::seed_from_u64(3);
     let mut ens = Ensemble::new(
         task.dynamics.clone(),

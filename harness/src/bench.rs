@@ -198,7 +198,13 @@ fn planning_rows(
     ));
     let (mut fx, mut fu) = (vec![0.0; d * d], vec![0.0; d * a]);
     let t = time_per_call(reps, 100, || {
-        p.step_with_jacobian(&states[..d], &actions[..a], &mut next[..d], &mut fx, &mut fu)
+        p.step_with_jacobian(
+            &states[..d],
+            &actions[..a],
+            &mut next[..d],
+            &mut fx,
+            &mut fu,
+        )
     });
     rows.push(row32(
         format!("planning mean + Jacobian, 1 point (f32)"),

@@ -171,7 +171,10 @@ fn target_note(task: &str, r: &DecisionRow) -> String {
         return if r.p99_us <= limit {
             format!("p99 ≤ {limit:.0}: met")
         } else {
-            format!("p99 ≤ {limit:.0}: missed by {:.0}%", 100.0 * (r.p99_us / limit - 1.0))
+            format!(
+                "p99 ≤ {limit:.0}: missed by {:.0}%",
+                100.0 * (r.p99_us / limit - 1.0)
+            )
         };
     }
     if !r.label.contains("f32") {
@@ -240,6 +243,8 @@ pub fn print(table: &DecisionTable) {
         );
     }
     if let Some((a, b, r2)) = linear_fit(&table.rows) {
-        println!("f32 medians ≈ {a:.0} µs + {b:.0} µs · H (R² = {r2:.3} over the planned horizons)");
+        println!(
+            "f32 medians ≈ {a:.0} µs + {b:.0} µs · H (R² = {r2:.3} over the planned horizons)"
+        );
     }
 }

@@ -50,15 +50,20 @@ pub fn apply_set(root: &mut serde_json::Value, set: &str, file: &str) -> Result<
     let (path, raw) = set
         .split_once('=')
         .ok_or_else(|| bad_set(file, set, "expected PATH=VALUE"))?;
-    let value: serde_json::Value = serde_json::from_str(raw)
-        .unwrap_or_else(|_| serde_json::Value::String(raw.to_string()));
+    let value: serde_json::Value =
+        serde_json::from_str(raw).unwrap_or_else(|_| serde_json::Value::String(raw.to_string()));
     let mut keys: Vec<&str> = path.split('.').collect();
     if keys.iter().any(|k| k.is_empty()) {
         return Err(bad_set(file, set, "empty path segment"));
     }
     // The controller section's fields may leave out `controller.` (`emotion.k`).
     let at_root = root.get(keys[0]).is_some();
-    if !at_root && root.get("controller").and_then(|c| c.get(keys[0])).is_some() {
+    if !at_root
+        && root
+            .get("controller")
+            .and_then(|c| c.get(keys[0]))
+            .is_some()
+    {
         keys.insert(0, "controller");
     }
     let mut node = root;
@@ -76,7 +81,11 @@ pub fn apply_set(root: &mut serde_json::Value, set: &str, file: &str) -> Result<
             }
             serde_json::Value::Array(items) => {
                 let index: usize = key.parse().map_err(|_| {
-                    bad_set(file, set, format!("`{}` is a list: index it by number", keys[..i].join(".")))
+                    bad_set(
+                        file,
+                        set,
+                        format!("`{}` is a list: index it by number", keys[..i].join(".")),
+                    )
                 })?;
                 let len = items.len();
                 let slot = items.get_mut(index).ok_or_else(|| {
@@ -131,4 +140,51 @@ pub fn load(name_or_path: &str) -> Result<TaskConfig, ConfigError> {
             embedded_names().join(", ")
         ),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sets_reach_nested_fields_lists_and_the_controller_section() {
+        let t = load_with(
+            "cartpole",
+            &[
+                "emotion.k=40".into(),
+                "controller.ilqr.max_iterations=3".into(),
+                "plant.initial_std.1=0.5".into(),
+                "emotion.variant=paper".into(),
+                "controller.decision_budget_us=1000".into(),
+            ],
+        )
+        .unwrap();
+        assert_eq!(t.controller.emotion.k, 40.0);
+        assert_eq!(t.controller.ilqr.max_iterations, 3);
+        assert_eq!(t.plant["initial_std"][1], 0.5);
+        assert_eq!(
+            t.controller.emotion.variant,
+            limbic::emotion::Variant::Paper
+        );
+        assert_eq!(t.controller.decision_budget_us, Some(1000.0));
+        assert!(t.source.contains("--set emotion.k=40"));
+    }
+
+    #[test]
+    fn bad_sets_name_what_is_wrong() {
+        let err = |set: &str| {
+            load_with("cartpole", &[set.to_string()])
+                .unwrap_err()
+                .to_string()
+        };
+        assert!(err("emotion.k").contains("PATH=VALUE"));
+        assert!(err("nothing.here=1").contains("no field `nothing`"));
+        assert!(err("plant.initial_std.x=1").contains("index it by number"));
+        assert!(err("plant.initial_std.9=1").contains("beyond"));
+        assert!(err("emotion.k.deeper=1").contains("not an object"));
+        // A new key is caught by the task file's own checks.
+        assert!(err("emotion.kk=1").contains("kk"));
+        // A value of the wrong type, likewise.
+        assert!(err("emotion.k=fast").contains("emotion.k") || err("emotion.k=fast").contains("k"));
+    }
 }

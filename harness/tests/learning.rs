@@ -45,12 +45,12 @@ fn mb_with_horizon_6_solves_the_swing_up_by_episode_8() {
     assert!(out.join("report.json").exists() && out.join("learning_curve.svg").exists());
 }
 
-/// The emotion-modulated controller (the default method) learns the swing-up within 20
-/// episodes and really modulates: its mean horizon is below H_max. Measured with seed 0: first
-/// solved episode 13; the mean horizon falls from about 2.9 in episode 2 to 0.3 by episode 15
-/// (long plans while the model is new, habitual H = 0 control once skilled).
+/// The emotion-modulated controller (the default method, limbic's wiring) learns the swing-up
+/// and really modulates: its mean horizon is below H_max and above 0. Measured with seed 0:
+/// first solved episode 7, mean horizon 2.2 over episodes 2–7; the test allows twice the
+/// episodes.
 #[test]
-fn the_emotion_modulated_controller_solves_within_20_episodes_and_modulates() {
+fn the_emotion_modulated_controller_solves_by_episode_14_and_modulates() {
     let task = tasks::load("cartpole").unwrap();
     assert_eq!(
         task.controller.method,
@@ -72,10 +72,7 @@ fn the_emotion_modulated_controller_solves_within_20_episodes_and_modulates() {
     let report = run(&mut plant, &options, &out).unwrap();
     let first = report.first_solved_episode.map(|e| e + 1);
     println!("first solved episode: {first:?}");
-    assert!(
-        first.is_some_and(|e| e <= 20),
-        "not solved within 20 episodes"
-    );
+    assert!(first.is_some_and(|e| e <= 14), "not solved by episode 14");
     let learned: Vec<_> = report.episodes.iter().skip(1).collect(); // episode 1 is the random warm-up
     let mean_h = learned.iter().map(|e| e.mean_horizon).sum::<f64>() / learned.len() as f64;
     println!("mean horizon {mean_h:.2} of H_max {h_max}");

@@ -39,7 +39,7 @@ fn trajectory_figure_reports_final_distances_and_writes_svg_and_json() {
         runs.push((format!("method {k}"), dir));
     }
     let position = ["ee_x".to_string(), "ee_y".to_string(), "ee_z".to_string()];
-    let finals = trajectories::draw(&task, 14, "test", &runs, &position, goal, &out).unwrap();
+    let finals = trajectories::draw(&task, "14", "test", &runs, &position, goal, &out).unwrap();
     assert!((finals[0].1 - 0.05).abs() < 1e-12 && (finals[1].1 - 0.01).abs() < 1e-12);
     let svg = std::fs::read_to_string(out.join("figure14.svg")).unwrap();
     assert!(svg.contains("3-D (oblique view)") && svg.contains("method 1 (episode 50)"));

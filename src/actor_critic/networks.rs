@@ -236,7 +236,9 @@ impl ActorCritic {
     ) -> f64 {
         match self.fast() {
             Some(f) => f.critic.gradient_hessian_from(xu, first, grad, hess),
-            None => self.critic.input_gradient_hessian_from(xu, first, grad, hess),
+            None => self
+                .critic
+                .input_gradient_hessian_from(xu, first, grad, hess),
         }
     }
 

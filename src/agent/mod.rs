@@ -235,7 +235,9 @@ impl Agent {
                 let reading = em.step(self.task.control_dt);
                 // A wall-clock budget caps the horizon the emotion asks for by what fits.
                 let h = match self.budget.seconds {
-                    Some(b) => reading.horizon.min(self.decision_costs.longest_fitting(b, reading.horizon)),
+                    Some(b) => reading
+                        .horizon
+                        .min(self.decision_costs.longest_fitting(b, reading.horizon)),
                     None => reading.horizon,
                 };
                 let mut d = self.decide_with_horizon(x, h)?;
@@ -276,7 +278,10 @@ impl Agent {
         } else {
             let anytime = self.budget.is_active();
             self.ilqr.limits = SolveLimits {
-                deadline: self.budget.seconds.map(|b| t + std::time::Duration::from_secs_f64(b)),
+                deadline: self
+                    .budget
+                    .seconds
+                    .map(|b| t + std::time::Duration::from_secs_f64(b)),
                 max_iterations: self.budget.max_iterations,
             };
             if anytime {
@@ -388,7 +393,11 @@ impl Agent {
             &self.candidates[..batch * hm],
             &mut costs[..batch],
         );
-        let best = if batch == 2 && costs[1] < costs[0] { 1 } else { 0 };
+        let best = if batch == 2 && costs[1] < costs[0] {
+            1
+        } else {
+            0
+        };
         self.plan[..hm].copy_from_slice(&self.candidates[best * hm..(best + 1) * hm]);
         self.ilqr.adopt(best, x, &self.plan[..hm], costs[best]);
         self.decision_costs

@@ -239,7 +239,10 @@ impl PlanningEnsemble {
     /// x′ = μ̄(x, u) for `batch` states at once (sample after sample).
     pub fn step_batch(&mut self, xs: &[f64], us: &[f64], batch: usize, next: &mut [f64]) {
         let n_in = self.d + self.a;
-        assert!(self.built_from.is_some(), "planning model used before it was built");
+        assert!(
+            self.built_from.is_some(),
+            "planning model used before it was built"
+        );
         self.load_inputs(xs, us, batch);
         let Some(act) = self.activation else {
             return self.finish_affine(xs, batch, next);
@@ -326,7 +329,10 @@ impl PlanningEnsemble {
         let (d, a) = (self.d, self.a);
         let n_in = d + a;
         let g = 1 + n_in;
-        assert!(self.built_from.is_some(), "planning model used before it was built");
+        assert!(
+            self.built_from.is_some(),
+            "planning model used before it was built"
+        );
         self.load_inputs(x, u, 1);
         match self.activation {
             None => self.finish_affine(x, 1, next),
@@ -402,7 +408,10 @@ impl PlanningEnsemble {
             let (z, a) = (&ws.z[l + 1], &mut ws.act[l + 1]);
             apply_with_first(act, &z[..rows], &mut a[..rows], &mut ws.deriv);
             for c in 1..g {
-                let (zt, at) = (&z[c * rows..(c + 1) * rows], &mut a[c * rows..(c + 1) * rows]);
+                let (zt, at) = (
+                    &z[c * rows..(c + 1) * rows],
+                    &mut a[c * rows..(c + 1) * rows],
+                );
                 for ((a, &z), &s) in at.iter_mut().zip(zt).zip(&ws.deriv) {
                     *a = z * s;
                 }

@@ -147,7 +147,11 @@ mod tests {
         let n = zs.len() as f64;
         let m = zs.iter().sum::<f64>() / n;
         let v = zs.iter().map(|z| (z - m).powi(2)).sum::<f64>() / n;
-        assert!(m.abs() < 0.05 && (v.sqrt() - 1.0).abs() < 0.06, "z mean {m}, std {}", v.sqrt());
+        assert!(
+            m.abs() < 0.05 && (v.sqrt() - 1.0).abs() < 0.06,
+            "z mean {m}, std {}",
+            v.sqrt()
+        );
         zs.sort_by(f64::total_cmp);
         let q = |p: f64| squash(zs[(p * (n - 1.0)) as usize], 1.0, 0.0);
         assert!((q(0.5) - 0.5).abs() < 0.02);

@@ -264,7 +264,10 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
          actor's); method emotion caps its horizon by what fits. Decisions then depend on the \
          machine's speed",
         )
-        .start(format!("{:?}", c.decision_budget_us.map_or(0.0, |us| us * 1e-6)))
+        .start(format!(
+            "{:?}",
+            c.decision_budget_us.map_or(0.0, |us| us * 1e-6)
+        ))
         .unit(Some("s"))
         .range(Some(0.0), None),
     );

@@ -292,7 +292,9 @@ mod tests {
             gemm_acc(&mut fast, ldo, w, x);
             reference(&mut slow, ldo, w, x);
             assert!(
-                fast.iter().zip(&slow).all(|(a, b)| a.to_bits() == b.to_bits()),
+                fast.iter()
+                    .zip(&slow)
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
                 "{rows}x{k}x{cols}"
             );
             // One column at a time gives the same bits as the batch.
@@ -305,11 +307,17 @@ mod tests {
                     View::new(&xd[c * ldx..], k, 1, ldx),
                 );
             }
-            assert!(fast.iter().zip(&single).all(|(a, b)| a.to_bits() == b.to_bits()));
+            assert!(fast
+                .iter()
+                .zip(&single)
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
             // And the portable blocking agrees with the vector ones.
             let mut portable = init.clone();
             unsafe { gemm_blocked::<8, 16, 32, 4>(&mut portable, ldo, w, x) };
-            assert!(fast.iter().zip(&portable).all(|(a, b)| a.to_bits() == b.to_bits()));
+            assert!(fast
+                .iter()
+                .zip(&portable)
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
         }
     }
 

@@ -58,7 +58,9 @@ impl Mlp32 {
             layer.n_in = n_in;
             layer.n_out = n_out;
             layer.w.clear();
-            layer.w.extend(p[off..off + n_in * n_out].iter().map(|&v| v as f32));
+            layer
+                .w
+                .extend(p[off..off + n_in * n_out].iter().map(|&v| v as f32));
             layer.wt.resize(n_in * n_out, 0.0);
             for j in 0..n_in {
                 for i in 0..n_out {
@@ -67,7 +69,9 @@ impl Mlp32 {
             }
             off += n_in * n_out;
             layer.b.clear();
-            layer.b.extend(p[off..off + n_out].iter().map(|&v| v as f32));
+            layer
+                .b
+                .extend(p[off..off + n_out].iter().map(|&v| v as f32));
             off += n_out;
         }
         let hidden = self.layers.len() - 1;
@@ -214,7 +218,8 @@ impl Mlp32 {
         }
         for j in 0..nd {
             for i in 0..nd {
-                hess[j * nd + i] = 0.5 * (self.hess[j * nd + i] as f64 + self.hess[i * nd + j] as f64);
+                hess[j * nd + i] =
+                    0.5 * (self.hess[j * nd + i] as f64 + self.hess[i * nd + j] as f64);
             }
         }
         y

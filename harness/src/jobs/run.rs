@@ -97,7 +97,11 @@ fn deciles(values: &[f64]) -> Option<[f64; 3]> {
     }
     let mut v = values.to_vec();
     v.sort_by(f64::total_cmp);
-    Some([percentile(&v, 0.1), percentile(&v, 0.5), percentile(&v, 0.9)])
+    Some([
+        percentile(&v, 0.1),
+        percentile(&v, 0.5),
+        percentile(&v, 0.9),
+    ])
 }
 
 /// Per-step emotion traces of one episode (written to `traces.json`).

@@ -85,7 +85,9 @@ pub fn patched_task(
 ) -> Result<TaskConfig, PlantError> {
     let mut t = task.clone();
     let Some(plant) = t.plant.as_object_mut() else {
-        return Err(PlantError::Engine("the task's plant section is not an object".into()));
+        return Err(PlantError::Engine(
+            "the task's plant section is not an object".into(),
+        ));
     };
     for (k, v) in patch {
         if !plant.contains_key(k) {

@@ -54,7 +54,10 @@ impl Ilqr {
             for b in 0..batch {
                 let u = &mut plans[(b * h + k) * m..(b * h + k + 1) * m];
                 if k >= policy_from[b] {
-                    policy(&self.batch_xs[(k * batch + b) * n..(k * batch + b + 1) * n], u);
+                    policy(
+                        &self.batch_xs[(k * batch + b) * n..(k * batch + b + 1) * n],
+                        u,
+                    );
                 }
                 self.batch_us[b * m..(b + 1) * m].copy_from_slice(u);
             }

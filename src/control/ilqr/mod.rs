@@ -334,7 +334,9 @@ impl Ilqr {
         self.mu = self.config.mu_init;
         let max_iterations = limits
             .max_iterations
-            .map_or(self.config.max_iterations, |l| l.min(self.config.max_iterations));
+            .map_or(self.config.max_iterations, |l| {
+                l.min(self.config.max_iterations)
+            });
         for iter in 1..=max_iterations {
             let needed: &[Phase] = if linearized {
                 &[Phase::Backward, Phase::Trial]

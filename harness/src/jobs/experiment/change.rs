@@ -51,7 +51,10 @@ pub struct ChangeReport {
 fn mean_std(v: &[f64]) -> (f64, f64) {
     let n = v.len().max(1) as f64;
     let m = v.iter().sum::<f64>() / n;
-    (m, (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt())
+    (
+        m,
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt(),
+    )
 }
 
 /// Mean of `f` over the episodes with 0-based indices in `range` (clipped to the run).
@@ -163,25 +166,52 @@ fn figure(r: &ChangeReport) -> Figure {
     let e: Vec<f64> = (1..=r.episodes).map(|k| k as f64).collect();
     let at = r.change_episode as f64 - 0.5;
     let mut ret = Panel::new(
-        &format!("return per episode (mean ± std); the plant changes at episode {}", r.change_episode),
+        &format!(
+            "return per episode (mean ± std); the plant changes at episode {}",
+            r.change_episode
+        ),
         "episode",
         "return",
     );
-    let mut hor = Panel::new("mean planning horizon per episode (mean over seeds)", "episode", "H");
+    let mut hor = Panel::new(
+        "mean planning horizon per episode (mean over seeds)",
+        "episode",
+        "H",
+    );
     let (mut lo_all, mut hi_all, mut h_max) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
     for (m, c) in r.methods.iter().zip(colours) {
-        let lo: Vec<f64> = m.return_mean.iter().zip(&m.return_std).map(|(a, s)| a - s).collect();
-        let hi: Vec<f64> = m.return_mean.iter().zip(&m.return_std).map(|(a, s)| a + s).collect();
+        let lo: Vec<f64> = m
+            .return_mean
+            .iter()
+            .zip(&m.return_std)
+            .map(|(a, s)| a - s)
+            .collect();
+        let hi: Vec<f64> = m
+            .return_mean
+            .iter()
+            .zip(&m.return_std)
+            .map(|(a, s)| a + s)
+            .collect();
         lo_all = lo.iter().copied().fold(lo_all, f64::min);
         hi_all = hi.iter().copied().fold(hi_all, f64::max);
         h_max = m.horizon_mean.iter().copied().fold(h_max, f64::max);
-        ret = ret
-            .band("", e.clone(), lo, hi, c)
-            .line(&m.method, e.clone(), m.return_mean.clone(), c, false);
+        ret = ret.band("", e.clone(), lo, hi, c).line(
+            &m.method,
+            e.clone(),
+            m.return_mean.clone(),
+            c,
+            false,
+        );
         hor = hor.line(&m.method, e.clone(), m.horizon_mean.clone(), c, false);
     }
     // The change as a vertical dashed line in both panels.
-    ret = ret.line("plant changes", vec![at, at], vec![lo_all, hi_all], RED, true);
+    ret = ret.line(
+        "plant changes",
+        vec![at, at],
+        vec![lo_all, hi_all],
+        RED,
+        true,
+    );
     hor = hor.line("", vec![at, at], vec![0.0, h_max.max(1.0)], RED, true);
     Figure::new(
         &format!("{} — {} ({} seeds)", r.task, r.caption, r.seeds),

@@ -107,7 +107,10 @@ pub fn figure_spec(task: &TaskConfig, key: &str) -> Result<FigureSpec, ConfigErr
             return Err(fail("at_episode must be 2 or later (1-based)".into()));
         }
         let section = task.plant.as_object();
-        if let Some(k) = plant.keys().find(|k| !section.is_some_and(|s| s.contains_key(*k))) {
+        if let Some(k) = plant
+            .keys()
+            .find(|k| !section.is_some_and(|s| s.contains_key(*k)))
+        {
             return Err(fail(format!("the plant has no parameter {k:?} to change")));
         }
     }
