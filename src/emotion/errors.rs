@@ -185,7 +185,8 @@ mod tests {
         }
         let before = s;
         s.update(1e300, 400);
-        assert!((s.mean - before.mean).abs() < 4.0 * 0.3 / 400.0 + 1e-12);
+        // The outlier is clamped to 4 deviations: the mean moves by at most 4 s / window.
+        assert!((s.mean - before.mean).abs() <= 4.0 * before.var.sqrt() / 400.0 + 1e-12);
         assert!(s.var < 1.1 * before.var);
     }
 
