@@ -5,6 +5,8 @@ cd "$(dirname "$0")/.."
 source scripts/setup.sh
 # libtorch for the torch backend (limbic-torch): installed once into .cache/, LIBTORCH exported.
 source scripts/torch.sh
+# Ray for the Ray front (python/limbic_ray) and its test.
+source scripts/ray.sh
 # Build every member first: the FMU tests package the shared libraries that the two cdylib
 # crates (fmu/, harness/plant-fmu/) produce. The harness's `torch` feature adds
 # `limbic run --backend torch` (libtorch never reaches the FMU: a test checks its ldd).

@@ -107,6 +107,10 @@ pub enum Command {
         /// libtorch's device for `--backend torch`: cpu, cuda or cuda:N.
         #[arg(long, default_value = "cpu")]
         device: String,
+        /// Change the plant during the run, as the change experiment does:
+        /// `{"episode": 26, "plant": {"pole_length": 0.9}}` (JSON).
+        #[arg(long, value_name = "JSON")]
+        plant_change: Option<String>,
     },
     /// Package FMUs: `limbic fmu build --task cartpole --out DIR`.
     Fmu {
@@ -139,6 +143,13 @@ pub enum Command {
         threads: usize,
         #[arg(long, default_value = "results/experiment")]
         out: PathBuf,
+        /// Print the runs the figure needs (method, horizon, seed, episodes, folder, whether
+        /// a matching report is already there, and the `limbic` arguments that make it) instead
+        /// of running them; `--json` for the machine-readable list (the Ray front's plan).
+        #[arg(long)]
+        plan: bool,
+        #[arg(long, requires = "plan")]
+        json: bool,
     },
     /// Time the ensemble's hot paths on one core against a large matrix product.
     Bench {
@@ -279,9 +290,16 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             in_process,
             backend,
             device,
+            plant_change,
         } => {
             let task = tasks::load_with(&task, &set)?;
             let method = method_for(&task, method, horizon)?;
+            let plant_change: Option<run_job::PlantChange> = match plant_change {
+                None => None,
+                Some(text) => Some(serde_json::from_str(&text).map_err(|e| {
+                    JobError::Usage(format!("--plant-change {text}: {e}"))
+                })?),
+            };
             let backend = if backend == "torch" {
                 println!(
                     "controller: in this process, its networks trained by libtorch on {device}"
@@ -305,7 +323,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 seed,
                 quiet,
                 stop_when_solved: false,
-                plant_change: None,
+                plant_change,
                 backend,
             };
             let r = run_job::run(plant.as_mut(), &options, &out)?;
@@ -398,7 +416,10 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             episodes,
             threads,
             out,
+            plan,
+            json,
         } => {
+            let task_arg = task.clone();
             let task = tasks::load_with(&task, &set)?;
             let number = match (name.as_deref(), figure.as_deref()) {
                 (Some("fear-conditioning"), None) | (None, Some("5")) => {
@@ -422,6 +443,29 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 return Err(JobError::Usage(
                     "--seeds and --episodes must be positive".into(),
                 ));
+            }
+            if plan {
+                let runs = crate::jobs::experiment::plan(&task, &number, seeds, episodes, &out)?;
+                let runs: Vec<_> = runs
+                    .into_iter()
+                    .map(|r| r.with_command(&task_arg, &set))
+                    .collect();
+                if json {
+                    println!("{}", serde_json::to_string_pretty(&runs).expect("plan serialises"));
+                } else {
+                    for r in &runs {
+                        println!(
+                            "{:<8} H {:>2} seed {} {:>3} episodes  {}  {}",
+                            r.method,
+                            r.horizon,
+                            r.seed,
+                            r.episodes,
+                            r.dir.display(),
+                            if r.done { "done" } else { "to run" }
+                        );
+                    }
+                }
+                return Ok(());
             }
             use crate::jobs::experiment::{file_stem, run_figure, table, FigureOutcome};
             let stem = file_stem(&number);

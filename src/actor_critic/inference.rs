@@ -14,6 +14,15 @@ pub(super) struct Inference {
     pub(super) critic: Mlp32,
 }
 
+impl Inference {
+    pub(super) fn with_precision(precision: Precision) -> Self {
+        Inference {
+            precision,
+            ..Inference::default()
+        }
+    }
+}
+
 impl ActorCritic {
     /// The arithmetic of the planning evaluations: [`ActorCritic::policy`], `q_only`,
     /// `q_action_derivatives`, `q_derivatives`. Training is f64 either way. The default of a

@@ -96,7 +96,8 @@ impl ActorCritic {
             state_norm: Normalizer::identity(n),
             scratch: Scratch::default(),
             version: 0,
-            inference: Default::default(),
+            // f64 unless the agent asks for its planning precision.
+            inference: super::inference::Inference::with_precision(crate::nn::Precision::F64),
             config,
         }
     }

@@ -152,6 +152,125 @@ fn run_all_with(
     Ok(results.into_iter().map(|(_, r)| r).collect())
 }
 
+/// One run a figure needs (`limbic experiment --plan`).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PlannedRun {
+    pub method: String,
+    pub horizon: usize,
+    pub seed: u64,
+    pub episodes: usize,
+    /// The run's folder (under the experiment's `--out`).
+    pub dir: PathBuf,
+    /// A report with this configuration is already in `dir`: `limbic experiment` reuses it.
+    pub done: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plant_change: Option<PlantChange>,
+    /// The `limbic` arguments that make this run (after `with_command`).
+    pub args: Vec<String>,
+}
+
+impl PlannedRun {
+    /// Fill in the `limbic run` arguments for the task as given on the command line.
+    pub fn with_command(mut self, task: &str, sets: &[String]) -> Self {
+        let mut a: Vec<String> = vec!["run".into(), "--task".into(), task.into()];
+        for s in sets {
+            a.extend(["--set".into(), s.clone()]);
+        }
+        let method = match self.method.as_str() {
+            "mf" => "mb",
+            m => m,
+        };
+        a.extend(["--method".into(), method.into()]);
+        if method != "emotion" {
+            a.extend(["--horizon".into(), self.horizon.to_string()]);
+        }
+        a.extend([
+            "--seed".into(),
+            self.seed.to_string(),
+            "--episodes".into(),
+            self.episodes.to_string(),
+            "--in-process".into(),
+            "--quiet".into(),
+            "--out".into(),
+            self.dir.display().to_string(),
+        ]);
+        if let Some(c) = &self.plant_change {
+            a.extend([
+                "--plant-change".into(),
+                serde_json::to_string(c).expect("a plant change serialises"),
+            ]);
+        }
+        self.args = a;
+        self
+    }
+}
+
+/// The runs figure `key` needs, in the order `run_figure` makes them, and which are done.
+pub fn plan(
+    task: &TaskConfig,
+    key: &str,
+    seeds: usize,
+    episodes: usize,
+    out: &Path,
+) -> Result<Vec<PlannedRun>, JobError> {
+    let (jobs, change): (Vec<(Method, u64)>, Option<PlantChange>) = match figure_spec(task, key)? {
+        FigureSpec::Returns { methods, .. } => (
+            methods
+                .iter()
+                .flat_map(|&m| (0..seeds as u64).map(move |s| (m, s)))
+                .collect(),
+            None,
+        ),
+        FigureSpec::EmotionTraces { .. } => (vec![(Method::Emotion, 0)], None),
+        FigureSpec::Trajectories { methods, .. } => {
+            (methods.iter().map(|&m| (m, 0)).collect(), None)
+        }
+        FigureSpec::Change {
+            methods,
+            at_episode,
+            plant,
+            ..
+        } => (
+            methods
+                .iter()
+                .flat_map(|&m| (0..seeds as u64).map(move |s| (m, s)))
+                .collect(),
+            Some(PlantChange {
+                episode: at_episode,
+                plant,
+            }),
+        ),
+    };
+    Ok(jobs
+        .into_iter()
+        .map(|(method, seed)| {
+            let dir = match change {
+                None => run_dir(out, &method, seed),
+                Some(_) => change_run_dir(out, &method, seed),
+            };
+            let options = RunOptions {
+                method,
+                episodes,
+                seed,
+                quiet: true,
+                stop_when_solved: false,
+                plant_change: change.clone(),
+                backend: Backend::InProcess,
+            };
+            PlannedRun {
+                method: method.name().to_string(),
+                horizon: method.horizon(),
+                seed,
+                episodes,
+                done: previous_run(&dir, task, &options).is_some(),
+                dir,
+                plant_change: change.clone(),
+                args: Vec::new(),
+            }
+        })
+        .collect())
+}
+
 /// What `limbic experiment --figure N` made, for the command line to report.
 pub enum FigureOutcome {
     Returns(ExperimentReport),

@@ -1,0 +1,239 @@
+//! The Ray front (`python/limbic_ray`) on a local Ray cluster started here on the loopback
+//! address (2 CPUs, stopped at the end): a reduced figure (2 methods × 2 seeds × 3 episodes) run
+//! as Ray tasks gives the same reports as `limbic experiment` alone, also when one run's process
+//! is killed in the middle (its task is retried and the figure is complete); a Tune sweep of 2
+//! values × 2 seeds writes its table. The binary reaches the workers through Ray's runtime
+//! environment (`--ship-binary`).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const LIMBIC: &str = env!("CARGO_BIN_EXE_limbic");
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+/// A local Ray head on a free loopback port, stopped when dropped.
+struct Cluster {
+    address: String,
+    temp: PathBuf,
+}
+
+impl Cluster {
+    fn start(name: &str) -> Cluster {
+        let port = std::net::TcpListener::bind("127.0.0.1:0")
+            .unwrap()
+            .local_addr()
+            .unwrap()
+            .port();
+        let temp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("ray-{name}"));
+        let _ = std::fs::remove_dir_all(&temp);
+        std::fs::create_dir_all(&temp).unwrap();
+        let status = Command::new("ray")
+            .args(["start", "--head", "--node-ip-address", "127.0.0.1", "--port"])
+            .arg(port.to_string())
+            .args(["--num-cpus", "2", "--include-dashboard", "false", "--disable-usage-stats"])
+            .arg(format!("--temp-dir={}", temp.display()))
+            .stdout(Stdio::null())
+            .status()
+            .expect("the `ray` command (scripts/test.sh installs ray[tune] from PyPI)");
+        assert!(status.success(), "ray start failed");
+        Cluster {
+            address: format!("127.0.0.1:{port}"),
+            temp,
+        }
+    }
+}
+
+impl Drop for Cluster {
+    fn drop(&mut self) {
+        let _ = Command::new("ray")
+            .args(["stop", "--force"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status();
+        let _ = std::fs::remove_dir_all(&self.temp);
+    }
+}
+
+fn python(args: &[&str]) -> Command {
+    let mut c = Command::new("python3");
+    c.args(["-m", "limbic_ray"])
+        .args(args)
+        .env("PYTHONPATH", repo().join("python"))
+        .current_dir(env!("CARGO_TARGET_TMPDIR"));
+    c
+}
+
+/// The reduced figure: Fig. 8's definition with two methods.
+const METHODS: &str = r#"experiments.figures.8.methods=[{"kind": "mb", "horizon": 0}, {"kind": "mb", "horizon": 2}]"#;
+
+/// A report without its wall-clock fields (the run's seconds, decision times, learning time),
+/// which no two runs share.
+fn deterministic(report: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap();
+    v.as_object_mut().unwrap().remove("seconds");
+    for e in v["episodes"].as_array_mut().unwrap() {
+        let e = e.as_object_mut().unwrap();
+        for k in ["decision_us_median", "decision_us_p99", "learning_seconds"] {
+            e.remove(k);
+        }
+    }
+    v
+}
+
+/// The pids of `limbic run` processes whose arguments contain `needle`.
+fn limbic_runs(needle: &str) -> Vec<u32> {
+    let mut pids = Vec::new();
+    for entry in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(pid) = entry.file_name().to_string_lossy().parse::<u32>() else {
+            continue;
+        };
+        let Ok(cmd) = std::fs::read(entry.path().join("cmdline")) else {
+            continue;
+        };
+        let args: Vec<String> = cmd
+            .split(|&b| b == 0)
+            .map(|a| String::from_utf8_lossy(a).into_owned())
+            .collect();
+        if args.first().is_some_and(|a| a.ends_with("limbic"))
+            && args.get(1).is_some_and(|a| a == "run")
+            && args.iter().any(|a| a.contains(needle))
+        {
+            pids.push(pid);
+        }
+    }
+    pids
+}
+
+/// One cluster for both checks (`ray stop` ends every Ray process on the machine, so two
+/// clusters must not overlap).
+#[test]
+fn the_ray_front_runs_a_figure_and_a_sweep() {
+    let cluster = Cluster::start("front");
+    a_figure_on_ray_equals_the_one_made_alone_and_survives_a_killed_run(&cluster);
+    a_tune_sweep_writes_its_table(&cluster);
+}
+
+fn a_figure_on_ray_equals_the_one_made_alone_and_survives_a_killed_run(cluster: &Cluster) {
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let (on_ray, alone) = (tmp.join("ray-figure"), tmp.join("alone-figure"));
+    for d in [&on_ray, &alone] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+    let figure = [
+        "--task", "cartpole", "--figure", "8", "--seeds", "2", "--episodes", "3", "--set", METHODS,
+    ];
+    let mut child = python(&["figure"])
+        .args(figure)
+        .args(["--out", on_ray.to_str().unwrap(), "--address", &cluster.address])
+        .args(["--limbic", LIMBIC, "--ship-binary"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Kill one run's process in the middle of its work, once.
+    let start = Instant::now();
+    let mut killed = false;
+    while !killed && start.elapsed() < Duration::from_secs(240) {
+        if let Some(&pid) = limbic_runs("mb_h2/seed1").first() {
+            std::thread::sleep(Duration::from_millis(1500));
+            killed = Command::new("kill")
+                .args(["-9", &pid.to_string()])
+                .status()
+                .unwrap()
+                .success();
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let output = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    println!("{stdout}\n{}", String::from_utf8_lossy(&output.stderr));
+    assert!(output.status.success(), "limbic_ray figure failed");
+    assert!(killed, "the run to kill never started");
+    assert!(
+        stdout.contains("mb H=2 seed 1 failed") && stdout.contains("retrying"),
+        "the killed run was not reported and retried"
+    );
+    assert!(stdout.contains("[4/4]") && stdout.contains("left"), "progress lines");
+    for f in ["figure8.svg", "figure8.json", "figure8.md"] {
+        assert!(on_ray.join(f).exists(), "{f}");
+    }
+    let status = Command::new(LIMBIC)
+        .arg("experiment")
+        .args(figure)
+        .args(["--out", alone.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    for run in ["mf_h0/seed0", "mf_h0/seed1", "mb_h2/seed0", "mb_h2/seed1"] {
+        let (a, b) = (on_ray.join(run), alone.join(run));
+        assert_eq!(
+            deterministic(&a.join("report.json")),
+            deterministic(&b.join("report.json")),
+            "{run}: the Ray run differs from the one made alone"
+        );
+        assert_eq!(
+            std::fs::read(a.join("last_episode.json")).unwrap(),
+            std::fs::read(b.join("last_episode.json")).unwrap(),
+            "{run}: trajectories differ"
+        );
+    }
+    // The plan now says every run is done: a second call runs nothing.
+    let plan = Command::new(LIMBIC)
+        .arg("experiment")
+        .args(figure)
+        .args(["--out", on_ray.to_str().unwrap(), "--plan", "--json"])
+        .output()
+        .unwrap();
+    let plan: serde_json::Value = serde_json::from_slice(&plan.stdout).unwrap();
+    assert_eq!(plan.as_array().unwrap().len(), 4);
+    assert!(plan.as_array().unwrap().iter().all(|r| r["done"] == true));
+}
+
+fn a_tune_sweep_writes_its_table(cluster: &Cluster) {
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("ray-tune");
+    let _ = std::fs::remove_dir_all(&out);
+    let output = python(&["tune"])
+        .args(["--task", "cartpole", "--method", "mb", "--horizon", "2"])
+        .args(["--param", "controller.ilqr.max_iterations=1,2", "--seeds", "2", "--episodes", "3"])
+        .args(["--out", out.to_str().unwrap(), "--address", &cluster.address])
+        .args(["--limbic", LIMBIC])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    println!("{stdout}\n{}", String::from_utf8_lossy(&output.stderr));
+    assert!(output.status.success(), "limbic_ray tune failed");
+    let table = std::fs::read_to_string(out.join("tune.md")).unwrap();
+    assert!(table.contains("| controller.ilqr.max_iterations=1 |"));
+    assert!(table.contains("| controller.ilqr.max_iterations=2 |"));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("tune.json")).unwrap()).unwrap();
+    assert_eq!(report["failed_trials"], 0);
+    for point in report["points"].as_array().unwrap() {
+        assert_eq!(point["seeds"].as_array().unwrap().len(), 2);
+        assert!(point["mean_return_last10"].as_f64().unwrap().is_finite());
+    }
+    assert!(out.join("tune.svg").exists());
+    // Every trial's run folder, and its metric is the report's own.
+    let r: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("runs/controller.ilqr.max_iterations=2/seed1/report.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    let returns: Vec<f64> = r["episodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["return"].as_f64().unwrap())
+        .collect();
+    let want = returns.iter().sum::<f64>() / returns.len() as f64; // 3 episodes: all of them
+    let got = report["points"][1]["per_seed"]["1"]["mean_return_last10"]
+        .as_f64()
+        .unwrap();
+    assert!((got - want).abs() < 1e-9, "{got} vs {want}");
+}
