@@ -207,7 +207,7 @@ fn planning_rows(
         )
     });
     rows.push(row32(
-        format!("planning mean + Jacobian, 1 point (f32)"),
+        "planning mean + Jacobian, 1 point (f32)",
         t,
         jac,
     ));

@@ -296,9 +296,10 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             let method = method_for(&task, method, horizon)?;
             let plant_change: Option<run_job::PlantChange> = match plant_change {
                 None => None,
-                Some(text) => Some(serde_json::from_str(&text).map_err(|e| {
-                    JobError::Usage(format!("--plant-change {text}: {e}"))
-                })?),
+                Some(text) => Some(
+                    serde_json::from_str(&text)
+                        .map_err(|e| JobError::Usage(format!("--plant-change {text}: {e}")))?,
+                ),
             };
             let backend = if backend == "torch" {
                 println!(
@@ -451,7 +452,10 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     .map(|r| r.with_command(&task_arg, &set))
                     .collect();
                 if json {
-                    println!("{}", serde_json::to_string_pretty(&runs).expect("plan serialises"));
+                    println!(
+                        "{}",
+                        serde_json::to_string_pretty(&runs).expect("plan serialises")
+                    );
                 } else {
                     for r in &runs {
                         println!(

@@ -12,7 +12,10 @@ use std::time::{Duration, Instant};
 const LIMBIC: &str = env!("CARGO_BIN_EXE_limbic");
 
 fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 /// A local Ray head on a free loopback port, stopped when dropped.
@@ -32,9 +35,21 @@ impl Cluster {
         let _ = std::fs::remove_dir_all(&temp);
         std::fs::create_dir_all(&temp).unwrap();
         let status = Command::new("ray")
-            .args(["start", "--head", "--node-ip-address", "127.0.0.1", "--port"])
+            .args([
+                "start",
+                "--head",
+                "--node-ip-address",
+                "127.0.0.1",
+                "--port",
+            ])
             .arg(port.to_string())
-            .args(["--num-cpus", "2", "--include-dashboard", "false", "--disable-usage-stats"])
+            .args([
+                "--num-cpus",
+                "2",
+                "--include-dashboard",
+                "false",
+                "--disable-usage-stats",
+            ])
             .arg(format!("--temp-dir={}", temp.display()))
             .stdout(Stdio::null())
             .status()
@@ -68,7 +83,8 @@ fn python(args: &[&str]) -> Command {
 }
 
 /// The reduced figure: Fig. 8's definition with two methods.
-const METHODS: &str = r#"experiments.figures.8.methods=[{"kind": "mb", "horizon": 0}, {"kind": "mb", "horizon": 2}]"#;
+const METHODS: &str =
+    r#"experiments.figures.8.methods=[{"kind": "mb", "horizon": 0}, {"kind": "mb", "horizon": 2}]"#;
 
 /// A report without its wall-clock fields (the run's seconds, decision times, learning time),
 /// which no two runs share.
@@ -125,11 +141,25 @@ fn a_figure_on_ray_equals_the_one_made_alone_and_survives_a_killed_run(cluster: 
         let _ = std::fs::remove_dir_all(d);
     }
     let figure = [
-        "--task", "cartpole", "--figure", "8", "--seeds", "2", "--episodes", "3", "--set", METHODS,
+        "--task",
+        "cartpole",
+        "--figure",
+        "8",
+        "--seeds",
+        "2",
+        "--episodes",
+        "3",
+        "--set",
+        METHODS,
     ];
-    let mut child = python(&["figure"])
+    let child = python(&["figure"])
         .args(figure)
-        .args(["--out", on_ray.to_str().unwrap(), "--address", &cluster.address])
+        .args([
+            "--out",
+            on_ray.to_str().unwrap(),
+            "--address",
+            &cluster.address,
+        ])
         .args(["--limbic", LIMBIC, "--ship-binary"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -158,7 +188,10 @@ fn a_figure_on_ray_equals_the_one_made_alone_and_survives_a_killed_run(cluster: 
         stdout.contains("mb H=2 seed 1 failed") && stdout.contains("retrying"),
         "the killed run was not reported and retried"
     );
-    assert!(stdout.contains("[4/4]") && stdout.contains("left"), "progress lines");
+    assert!(
+        stdout.contains("[4/4]") && stdout.contains("left"),
+        "progress lines"
+    );
     for f in ["figure8.svg", "figure8.json", "figure8.md"] {
         assert!(on_ray.join(f).exists(), "{f}");
     }
@@ -200,8 +233,20 @@ fn a_tune_sweep_writes_its_table(cluster: &Cluster) {
     let _ = std::fs::remove_dir_all(&out);
     let output = python(&["tune"])
         .args(["--task", "cartpole", "--method", "mb", "--horizon", "2"])
-        .args(["--param", "controller.ilqr.max_iterations=1,2", "--seeds", "2", "--episodes", "3"])
-        .args(["--out", out.to_str().unwrap(), "--address", &cluster.address])
+        .args([
+            "--param",
+            "controller.ilqr.max_iterations=1,2",
+            "--seeds",
+            "2",
+            "--episodes",
+            "3",
+        ])
+        .args([
+            "--out",
+            out.to_str().unwrap(),
+            "--address",
+            &cluster.address,
+        ])
         .args(["--limbic", LIMBIC])
         .output()
         .unwrap();
@@ -221,8 +266,10 @@ fn a_tune_sweep_writes_its_table(cluster: &Cluster) {
     assert!(out.join("tune.svg").exists());
     // Every trial's run folder, and its metric is the report's own.
     let r: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("runs/controller.ilqr.max_iterations=2/seed1/report.json"))
-            .unwrap(),
+        &std::fs::read_to_string(
+            out.join("runs/controller.ilqr.max_iterations=2/seed1/report.json"),
+        )
+        .unwrap(),
     )
     .unwrap();
     let returns: Vec<f64> = r["episodes"]

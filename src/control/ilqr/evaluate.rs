@@ -32,7 +32,7 @@ impl Ilqr {
     ) -> Result<(), ControlError> {
         let (n, m) = (self.n, self.m);
         let batch = policy_from.len();
-        if batch == 0 || plans.len() % (batch * m) != 0 {
+        if batch == 0 || !plans.len().is_multiple_of(batch * m) {
             return Err(ControlError::Dimension {
                 what: "plans to evaluate",
                 expected: batch * m,
