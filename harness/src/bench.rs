@@ -206,11 +206,7 @@ fn planning_rows(
             &mut fu,
         )
     });
-    rows.push(row32(
-        "planning mean + Jacobian, 1 point (f32)",
-        t,
-        jac,
-    ));
+    rows.push(row32("planning mean + Jacobian, 1 point (f32)", t, jac));
 }
 
 pub fn print_table(rows: &[BenchRow]) {
