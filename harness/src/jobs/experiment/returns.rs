@@ -21,6 +21,12 @@ pub struct MethodSummary {
     /// Mean and std over seeds of the mean return of the last 5 episodes.
     pub final_return_mean: f64,
     pub final_return_std: f64,
+    /// Mean and std over seeds of the mean return of episodes 11 to the last (the part of a
+    /// run after the first learning; all episodes in runs of 10 or fewer).
+    pub return_from_11_mean: f64,
+    pub return_from_11_std: f64,
+    /// Mean over seeds of the mean planning horizon of the episodes after the warm-up.
+    pub mean_horizon: f64,
     /// Median over all decisions' per-episode medians, and the largest per-episode p99 (µs).
     pub decision_us_median: f64,
     pub decision_us_p99: f64,
@@ -93,6 +99,21 @@ pub fn summarise(
             .map(|r| tail_mean(r, |e| e.total_reward))
             .collect();
         let (fm, fs) = mean_std(&finals);
+        let from_11: Vec<f64> = runs
+            .iter()
+            .map(|r| {
+                let eps = &r.episodes[if r.episodes.len() > 10 { 10 } else { 0 }..];
+                eps.iter().map(|e| e.total_reward).sum::<f64>() / eps.len() as f64
+            })
+            .collect();
+        let (m11, s11) = mean_std(&from_11);
+        let horizons: Vec<f64> = runs
+            .iter()
+            .map(|r| {
+                let eps = &r.episodes[1.min(r.episodes.len())..];
+                eps.iter().map(|e| e.mean_horizon).sum::<f64>() / eps.len().max(1) as f64
+            })
+            .collect();
         let final_distance = reaching.then(|| {
             let d: Vec<f64> = runs
                 .iter()
@@ -119,6 +140,9 @@ pub fn summarise(
                 .collect(),
             final_return_mean: fm,
             final_return_std: fs,
+            return_from_11_mean: m11,
+            return_from_11_std: s11,
+            mean_horizon: mean_std(&horizons).0,
             decision_us_median: medians.get(medians.len() / 2).copied().unwrap_or(f64::NAN),
             decision_us_p99: p99,
             return_mean,
@@ -207,16 +231,16 @@ fn figure(r: &ExperimentReport) -> Figure {
 pub fn table(r: &ExperimentReport) -> String {
     let reaching = r.methods.iter().any(|m| m.final_distance.is_some());
     let mut s = String::from(
-        "| method | first solved episode per seed | final return (last 5 episodes, mean ± std) |",
+        "| method | first solved episode per seed | mean return, episodes 11–end | final return (last 5 episodes, mean ± std) |",
     );
     if reaching {
         s += " final distance (last 5 episodes) |";
     }
-    s += " decision median | decision p99 (worst episode) |\n|---|---|---|";
+    s += " mean H | decision median | decision p99 (worst episode) |\n|---|---|---|---|";
     if reaching {
         s += "---|";
     }
-    s += "---:|---:|\n";
+    s += "---:|---:|---:|\n";
     for m in &r.methods {
         let solved: Vec<String> = m
             .first_solved
@@ -224,9 +248,11 @@ pub fn table(r: &ExperimentReport) -> String {
             .map(|e| e.map_or("—".into(), |e| e.to_string()))
             .collect();
         s += &format!(
-            "| {} | {} | {:.1} ± {:.1} |",
+            "| {} | {} | {:.1} ± {:.1} | {:.1} ± {:.1} |",
             m.method,
             solved.join(", "),
+            m.return_from_11_mean,
+            m.return_from_11_std,
             m.final_return_mean,
             m.final_return_std
         );
@@ -236,7 +262,8 @@ pub fn table(r: &ExperimentReport) -> String {
             });
         }
         s += &format!(
-            " {:.2} ms | {:.2} ms |\n",
+            " {:.2} | {:.3} ms | {:.2} ms |\n",
+            m.mean_horizon,
             m.decision_us_median * 1e-3,
             m.decision_us_p99 * 1e-3
         );
