@@ -10,7 +10,8 @@
  *                   100     reward (read when the parameter external_reward is true)
  *   Boolean input   700     episode_end: this step's observation ends the episode
  *   Real outputs    200..   action components; 300 decision_time [s], 301 emotion, 302 spe,
- *                   303 rpe, 304 episode_return, 305 reward_last, 306 critic_loss, 307 ers
+ *                   303 rpe, 304 episode_return, 305 reward_last, 306 critic_loss, 307 ers,
+ *                   308 spe_raw, 309 rpe_raw
  *   Integer outputs 600 horizon_used, 601 iterations, 602 episodes, 603 steps
  *   Parameters      500 method (0 mf, 1 mb, 2 ilqr, 3 emotion), 501 horizon, 502 max_horizon,
  *                   503 seed, 504 ilqr_horizon, 400 exploration_std, 401 emotion_gain, 800 learning,
@@ -168,6 +169,8 @@ enum {
     LIMBIC_VR_REWARD_LAST = 305,
     LIMBIC_VR_CRITIC_LOSS = 306,
     LIMBIC_VR_ERS = 307,
+    LIMBIC_VR_SPE_RAW = 308,
+    LIMBIC_VR_RPE_RAW = 309,
     LIMBIC_VR_EXPLORATION_STD = 400,
     LIMBIC_VR_EMOTION_GAIN = 401,
     LIMBIC_VR_DECISION_BUDGET = 402,

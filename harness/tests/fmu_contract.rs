@@ -524,6 +524,8 @@ fn the_c_header_declares_what_the_library_exports() {
         ("LIMBIC_VR_REWARD_LAST", v::REWARD_OUT),
         ("LIMBIC_VR_CRITIC_LOSS", v::CRITIC_LOSS),
         ("LIMBIC_VR_ERS", v::ERS),
+        ("LIMBIC_VR_SPE_RAW", v::SPE_RAW),
+        ("LIMBIC_VR_RPE_RAW", v::RPE_RAW),
         ("LIMBIC_VR_EXPLORATION_STD", v::EXPLORATION_STD),
         ("LIMBIC_VR_EMOTION_GAIN", v::EMOTION_GAIN),
         ("LIMBIC_VR_DECISION_BUDGET", v::DECISION_BUDGET),

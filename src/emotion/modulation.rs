@@ -99,10 +99,15 @@ impl EmotionConfig {
 /// One step's emotional reading.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct EmotionReading {
+    /// The squashed SPE and RPE that reached the network, in (0, 1).
     pub spe: f64,
     pub rpe: f64,
     pub emotion: f64,
     pub horizon: usize,
+    /// The raw errors they came from (eq 45's KL, eq 46's squared TD error; 0 without a
+    /// transition yet this episode).
+    pub spe_raw: f64,
+    pub rpe_raw: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -207,6 +212,7 @@ impl EmotionModulator {
     /// Drive the network for one control period with the pending errors; returns the reading
     /// whose horizon the controller should use.
     pub fn step(&mut self, control_dt: f64) -> EmotionReading {
+        let (spe_raw, rpe_raw) = self.pending.unwrap_or((0.0, 0.0));
         let (spe, rpe, stimulus, e_ilv) = self.inputs();
         let cfg = &self.config;
         let substeps = (control_dt / cfg.network_dt).round().max(1.0) as usize;
@@ -222,6 +228,8 @@ impl EmotionModulator {
             rpe,
             emotion,
             horizon: self.horizon_for(emotion),
+            spe_raw,
+            rpe_raw,
         }
     }
 

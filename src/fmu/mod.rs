@@ -153,6 +153,8 @@ pub struct Outputs {
     pub reward_last: f64,
     pub critic_loss: f64,
     pub ers: f64,
+    pub spe_raw: f64,
+    pub rpe_raw: f64,
     pub horizon_used: i32,
     pub iterations: i32,
     pub episodes: i32,
@@ -304,6 +306,7 @@ impl ControllerFmu {
         self.out.iterations = d.iterations as i32;
         if let Some(e) = d.emotion {
             (self.out.emotion, self.out.spe, self.out.rpe) = (e.emotion, e.spe, e.rpe);
+            (self.out.spe_raw, self.out.rpe_raw) = (e.spe_raw, e.rpe_raw);
         }
         self.out.steps += 1;
         // The previous observation's buffer holds this one now: no allocation per step.
@@ -377,6 +380,8 @@ impl FmuModel for ControllerFmu {
             REWARD_OUT => self.out.reward_last,
             CRITIC_LOSS => self.out.critic_loss,
             ERS => self.out.ers,
+            SPE_RAW => self.out.spe_raw,
+            RPE_RAW => self.out.rpe_raw,
             EXPLORATION_STD => self.params.exploration_std,
             EMOTION_GAIN => self.params.emotion_gain,
             DECISION_BUDGET => self.params.decision_budget,

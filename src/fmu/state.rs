@@ -71,6 +71,8 @@ pub(super) fn encode(m: &ControllerFmu) -> Vec<u8> {
         o.reward_last,
         o.critic_loss,
         o.ers,
+        o.spe_raw,
+        o.rpe_raw,
     ] {
         w.f64(v);
     }
@@ -112,7 +114,7 @@ pub(super) fn decode(m: &ControllerFmu, bytes: &[u8]) -> Result<Decoded, FmuErro
         ..Outputs::default()
     };
     r.f64s_into("action", &mut out.action).map_err(bad)?;
-    let mut reals = [0.0; 8];
+    let mut reals = [0.0; 10];
     for v in &mut reals {
         *v = r.f64().map_err(bad)?;
     }
@@ -125,6 +127,8 @@ pub(super) fn decode(m: &ControllerFmu, bytes: &[u8]) -> Result<Decoded, FmuErro
         out.reward_last,
         out.critic_loss,
         out.ers,
+        out.spe_raw,
+        out.rpe_raw,
     ] = reals;
     let mut ints = [0i32; 4];
     for v in &mut ints {

@@ -17,6 +17,8 @@ pub const EPISODE_RETURN: u32 = 304;
 pub const REWARD_OUT: u32 = 305;
 pub const CRITIC_LOSS: u32 = 306;
 pub const ERS: u32 = 307;
+pub const SPE_RAW: u32 = 308;
+pub const RPE_RAW: u32 = 309;
 pub const EXPLORATION_STD: u32 = 400;
 pub const EMOTION_GAIN: u32 = 401;
 pub const DECISION_BUDGET: u32 = 402;
@@ -102,7 +104,7 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
             .unit(a.unit.as_deref()),
         );
     }
-    let outputs: [(&str, u32, &str, Option<&str>); 8] = [
+    let outputs: [(&str, u32, &str, Option<&str>); 10] = [
         ("decision_time", DECISION_TIME, "Wall time of this step's decision", Some("s")),
         ("emotion", EMOTION, "Emotion e = x_CeM of the amygdala network (eq 47; 0 unless method = emotion)", None),
         ("spe", SPE, "Squashed state prediction error fed to the amygdala (eq 45; 0 unless method = emotion)", None),
@@ -111,6 +113,8 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
         ("reward_last", REWARD_OUT, "Reward of the last transition (computed or the reward input)", None),
         ("critic_loss", CRITIC_LOSS, "Critic's TD loss after the last episode's learning", None),
         ("ers", ERS, "Episodic reinforcing signal of the last episode's end (method emotion)", None),
+        ("spe_raw", SPE_RAW, "The raw state prediction error behind spe: eq (45)'s KL, against the model's residual in variant 1 (method emotion)", None),
+        ("rpe_raw", RPE_RAW, "The raw reward prediction error behind rpe: the critic's squared TD error, eq (46) (method emotion)", None),
     ];
     for (name, vr, description, unit) in outputs {
         b.push(Variable::new(name, vr, Real, (Output, Discrete), description).unit(unit));
