@@ -17,7 +17,7 @@
  *                   503 seed, 504 ilqr_horizon, 400 exploration_std, 401 emotion_gain, 800 learning,
  *                   801 external_reward; tunable: 402 decision_budget [s] (0 = none),
  *                   505 max_iterations_per_decision (-1 = none); 506 emotion_variant (0 paper,
- *                   1 limbic), 403 ers_gain
+ *                   1 limbic), 403 ers_gain, 507 action_delay (0 Gauss-Seidel, 1 Jacobi masters)
  *
  * Each fmi2DoStep(t, h) reads the observation set for time t and outputs the action to apply
  * over [t, t + h]: call the controller before the plant in every communication step.
@@ -182,6 +182,7 @@ enum {
     LIMBIC_VR_ILQR_HORIZON = 504,
     LIMBIC_VR_MAX_ITERATIONS_PER_DECISION = 505,
     LIMBIC_VR_EMOTION_VARIANT = 506,
+    LIMBIC_VR_ACTION_DELAY = 507,
     LIMBIC_VR_HORIZON_USED = 600,
     LIMBIC_VR_ITERATIONS = 601,
     LIMBIC_VR_EPISODES = 602,

@@ -537,6 +537,7 @@ fn the_c_header_declares_what_the_library_exports() {
         ("LIMBIC_VR_ILQR_HORIZON", v::ILQR_HORIZON),
         ("LIMBIC_VR_MAX_ITERATIONS_PER_DECISION", v::MAX_ITERATIONS),
         ("LIMBIC_VR_EMOTION_VARIANT", v::EMOTION_VARIANT),
+        ("LIMBIC_VR_ACTION_DELAY", v::ACTION_DELAY),
         ("LIMBIC_VR_HORIZON_USED", v::HORIZON_USED),
         ("LIMBIC_VR_ITERATIONS", v::ITERATIONS),
         ("LIMBIC_VR_EPISODES", v::EPISODES),

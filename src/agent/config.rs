@@ -72,6 +72,11 @@ pub struct ControllerConfig {
     /// deterministic.
     #[serde(default)]
     pub max_iterations_per_decision: Option<usize>,
+    /// Control periods between a decision and the period its action is applied in: 0 for a
+    /// master that steps the controller before the plant with its fresh output (Gauss-Seidel),
+    /// 1 for one that steps every FMU from the previous values (Jacobi). See `Agent::act_after`.
+    #[serde(default)]
+    pub action_delay: usize,
     pub ilqr: IlqrConfig,
     pub actor_critic: ActorCriticConfig,
     pub emotion: EmotionConfig,
@@ -95,6 +100,7 @@ impl ControllerConfig {
         if let Some(b) = self.decision_budget_us {
             c.in_range("decision_budget_us", b, 1.0, 1e9)?;
         }
+        c.count("action_delay", self.action_delay, 0, 1)?;
         if let Some(i) = self.max_iterations_per_decision {
             c.count("max_iterations_per_decision", i, 0, 10_000)?;
         }

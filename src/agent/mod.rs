@@ -5,6 +5,7 @@
 mod backend;
 mod budget;
 mod config;
+mod delay;
 mod snapshot;
 mod weights;
 
@@ -102,6 +103,8 @@ pub struct Agent {
     candidates: Vec<f64>,
     /// The controls the last planned decision found (before the shift for the next one).
     solved_plan: Vec<f64>,
+    /// The state predicted through a pending action (`act_after`).
+    ahead: Vec<f64>,
 }
 
 impl Agent {
@@ -161,6 +164,7 @@ impl Agent {
             decision_costs: DecisionCosts::default(),
             candidates: vec![0.0; 2 * config.max_horizon * m],
             solved_plan: Vec::with_capacity(config.max_horizon * m),
+            ahead: vec![0.0; n],
             task: task.clone(),
             config,
             method,

@@ -51,6 +51,8 @@ pub struct Parameters {
     /// 0 = the paper's emotion wiring, 1 = limbic's.
     pub emotion_variant: i32,
     pub ers_gain: f64,
+    /// Control periods before an output is applied: 0 (Gauss-Seidel masters) or 1 (Jacobi).
+    pub action_delay: i32,
 }
 
 impl Parameters {
@@ -76,6 +78,7 @@ impl Parameters {
                 crate::emotion::Variant::Limbic => 1,
             },
             ers_gain: c.emotion.ers_gain,
+            action_delay: c.action_delay as i32,
         }
     }
 
@@ -87,7 +90,7 @@ impl Parameters {
     }
 
     /// The ones that shape the agent (the tunable ones take effect at any step).
-    fn structural(&self) -> (i32, i32, i32, i32, u64, i32, i32, u64) {
+    fn structural(&self) -> (i32, i32, i32, i32, u64, i32, i32, u64, i32) {
         (
             self.method,
             self.horizon,
@@ -97,6 +100,7 @@ impl Parameters {
             self.seed,
             self.emotion_variant,
             self.ers_gain.to_bits(),
+            self.action_delay,
         )
     }
 
@@ -130,6 +134,7 @@ fn build_agent(
         crate::emotion::Variant::Limbic
     };
     task.controller.emotion.ers_gain = params.ers_gain;
+    task.controller.action_delay = params.action_delay as usize;
     let method = params.method();
     let mut agent = Agent::new(&task, method, params.seed as u64)
         .map_err(|e| FmuError::new(format!("cannot build the controller: {e}")))?;
@@ -172,8 +177,11 @@ pub struct ControllerFmu {
     out: Outputs,
     /// The agent and the parameters it was built with.
     agent: Option<(Agent, Parameters)>,
-    /// The last decision's observation and action, waiting for the next observation.
+    /// The last decision's observation and the action applied after it, waiting for the next
+    /// observation.
     pending: Option<(Vec<f64>, Vec<f64>)>,
+    /// Scratch: the action the plant applies over the coming period.
+    applied: Vec<f64>,
     /// The state to return to on `fmi2Reset` (from `resources/initial_state.bin`, if any).
     initial_state: Option<Vec<u8>>,
     /// Networks every new agent starts from (`resources/weights.json`, if any: e.g. trained
@@ -199,6 +207,7 @@ impl ControllerFmu {
             },
             agent: None,
             pending: None,
+            applied: vec![0.0; m],
             initial_state: None,
             weights: None,
             task,
@@ -294,7 +303,14 @@ impl ControllerFmu {
             self.out.decision_time = 0.0;
             return Ok(());
         }
-        let d = if params.learning {
+        // With action_delay = 1 the plant applies this FMU's current output over the coming
+        // period (a master stepping every FMU from the previous values): the decision is made
+        // for the state after it, and the transition is recorded with it.
+        let delayed = params.action_delay == 1;
+        self.applied.copy_from_slice(&self.out.action);
+        let d = if delayed {
+            agent.act_after(&self.observation, &self.applied, params.learning)
+        } else if params.learning {
             agent.act(&self.observation, true)
         } else {
             agent.decide(&self.observation)
@@ -309,10 +325,16 @@ impl ControllerFmu {
             (self.out.spe_raw, self.out.rpe_raw) = (e.spe_raw, e.rpe_raw);
         }
         self.out.steps += 1;
-        // The previous observation's buffer holds this one now: no allocation per step.
-        let mut x = previous.map_or_else(|| vec![0.0; self.observation.len()], |(x, _)| x);
+        // The previous transition's buffers hold this one now: no allocation per step.
+        let (mut x, mut u) = previous.unwrap_or_else(|| {
+            (
+                vec![0.0; self.observation.len()],
+                vec![0.0; self.applied.len()],
+            )
+        });
         x.copy_from_slice(&self.observation);
-        self.pending = Some((x, d.action));
+        u.copy_from_slice(if delayed { &self.applied } else { &d.action });
+        self.pending = Some((x, u));
         Ok(())
     }
 }
@@ -399,6 +421,7 @@ impl FmuModel for ControllerFmu {
             SEED => self.params.seed,
             MAX_ITERATIONS => self.params.max_iterations,
             EMOTION_VARIANT => self.params.emotion_variant,
+            ACTION_DELAY => self.params.action_delay,
             HORIZON_USED => self.out.horizon_used,
             ITERATIONS => self.out.iterations,
             EPISODES => self.out.episodes,
@@ -441,6 +464,7 @@ impl FmuModel for ControllerFmu {
             SEED => self.params.seed = value,
             MAX_ITERATIONS => self.params.max_iterations = value,
             EMOTION_VARIANT => self.params.emotion_variant = value,
+            ACTION_DELAY => self.params.action_delay = value,
             _ => return Err(FmuError::new(format!("Integer {vr} cannot be set"))),
         }
         Ok(())

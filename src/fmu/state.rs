@@ -33,6 +33,7 @@ fn write_params(w: &mut Writer, p: &Parameters) {
     w.u32(p.max_iterations as u32);
     w.u32(p.emotion_variant as u32);
     w.f64(p.ers_gain);
+    w.u32(p.action_delay as u32);
 }
 
 fn read_params(r: &mut Reader) -> Result<Parameters, crate::PersistError> {
@@ -50,6 +51,7 @@ fn read_params(r: &mut Reader) -> Result<Parameters, crate::PersistError> {
         max_iterations: r.u32()? as i32,
         emotion_variant: r.u32()? as i32,
         ers_gain: r.f64()?,
+        action_delay: r.u32()? as i32,
     })
 }
 

@@ -30,6 +30,7 @@ pub const SEED: u32 = 503;
 pub const ILQR_HORIZON: u32 = 504;
 pub const MAX_ITERATIONS: u32 = 505;
 pub const EMOTION_VARIANT: u32 = 506;
+pub const ACTION_DELAY: u32 = 507;
 pub const HORIZON_USED: u32 = 600;
 pub const ITERATIONS: u32 = 601;
 pub const EPISODES: u32 = 602;
@@ -222,6 +223,21 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
             crate::emotion::Variant::Paper => "0",
             crate::emotion::Variant::Limbic => "1",
         })
+        .range(Some(0.0), Some(1.0)),
+    );
+    b.push(
+        Variable::new(
+            "action_delay",
+            ACTION_DELAY,
+            Integer,
+            (Parameter, Fixed),
+            "Control periods before an action output is applied: 0 when the master steps this FMU \
+         before the plant and hands the plant its fresh output (Gauss-Seidel), 1 when it steps \
+         every FMU from the previous communication point's values (Jacobi: libcosim, ecos, \
+         OMSimulator's default) — the controller then pairs each transition with the action \
+         really applied and decides for the state after the pending action",
+        )
+        .start(c.action_delay.to_string())
         .range(Some(0.0), Some(1.0)),
     );
     b.push(

@@ -238,6 +238,18 @@ impl Slave {
         self.check("fmi2SetBoolean", s)
     }
 
+    pub fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> Result<(), SlaveError> {
+        let mut ints: Vec<c_int> = vec![0; values.len()];
+        // SAFETY: as for get_real.
+        let s = unsafe {
+            (self.lib.get_boolean)(self.component, vr.as_ptr(), vr.len(), ints.as_mut_ptr())
+        };
+        for (b, &i) in values.iter_mut().zip(&ints) {
+            *b = i != 0;
+        }
+        self.check("fmi2GetBoolean", s)
+    }
+
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), SlaveError> {
         // SAFETY: live instance.
         let s = unsafe { (self.lib.do_step)(self.component, t, h, 1) };

@@ -1,0 +1,136 @@
+//! A small co-simulation master coupling the controller FMU to the plant FMU, in either of the
+//! two ways masters step FMUs within a communication step:
+//!
+//! * **Gauss-Seidel**: the controller first, then the plant with the controller's fresh output
+//!   (what `limbic run` does: the action decided at t_k acts over [t_k, t_k+1]);
+//! * **Jacobi**: both from the previous communication point's values, as libcosim, ecos and
+//!   OMSimulator do: over [t_k, t_k+1] the plant applies the action output at t_k, which the
+//!   controller decided from the observation of t_k−1.
+//!
+//! An episode is `episode_steps` control periods; the step after its last one sets the
+//! controller's `episode_end` (it learns) while the plant is reset (`reset`) for the next one.
+//! The returns are the master's own: the task's reward of each observation and the action the
+//! plant really applied.
+
+use super::archive::UnpackedFmu;
+use super::library::Fmi2Library;
+use super::slave::Slave;
+use crate::jobs::solved::SolvedJudge;
+use crate::jobs::JobError;
+use crate::plant_fmu;
+use limbic::fmu::variables as v;
+use limbic::task::TaskConfig;
+use std::sync::Arc;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    GaussSeidel,
+    Jacobi,
+}
+
+/// What each episode of a coupled run gave.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoupledEpisode {
+    pub total_reward: f64,
+    pub solved: bool,
+}
+
+/// The controller's parameters for a coupled run (method and horizon as the FMU codes them).
+#[derive(Debug, Clone, Copy)]
+pub struct ControllerSetup {
+    pub method: i32,
+    pub horizon: i32,
+    pub seed: i32,
+    pub action_delay: i32,
+}
+
+fn open(fmu: &UnpackedFmu, name: &str) -> Result<Slave, JobError> {
+    let lib = Fmi2Library::open(&fmu.library_path()).map_err(|e| JobError::Fmu(e.to_string()))?;
+    Ok(Slave::instantiate(
+        Arc::new(lib),
+        name,
+        &fmu.description.guid,
+        Some(&fmu.resource_uri()),
+        false,
+        false,
+    )?)
+}
+
+/// Couple `controller` and `plant` (both unpacked FMUs of `task`) for `episodes` episodes.
+pub fn run_coupled(
+    task: &TaskConfig,
+    controller: &UnpackedFmu,
+    plant: &UnpackedFmu,
+    setup: ControllerSetup,
+    scheme: Scheme,
+    episodes: usize,
+) -> Result<Vec<CoupledEpisode>, JobError> {
+    let mut ctrl = open(controller, "controller")?;
+    ctrl.set_integer(
+        &[v::METHOD, v::HORIZON, v::SEED, v::ACTION_DELAY],
+        &[setup.method, setup.horizon, setup.seed, setup.action_delay],
+    )?;
+    ctrl.initialize(0.0)?;
+    let mut pl = open(plant, "plant")?;
+    pl.set_integer(&[plant_fmu::SEED], &[setup.seed])?;
+    pl.initialize(0.0)?;
+    let (obs_vr, act_vr) = crate::fmu_build::controller_ports(task);
+    let (d, m) = (task.state_dim(), task.action_dim());
+    let plant_obs: Vec<u32> = (0..d as u32).map(|i| plant_fmu::OBSERVATION + i).collect();
+    let plant_act: Vec<u32> = (0..m as u32).map(|j| plant_fmu::ACTION + j).collect();
+    let h = task.control_dt;
+    let mut judge = SolvedJudge::from_task(task)?;
+    let (mut t, mut obs, mut next, mut u, mut touched) =
+        (0.0, vec![0.0; d], vec![0.0; d], vec![0.0; m], [false]);
+    let mut out = Vec::with_capacity(episodes);
+    // The first episode's reset step (no controller decision yet: its output is 0).
+    pl.set_boolean(&[plant_fmu::RESET], &[true])?;
+    pl.do_step(t, h)?;
+    pl.set_boolean(&[plant_fmu::RESET], &[false])?;
+    t += h;
+    for _ in 0..episodes {
+        judge.start_episode();
+        let mut total = 0.0;
+        for _ in 0..task.episode_steps {
+            pl.get_real(&plant_obs, &mut obs)?;
+            ctrl.set_real(&obs_vr, &obs)?;
+            ctrl.set_boolean(&[v::EPISODE_END], &[false])?;
+            match scheme {
+                Scheme::GaussSeidel => {
+                    ctrl.do_step(t, h)?;
+                    ctrl.get_real(&act_vr, &mut u)?;
+                    pl.set_real(&plant_act, &u)?;
+                    pl.do_step(t, h)?;
+                }
+                Scheme::Jacobi => {
+                    // The plant gets the controller's output of this communication point,
+                    // decided in the previous step; both then advance together.
+                    ctrl.get_real(&act_vr, &mut u)?;
+                    pl.set_real(&plant_act, &u)?;
+                    ctrl.do_step(t, h)?;
+                    pl.do_step(t, h)?;
+                }
+            }
+            total += task.reward.reward(&obs, &u);
+            pl.get_real(&plant_obs, &mut next)?;
+            pl.get_boolean(&[plant_fmu::TOUCHED_LIMIT], &mut touched)?;
+            judge.observe(&next, touched[0]);
+            t += h;
+        }
+        // The episode's last observation ends it: the controller learns while the plant is
+        // reset for the next one.
+        pl.get_real(&plant_obs, &mut obs)?;
+        ctrl.set_real(&obs_vr, &obs)?;
+        ctrl.set_boolean(&[v::EPISODE_END], &[true])?;
+        pl.set_boolean(&[plant_fmu::RESET], &[true])?;
+        ctrl.do_step(t, h)?;
+        pl.do_step(t, h)?;
+        pl.set_boolean(&[plant_fmu::RESET], &[false])?;
+        t += h;
+        out.push(CoupledEpisode {
+            total_reward: total,
+            solved: judge.solved(),
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,36 @@
+//! Control when the action takes effect one period late.
+//!
+//! Co-simulation masters commonly step every FMU from the previous communication point's values
+//! (Jacobi): over [t_k, t_k+1] the plant applies the action the controller output at t_k, which
+//! it decided from the observation of t_k−1. A controller that knows this (`action_delay = 1`)
+//! pairs each transition with the action really applied — (x_k, u_k−1) → x_k+1 — and decides
+//! u_k for the state it will act in: x̂_k+1 = μ̄(x_k, u_k−1), the model's prediction through the
+//! pending action.
+
+use super::{planning_dynamics, Agent, AgentError, Decision};
+use crate::error::{check_finite, check_len};
+
+impl Agent {
+    /// The decision (as [`Agent::act`]) for the state the plant will be in once it has applied
+    /// `pending` from `x`: the model's x̂ = μ̄(x, pending). During the random warm-up, and
+    /// before the model has learned anything, the action is drawn at `x` as usual.
+    pub fn act_after(
+        &mut self,
+        x: &[f64],
+        pending: &[f64],
+        explore: bool,
+    ) -> Result<Decision, AgentError> {
+        check_len("pending action", pending, self.task.action_dim())?;
+        check_finite("pending action", pending)?;
+        if self.episodes_learned == 0 || self.replay.is_empty() {
+            return self.act(x, explore);
+        }
+        self.check_state(x)?;
+        let mut ahead = std::mem::take(&mut self.ahead);
+        planning_dynamics(&mut self.ensemble, self.config.planning_precision)
+            .step(x, pending, &mut ahead);
+        let d = self.act(&ahead, explore);
+        self.ahead = ahead;
+        d
+    }
+}
