@@ -202,6 +202,9 @@ int main(int argc, char **argv) {
     }
     const int episodes = argc > 2 ? atoi(argv[2]) : 3;
     const int steps = argc > 3 ? atoi(argv[3]) : 200;
+    /* Communication points: every step continues the last one (the FMU checks it). */
+    const double h = 0.05;
+    double t = 0.0;
     char path[4096], guid[128], id[128], uri[4200];
     int rc = 1;
     Api api;
@@ -248,8 +251,6 @@ int main(int argc, char **argv) {
         const fmi2ValueReference act_vr = LIMBIC_VR_ACTION, end_vr = LIMBIC_VR_EPISODE_END;
         const fmi2ValueReference ret_vr = LIMBIC_VR_EPISODE_RETURN;
         const fmi2ValueReference h_vr = LIMBIC_VR_HORIZON_USED;
-        const double h = 0.05;
-        double t = 0.0;
         for (int e = 0; e < episodes; e++) {
             CartPole s = {0.0, 0.0, 3.141592653589793 + 0.01 * e, 0.0};
             fmi2Real obs[5], u = 0.0, ret = 0.0;
@@ -300,10 +301,11 @@ int main(int argc, char **argv) {
         CHECK(api.set_boolean(c, &end_vr, 1, &go_on));
         CHECK(api.set_boolean(c2, &end_vr, 1, &go_on));
         CHECK(api.set_real(c, obs_vr, 5, obs));
-        CHECK(api.do_step(c, 100.0, 0.05, fmi2True));
+        CHECK(api.do_step(c, t, h, fmi2True));
         CHECK(api.get_real(c, &act_vr, 1, &u1));
         CHECK(api.set_real(c2, obs_vr, 5, obs));
-        CHECK(api.do_step(c2, 100.0, 0.05, fmi2True));
+        /* The restored instance may continue at any time: a state carries no clock. */
+        CHECK(api.do_step(c2, t, h, fmi2True));
         CHECK(api.get_real(c2, &act_vr, 1, &u2));
         if (memcmp(&u1, &u2, sizeof u1) != 0) {
             fprintf(stderr, "restored instance decided %.17g, original %.17g\n", u2, u1);

@@ -3,7 +3,7 @@
 //! configuration (and optionally a starting state) in `resources/`, and an HTML page of the
 //! variables in `documentation/`.
 
-use limbic::fmi::description::{model_description, xml_escape, Description};
+use limbic::fmi::description::{check_variables, model_description, xml_escape, Description};
 use limbic::fmi::{Causality, Variable};
 use limbic::fmu::{ControllerFmu, INITIAL_STATE_FILE, TASK_FILE};
 use limbic::nn::interchange::WeightFile;
@@ -30,6 +30,8 @@ pub enum BuildError {
     NoLibrary { name: &'static str, exe: String },
     #[error("weights: {0}")]
     Weights(String),
+    #[error("the variable table of {fmu}: {message}")]
+    Variables { fmu: String, message: String },
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BuildError {
@@ -100,7 +102,8 @@ impl Entries {
     }
 }
 
-fn documentation(task: &TaskConfig, id: &str, guid: &str, variables: &[Variable]) -> String {
+/// The variable table of an FMU's documentation page.
+fn variable_rows(variables: &[Variable]) -> String {
     let mut rows = String::new();
     for v in variables {
         rows.push_str(&format!(
@@ -111,20 +114,65 @@ fn documentation(task: &TaskConfig, id: &str, guid: &str, variables: &[Variable]
             v.ty,
             v.causality,
             v.variability,
-            xml_escape(&v.start),
+            if v.calculated {
+                "(calculated)".to_string()
+            } else {
+                xml_escape(&v.start)
+            },
             xml_escape(v.unit.as_deref().unwrap_or("")),
             xml_escape(&v.description)
         ));
     }
+    rows
+}
+
+/// One episode in seconds: the DefaultExperiment's stopTime.
+pub fn episode_seconds(task: &TaskConfig) -> f64 {
+    task.episode_steps as f64 * task.control_dt
+}
+
+/// The plant FMU's `documentation/index.html`.
+fn plant_documentation(task: &TaskConfig, id: &str, guid: &str, variables: &[Variable]) -> String {
+    format!(
+        r#"<!DOCTYPE html>
+<html><head><meta charset="utf-8"><title>{id}</title></head><body>
+<h1>{id}: limbic's rapier cart-pole plant for the {name} task</h1>
+<p>{desc}</p>
+<p>GUID <code>{guid}</code>. FMI 2.0 Co-Simulation, one communication step per control period
+({dt} s: other step sizes are refused, and each step must start where the last one ended).
+Each <code>fmi2DoStep(t, h)</code> applies the <code>action.*</code> inputs (clamped into their
+range) over [t, t + h] and outputs the new observation. At initialisation the plant draws the
+first episode's initial state from its <code>seed</code> (the observation outputs are
+<code>calculated</code>); a step with <code>reset</code> set starts the next episode instead of
+integrating (a reset before the first integration step keeps the state drawn at
+initialisation). The plant offers no FMU state (rapier's solver state is not captured).</p>
+<table border="1" cellspacing="0" cellpadding="3">
+<tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>start</th><th>unit</th><th>description</th></tr>
+{rows}</table>
+</body></html>
+"#,
+        name = xml_escape(&task.name),
+        desc = xml_escape(&task.description),
+        dt = task.control_dt,
+        rows = variable_rows(variables),
+    )
+}
+
+/// The controller FMU's `documentation/index.html`.
+fn documentation(task: &TaskConfig, id: &str, guid: &str, variables: &[Variable]) -> String {
+    let rows = variable_rows(variables);
     format!(
         r#"<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>{id}</title></head><body>
 <h1>{id}: the limbic controller for the {name} task</h1>
 <p>{desc}</p>
 <p>GUID <code>{guid}</code>. FMI 2.0 Co-Simulation, one communication step per control period
-({dt} s). Each <code>fmi2DoStep(t, h)</code> reads the observation set for time t, records the
-transition from the previous decision, and outputs the action to apply over [t, t + h]: call the
-controller before the plant in each step. Set <code>episode_end</code> in the step whose
+({dt} s: other step sizes are refused, and each step must start where the last one ended).
+Each <code>fmi2DoStep(t, h)</code> reads the observation set for time t, records the transition
+from the previous decision, and outputs the action to apply over [t, t + h]. A master that steps
+the controller before the plant and hands the plant the fresh output (Gauss-Seidel) uses
+<code>action_delay</code> = 0; one that steps every FMU from the previous values (Jacobi:
+libcosim, ecos, OMSimulator) sets <code>action_delay</code> = 1. Set <code>episode_end</code> in the step whose
 observation ends an episode: the FMU learns there (this step can take seconds) and outputs no
 action. The FMU state (<code>fmi2GetFMUstate</code>, <code>fmi2SerializeFMUstate</code>) holds
 everything learned.</p>
@@ -159,6 +207,10 @@ pub fn build_controller_fmu(
     let text = task_text(task);
     let model = ControllerFmu::new(task.clone(), &text);
     let variables = limbic::fmi::FmuModel::variables(&model).to_vec();
+    check_variables(&variables).map_err(|message| BuildError::Variables {
+        fmu: id.clone(),
+        message,
+    })?;
     let xml = model_description(&Description {
         model_name: &id,
         model_identifier: &id,
@@ -168,6 +220,8 @@ pub fn build_controller_fmu(
             task.description
         ),
         step_size: task.control_dt,
+        stop_time: episode_seconds(task),
+        variable_step: false,
         variables: &variables,
         has_state: true,
     });
@@ -238,12 +292,18 @@ pub fn build_plant_fmu(
     let text = task_text(task);
     let guid = crate::plant_fmu::plant_guid(&text);
     let variables = crate::plant_fmu::plant_variables(task);
+    check_variables(&variables).map_err(|message| BuildError::Variables {
+        fmu: id.clone(),
+        message,
+    })?;
     let xml = model_description(&Description {
         model_name: &id,
         model_identifier: &id,
         guid: &guid,
         description: &format!("limbic's rapier plant for {}", task.description),
         step_size: task.control_dt,
+        stop_time: episode_seconds(task),
+        variable_step: false,
         variables: &variables,
         has_state: false,
     });
@@ -254,7 +314,7 @@ pub fn build_plant_fmu(
     e.add(&format!("resources/{TASK_FILE}"), text.into_bytes(), 0o644);
     e.add(
         "documentation/index.html",
-        documentation(task, &id, &guid, &variables).into_bytes(),
+        plant_documentation(task, &id, &guid, &variables).into_bytes(),
         0o644,
     );
     std::fs::create_dir_all(out_dir).map_err(io(out_dir))?;

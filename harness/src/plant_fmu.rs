@@ -3,10 +3,12 @@
 //! reaches the controller's library.
 //!
 //! Each `fmi2DoStep(t, h)` applies the `action.*` inputs for one control period (h must be the
-//! task's `control_dt`) and outputs the new observation. A step with `reset` set starts an
-//! episode instead: the state is drawn from the task's initial-state distribution (episode k
-//! with the k-th seed of a generator seeded by `seed`, as `limbic run` draws them) and the
-//! outputs are its observation.
+//! task's `control_dt`) and outputs the new observation. Initialisation draws the first
+//! episode's state from the task's initial-state distribution (episode k from the k-th seed of a
+//! generator seeded by `seed`, as `limbic run` draws them): the observation outputs are
+//! `calculated`. A step with `reset` set starts the next episode instead of integrating; a reset
+//! before the first integration step keeps the state drawn at initialisation, so that masters
+//! that pulse `reset` at the start and masters that do not see the same episodes.
 
 use crate::plant::{CartPole, Plant};
 use limbic::fmi::{Causality, FmuError, FmuModel, Logger, VarType, Variability, Variable};
@@ -42,7 +44,11 @@ pub fn plant_variables(task: &TaskConfig) -> Vec<Variable> {
         let name = format!("observation.{}", o.name);
         let vr = OBSERVATION + i as u32;
         let what = format!("Observed {}", o.description);
-        v.push(Variable::new(name, vr, Real, (Output, Discrete), what).unit(o.unit.as_deref()));
+        v.push(
+            Variable::new(name, vr, Real, (Output, Discrete), what)
+                .unit(o.unit.as_deref())
+                .calculated(),
+        );
     }
     let what = "The last step hit the rail's end";
     v.push(Variable::new(
@@ -72,14 +78,8 @@ pub fn plant_variables(task: &TaskConfig) -> Vec<Variable> {
     ));
     let what = "Seed of the initial-state draws";
     v.push(Variable::new("seed", SEED, Integer, (Parameter, Fixed), what).range(Some(0.0), None));
-    let what = "Episodes started (reset steps)";
-    v.push(Variable::new(
-        "episodes",
-        EPISODES,
-        Integer,
-        (Output, Discrete),
-        what,
-    ));
+    let what = "Episodes started (the one drawn at initialisation, then one per reset step)";
+    v.push(Variable::new("episodes", EPISODES, Integer, (Output, Discrete), what).calculated());
     v
 }
 
@@ -95,6 +95,8 @@ pub struct CartPolePlantFmu {
     observation: Vec<f64>,
     touched: bool,
     episodes: i32,
+    /// No integration step since the last draw: a reset keeps the state.
+    fresh: bool,
 }
 
 impl CartPolePlantFmu {
@@ -111,6 +113,7 @@ impl CartPolePlantFmu {
             reset: false,
             touched: false,
             episodes: 0,
+            fresh: false,
             observation,
             plant,
             task,
@@ -146,6 +149,11 @@ impl FmuModel for CartPolePlantFmu {
 
     fn exit_initialization(&mut self, _log: &Logger) -> Result<(), FmuError> {
         self.seeds = episode_seeds(self.seed as u64);
+        self.plant.reset(self.seeds.next_u64());
+        self.plant.observe(&mut self.observation);
+        self.episodes = 1;
+        self.touched = false;
+        self.fresh = true;
         Ok(())
     }
 
@@ -197,14 +205,18 @@ impl FmuModel for CartPolePlantFmu {
             )));
         }
         if self.reset {
-            self.plant.reset(self.seeds.next_u64());
-            self.episodes += 1;
+            if !self.fresh {
+                self.plant.reset(self.seeds.next_u64());
+                self.episodes += 1;
+                self.fresh = true;
+            }
             self.touched = false;
         } else {
             self.plant
                 .step(&self.action)
                 .map_err(|e| FmuError::new(e.to_string()))?;
             self.touched = self.plant.touched_limit();
+            self.fresh = false;
         }
         self.plant.observe(&mut self.observation);
         Ok(())

@@ -42,9 +42,33 @@ pub struct Description<'a> {
     pub guid: &'a str,
     pub description: &'a str,
     pub step_size: f64,
+    /// The DefaultExperiment's stopTime: one episode.
+    pub stop_time: f64,
+    /// `canHandleVariableCommunicationStepSize`: whether DoStep accepts steps other than
+    /// `step_size` (limbic's FMUs step exactly one control period and say so).
+    pub variable_step: bool,
     pub variables: &'a [Variable],
     /// `canGetAndSetFMUstate` and `canSerializeFMUstate`.
     pub has_state: bool,
+}
+
+/// Every value reference names one variable per type (two variables of one type sharing a
+/// value reference would be the same variable to a master), and every name is unique.
+pub fn check_variables(variables: &[Variable]) -> Result<(), String> {
+    let mut seen = std::collections::BTreeMap::new();
+    let mut names = std::collections::BTreeSet::new();
+    for v in variables {
+        if let Some(other) = seen.insert((v.ty as u8, v.value_reference), &v.name) {
+            return Err(format!(
+                "{} and {other} share the {:?} value reference {}",
+                v.name, v.ty, v.value_reference
+            ));
+        }
+        if !names.insert(&v.name) {
+            return Err(format!("two variables are named {}", v.name));
+        }
+    }
+    Ok(())
 }
 
 /// Escape text for an XML attribute value.
@@ -97,8 +121,9 @@ pub fn model_description(d: &Description) -> String {
     );
     let _ = writeln!(
         x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="{state}" canSerializeFMUstate="{state}" providesDirectionalDerivative="false"/>"#,
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="{}" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="{state}" canSerializeFMUstate="{state}" providesDirectionalDerivative="false"/>"#,
         e(d.model_identifier),
+        d.variable_step,
         state = d.has_state
     );
     let mut units: Vec<&str> = d
@@ -126,13 +151,14 @@ pub fn model_description(d: &Description) -> String {
     let _ = writeln!(x, "  </LogCategories>");
     let _ = writeln!(
         x,
-        r#"  <DefaultExperiment startTime="0" stepSize="{}"/>"#,
-        d.step_size
+        r#"  <DefaultExperiment startTime="0" stopTime="{:?}" stepSize="{:?}"/>"#,
+        d.stop_time, d.step_size
     );
     let _ = writeln!(x, "  <ModelVariables>");
     for (i, v) in d.variables.iter().enumerate() {
         let initial = match v.causality {
             Causality::Input => "",
+            Causality::Output if v.calculated => r#" initial="calculated""#,
             _ => r#" initial="exact""#,
         };
         let _ = writeln!(
@@ -145,7 +171,11 @@ pub fn model_description(d: &Description) -> String {
             variability(v.variability),
             e(&v.description)
         );
-        let mut attrs = format!(r#" start="{}""#, e(&v.start));
+        let mut attrs = if v.calculated {
+            String::new()
+        } else {
+            format!(r#" start="{}""#, e(&v.start))
+        };
         if let Some(u) = &v.unit {
             let _ = write!(attrs, r#" unit="{}""#, e(u));
         }
@@ -177,6 +207,16 @@ pub fn model_description(d: &Description) -> String {
         }
     }
     let _ = writeln!(x, "    </Outputs>");
+    let calculated: Vec<usize> = (0..d.variables.len())
+        .filter(|&i| d.variables[i].causality == Causality::Output && d.variables[i].calculated)
+        .collect();
+    if !calculated.is_empty() {
+        let _ = writeln!(x, "    <InitialUnknowns>");
+        for i in calculated {
+            let _ = writeln!(x, r#"      <Unknown index="{}"/>"#, i + 1);
+        }
+        let _ = writeln!(x, "    </InitialUnknowns>");
+    }
     let _ = writeln!(x, "  </ModelStructure>");
     let _ = writeln!(x, "</fmiModelDescription>");
     x

@@ -46,8 +46,10 @@ pub enum Variability {
     Continuous,
 }
 
-/// One scalar variable. Every variable has a start value (`initial="exact"` for parameters and
-/// outputs): outputs hold it until the first step computes them.
+/// One scalar variable. Parameters and most outputs have a start value (`initial="exact"`):
+/// outputs hold it until the first step computes them. An output the FMU computes during
+/// initialisation (the plant's first observation, drawn from its seed) is `calculated`: it has
+/// no start value and is listed among the model structure's initial unknowns.
 #[derive(Debug, Clone)]
 pub struct Variable {
     pub name: String,
@@ -60,6 +62,8 @@ pub struct Variable {
     pub start: String,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// `initial="calculated"` (outputs only): computed during initialisation, no start value.
+    pub calculated: bool,
 }
 
 impl Variable {
@@ -82,7 +86,14 @@ impl Variable {
             start: if ty == VarType::Boolean { "false" } else { "0" }.to_string(),
             min: None,
             max: None,
+            calculated: false,
         }
+    }
+
+    /// An output computed during initialisation (`initial="calculated"`, no start value).
+    pub fn calculated(mut self) -> Self {
+        self.calculated = true;
+        self
     }
 
     pub fn unit(mut self, unit: Option<&str>) -> Self {

@@ -480,7 +480,14 @@ impl FmuModel for ControllerFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, _time: f64, _step: f64, log: &Logger) -> Result<(), FmuError> {
+    fn do_step(&mut self, _time: f64, step: f64, log: &Logger) -> Result<(), FmuError> {
+        let dt = self.task.control_dt;
+        if (step - dt).abs() > 1e-6 * dt {
+            return Err(FmuError::new(format!(
+                "communicationStepSize {step}: this controller decides once per control period \
+                 of {dt} s (canHandleVariableCommunicationStepSize=\"false\")"
+            )));
+        }
         self.step(log)
     }
 

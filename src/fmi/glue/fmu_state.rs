@@ -77,6 +77,8 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: Component, state: FmuStatePtr) -> St
         state_offered(inst)?;
         let s = saved(state)?;
         inst.model.restore_state(&s.bytes, &inst.log)?;
+        // A restored state may belong to any time: the next step sets the clock.
+        inst.expected_time = None;
         if inst.state == State::Error {
             inst.state = match s.taken_in {
                 Some(State::Error) | None => State::StepComplete,

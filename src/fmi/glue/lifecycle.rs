@@ -66,6 +66,7 @@ pub unsafe fn instantiate<M: FmuModel>(
                     model,
                     by_vr,
                     last_successful_time: 0.0,
+                    expected_time: None,
                 });
                 let c = Box::into_raw(inst) as Component;
                 registry::INSTANCES.insert(c as *const ());
@@ -129,6 +130,7 @@ pub unsafe fn setup_experiment<M: FmuModel>(
         }
         inst.model.setup_experiment(start_time, stop);
         inst.last_successful_time = start_time;
+        inst.expected_time = None;
         Ok(Status::Ok)
     })
 }
@@ -160,6 +162,7 @@ pub unsafe fn reset<M: FmuModel>(c: Component) -> Status {
         inst.model.reset()?;
         inst.state = State::Instantiated;
         inst.last_successful_time = 0.0;
+        inst.expected_time = None;
         Ok(Status::Ok)
     })
 }
@@ -177,8 +180,19 @@ pub unsafe fn do_step<M: FmuModel>(
                  values and a positive step"
             )));
         }
+        if let Some(expected) = inst.expected_time {
+            // Masters compute communication points in their own arithmetic: allow a rounding
+            // error, but not a gap or an overlap.
+            if (time - expected).abs() > 1e-6 * step + 1e-12 * expected.abs() {
+                return Err(FmuError::new(format!(
+                    "currentCommunicationPoint {time} does not continue the last step, which \
+                     ended at {expected}"
+                )));
+            }
+        }
         inst.model.do_step(time, step, &inst.log)?;
         inst.last_successful_time = time + step;
+        inst.expected_time = Some(time + step);
         Ok(Status::Ok)
     })
 }

@@ -31,6 +31,10 @@ pub struct Instance<M> {
     /// Variable index by value reference, per type (value references are small integers).
     by_vr: [Vec<Option<u16>>; 4],
     last_successful_time: f64,
+    /// Where the next DoStep must start: the end of the last step (None before the first step,
+    /// after a restored FMU state and after a reset: the next step may start anywhere, e.g. at
+    /// the time a restored state was taken).
+    expected_time: Option<f64>,
 }
 
 fn type_index(t: VarType) -> usize {
