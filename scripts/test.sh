@@ -7,6 +7,8 @@ source scripts/setup.sh
 source scripts/torch.sh
 # Ray for the Ray front (python/limbic_ray) and its test.
 source scripts/ray.sh
+# libcosimpy: a third-party FMI master in the tests.
+source scripts/masters.sh
 # Build every member first: the FMU tests package the shared libraries that the two cdylib
 # crates (fmu/, harness/plant-fmu/) produce. The harness's `torch` feature adds
 # `limbic run --backend torch` (libtorch never reaches the FMU: a test checks its ldd).
