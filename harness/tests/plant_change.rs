@@ -138,4 +138,27 @@ fn a_short_change_experiment_runs_and_reports_the_episodes_after_the_change() {
     let t = std::time::Instant::now();
     run_figure(&task, "change", 2, 4, 2, &out).unwrap();
     assert!(t.elapsed().as_secs_f64() < 2.0, "runs were not reused");
+    // A report written before a setting existed (here: without `action_delay`, whose default
+    // is the task's) is still a match; one with another value of it is not.
+    let path = out.join("mb_h6_change/seed0/report.json");
+    let mut r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    r["configuration"]["controller"]
+        .as_object_mut()
+        .unwrap()
+        .remove("action_delay");
+    std::fs::write(&path, serde_json::to_string(&r).unwrap()).unwrap();
+    let plan = limbic_harness::jobs::experiment::plan(&task, "change", 2, 4, &out).unwrap();
+    assert!(
+        plan.iter().all(|p| p.done),
+        "a missing default-valued setting still matches"
+    );
+    r["configuration"]["controller"]["action_delay"] = serde_json::json!(1);
+    std::fs::write(&path, serde_json::to_string(&r).unwrap()).unwrap();
+    let plan = limbic_harness::jobs::experiment::plan(&task, "change", 2, 4, &out).unwrap();
+    assert_eq!(
+        plan.iter().filter(|p| !p.done).count(),
+        1,
+        "another setting does not"
+    );
 }

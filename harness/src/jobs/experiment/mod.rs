@@ -28,25 +28,26 @@ use std::sync::Mutex;
 
 /// The report of a finished run in `dir` if it was made with this configuration: the same
 /// task, seed, episodes, method, plant change, model and controller settings (the emotion's
-/// settings only for the emotion-modulated method: the others never read them).
+/// settings only for the emotion-modulated method: the others never read them; a setting the
+/// report predates counts as its default).
 fn previous_run(dir: &Path, task: &TaskConfig, options: &RunOptions) -> Option<RunReport> {
     let text = std::fs::read_to_string(dir.join("report.json")).ok()?;
     let r: RunReport = serde_json::from_str(&text).ok()?;
-    let relevant = |mut c: serde_json::Value| {
-        if options.method != Method::Emotion {
-            if let Some(o) = c.as_object_mut() {
-                o.remove("emotion");
-            }
-        }
-        c
-    };
+    // Compared as typed settings, so that a report written before a setting existed (which
+    // then had its default) still matches.
+    let mut theirs: limbic::agent::ControllerConfig =
+        serde_json::from_value(r.configuration["controller"].clone()).ok()?;
+    if options.method != Method::Emotion {
+        theirs.emotion = task.controller.emotion.clone();
+    }
+    let dynamics: limbic::dynamics::EnsembleConfig =
+        serde_json::from_value(r.configuration["dynamics"].clone()).ok()?;
     let null = serde_json::Value::Null;
     let same = r.task == task.name
         && r.seed == options.seed
         && r.episodes.len() == options.episodes
-        && relevant(r.configuration["controller"].clone())
-            == relevant(serde_json::to_value(&task.controller).ok()?)
-        && r.configuration["dynamics"] == serde_json::to_value(&task.dynamics).ok()?
+        && theirs == task.controller
+        && dynamics == task.dynamics
         && r.configuration["method"] == serde_json::to_value(options.method).ok()?
         && *r.configuration.get("plant_change").unwrap_or(&null)
             == serde_json::to_value(&options.plant_change).ok()?;
