@@ -213,7 +213,10 @@ impl Agent {
 
 /// The model the planner rolls out and linearises: the f32 planning copy (rebuilt here if a
 /// fit changed the ensemble) or the f64 ensemble itself.
-pub(super) fn planning_dynamics(ensemble: &mut Ensemble, precision: Precision) -> &mut dyn Dynamics {
+pub(super) fn planning_dynamics(
+    ensemble: &mut Ensemble,
+    precision: Precision,
+) -> &mut dyn Dynamics {
     match precision {
         Precision::F32 => ensemble.planning_model(),
         Precision::F64 => ensemble,
