@@ -165,19 +165,8 @@ fn figure(r: &ChangeReport) -> Figure {
     let colours = [BLACK, BLUE, GREEN, ORANGE, RED];
     let e: Vec<f64> = (1..=r.episodes).map(|k| k as f64).collect();
     let at = r.change_episode as f64 - 0.5;
-    let mut ret = Panel::new(
-        &format!(
-            "return per episode (mean ± std); the plant changes at episode {}",
-            r.change_episode
-        ),
-        "episode",
-        "return",
-    );
-    let mut hor = Panel::new(
-        "mean planning horizon per episode (mean over seeds)",
-        "episode",
-        "H",
-    );
+    let mut ret = Panel::new("return per episode (mean ± std)", "episode", "return");
+    let mut hor = Panel::new("mean planning horizon (mean over seeds)", "episode", "H");
     let (mut lo_all, mut hi_all, mut h_max) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
     for (m, c) in r.methods.iter().zip(colours) {
         let lo: Vec<f64> = m
@@ -213,8 +202,13 @@ fn figure(r: &ChangeReport) -> Figure {
         true,
     );
     hor = hor.line("", vec![at, at], vec![0.0, h_max.max(1.0)], RED, true);
+    // The caption (what changed) is in the JSON and the table; the title stays short enough
+    // for the panel.
     Figure::new(
-        &format!("{} — {} ({} seeds)", r.task, r.caption, r.seeds),
+        &format!(
+            "{} — the plant changes at episode {} ({} seeds)",
+            r.task, r.change_episode, r.seeds
+        ),
         1,
     )
     .panel(ret)
