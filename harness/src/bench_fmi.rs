@@ -55,15 +55,17 @@ pub fn run(task: &TaskConfig, quick: bool) -> Result<FmiBench, JobError> {
     let mut t_lib = Vec::with_capacity(rounds);
     let mut t_model = Vec::with_capacity(rounds);
     let mut action = [0.0];
-    let mut time = 0.0;
+    // Each side keeps its own clock: the library checks that every step continues the last.
+    let mut slave_time = 0.0;
+    let mut model_time = 0.0;
     for round in 0..=rounds {
         let t = Instant::now();
         for _ in 0..steps {
             slave.set_real(&obs_vr, &OBS)?;
             slave.set_boolean(&[v::EPISODE_END], &[false])?;
-            slave.do_step(time, 0.05)?;
+            slave.do_step(slave_time, 0.05)?;
             slave.get_real(&[v::ACTION], &mut action)?;
-            time += 0.05;
+            slave_time += 0.05;
         }
         let lib_us = t.elapsed().as_secs_f64() * 1e6 / steps as f64;
         let t = Instant::now();
@@ -72,9 +74,9 @@ pub fn run(task: &TaskConfig, quick: bool) -> Result<FmiBench, JobError> {
                 model.set_real(i as u32, x).map_err(fail)?;
             }
             model.set_boolean(v::EPISODE_END, false).map_err(fail)?;
-            model.do_step(time, 0.05, &log).map_err(fail)?;
+            model.do_step(model_time, 0.05, &log).map_err(fail)?;
             action[0] = std::hint::black_box(model.get_real(v::ACTION));
-            time += 0.05;
+            model_time += 0.05;
         }
         let model_us = t.elapsed().as_secs_f64() * 1e6 / steps as f64;
         if round > 0 {
