@@ -5,19 +5,25 @@
  * every function declared here under its plain FMI 2.0 name. Load it with dlopen() and look the
  * functions up with dlsym(); the *_fn typedefs are their pointer types. Usable from C99 and C++.
  *
- * Variables (value references; see the FMU's modelDescription.xml for the full table):
- *   Real inputs     0..n-1  observation components, in the task's order
- *                   100     reward (read when the parameter external_reward is true)
- *   Boolean input   700     episode_end: this step's observation ends the episode
- *   Real outputs    200..   action components; 300 decision_time [s], 301 emotion, 302 spe,
- *                   303 rpe, 304 episode_return, 305 reward_last, 306 critic_loss, 307 ers,
- *                   308 spe_raw, 309 rpe_raw
- *   Integer outputs 600 horizon_used, 601 iterations, 602 episodes, 603 steps
- *   Parameters      500 method (0 mf, 1 mb, 2 ilqr, 3 emotion), 501 horizon, 502 max_horizon,
- *                   503 seed, 504 ilqr_horizon, 400 exploration_std, 401 emotion_gain, 800 learning,
- *                   801 external_reward; tunable: 402 decision_budget [s] (0 = none),
- *                   505 max_iterations_per_decision (-1 = none); 506 emotion_variant (0 paper,
- *                   1 limbic), 403 ers_gain, 507 action_delay (0 Gauss-Seidel, 1 Jacobi masters)
+ * Variables (value references; see the FMU's modelDescription.xml for the full table). The
+ * task-sized blocks follow the task's dimensions (n observations, m actions):
+ *   Real inputs     0..n-1  observation components, in the task's order: LIMBIC_VR_OBSERVATION(i)
+ *                   n       reward (read when the parameter external_reward is true):
+ *                           LIMBIC_VR_REWARD(n)
+ *   Real outputs    n+1..n+m  action components: LIMBIC_VR_ACTION(n, j)
+ * The controller's own variables sit at fixed references from LIMBIC_VR_FIXED_BASE (10000),
+ * above any task's blocks (a task declares at most 1024 observations and 1024 actions):
+ *   Boolean input   10700   episode_end: this step's observation ends the episode
+ *   Real outputs    10300 decision_time [s], 10301 emotion, 10302 spe, 10303 rpe,
+ *                   10304 episode_return, 10305 reward_last, 10306 critic_loss, 10307 ers,
+ *                   10308 spe_raw, 10309 rpe_raw
+ *   Integer outputs 10600 horizon_used, 10601 iterations, 10602 episodes, 10603 steps
+ *   Parameters      10500 method (0 mf, 1 mb, 2 ilqr, 3 emotion), 10501 horizon, 10502 max_horizon,
+ *                   10503 seed, 10504 ilqr_horizon, 10400 exploration_std, 10401 emotion_gain,
+ *                   10800 learning, 10801 external_reward; tunable: 10402 decision_budget [s]
+ *                   (0 = none), 10505 max_iterations_per_decision (-1 = none);
+ *                   10506 emotion_variant (0 paper, 1 limbic), 10403 ers_gain,
+ *                   10507 action_delay (0 Gauss-Seidel, 1 Jacobi masters)
  *
  * Each fmi2DoStep(t, h) reads the observation set for time t and outputs the action to apply
  * over [t, t + h]: call the controller before the plant in every communication step.
@@ -156,40 +162,43 @@ LIMBIC_FMI2_DECLARE(fmi2Status, fmi2GetStringStatus,
 
 #undef LIMBIC_FMI2_DECLARE
 
+/* Value references of the controller FMU's task-sized blocks (n observations). */
+#define LIMBIC_VR_OBSERVATION(i) ((fmi2ValueReference)(i))
+#define LIMBIC_VR_REWARD(n) ((fmi2ValueReference)(n))
+#define LIMBIC_VR_ACTION(n, j) ((fmi2ValueReference)((n) + 1 + (j)))
+
 /* Value references of the controller FMU's fixed variables. */
 enum {
-    LIMBIC_VR_OBSERVATION = 0,
-    LIMBIC_VR_REWARD = 100,
-    LIMBIC_VR_ACTION = 200,
-    LIMBIC_VR_DECISION_TIME = 300,
-    LIMBIC_VR_EMOTION = 301,
-    LIMBIC_VR_SPE = 302,
-    LIMBIC_VR_RPE = 303,
-    LIMBIC_VR_EPISODE_RETURN = 304,
-    LIMBIC_VR_REWARD_LAST = 305,
-    LIMBIC_VR_CRITIC_LOSS = 306,
-    LIMBIC_VR_ERS = 307,
-    LIMBIC_VR_SPE_RAW = 308,
-    LIMBIC_VR_RPE_RAW = 309,
-    LIMBIC_VR_EXPLORATION_STD = 400,
-    LIMBIC_VR_EMOTION_GAIN = 401,
-    LIMBIC_VR_DECISION_BUDGET = 402,
-    LIMBIC_VR_ERS_GAIN = 403,
-    LIMBIC_VR_METHOD = 500,
-    LIMBIC_VR_HORIZON = 501,
-    LIMBIC_VR_MAX_HORIZON = 502,
-    LIMBIC_VR_SEED = 503,
-    LIMBIC_VR_ILQR_HORIZON = 504,
-    LIMBIC_VR_MAX_ITERATIONS_PER_DECISION = 505,
-    LIMBIC_VR_EMOTION_VARIANT = 506,
-    LIMBIC_VR_ACTION_DELAY = 507,
-    LIMBIC_VR_HORIZON_USED = 600,
-    LIMBIC_VR_ITERATIONS = 601,
-    LIMBIC_VR_EPISODES = 602,
-    LIMBIC_VR_STEPS = 603,
-    LIMBIC_VR_EPISODE_END = 700,
-    LIMBIC_VR_LEARNING = 800,
-    LIMBIC_VR_EXTERNAL_REWARD = 801
+    LIMBIC_VR_FIXED_BASE = 10000,
+    LIMBIC_VR_DECISION_TIME = 10300,
+    LIMBIC_VR_EMOTION = 10301,
+    LIMBIC_VR_SPE = 10302,
+    LIMBIC_VR_RPE = 10303,
+    LIMBIC_VR_EPISODE_RETURN = 10304,
+    LIMBIC_VR_REWARD_LAST = 10305,
+    LIMBIC_VR_CRITIC_LOSS = 10306,
+    LIMBIC_VR_ERS = 10307,
+    LIMBIC_VR_SPE_RAW = 10308,
+    LIMBIC_VR_RPE_RAW = 10309,
+    LIMBIC_VR_EXPLORATION_STD = 10400,
+    LIMBIC_VR_EMOTION_GAIN = 10401,
+    LIMBIC_VR_DECISION_BUDGET = 10402,
+    LIMBIC_VR_ERS_GAIN = 10403,
+    LIMBIC_VR_METHOD = 10500,
+    LIMBIC_VR_HORIZON = 10501,
+    LIMBIC_VR_MAX_HORIZON = 10502,
+    LIMBIC_VR_SEED = 10503,
+    LIMBIC_VR_ILQR_HORIZON = 10504,
+    LIMBIC_VR_MAX_ITERATIONS_PER_DECISION = 10505,
+    LIMBIC_VR_EMOTION_VARIANT = 10506,
+    LIMBIC_VR_ACTION_DELAY = 10507,
+    LIMBIC_VR_HORIZON_USED = 10600,
+    LIMBIC_VR_ITERATIONS = 10601,
+    LIMBIC_VR_EPISODES = 10602,
+    LIMBIC_VR_STEPS = 10603,
+    LIMBIC_VR_EPISODE_END = 10700,
+    LIMBIC_VR_LEARNING = 10800,
+    LIMBIC_VR_EXTERNAL_REWARD = 10801
 };
 
 #ifdef __cplusplus

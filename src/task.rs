@@ -13,6 +13,9 @@ use crate::error::ConfigError;
 use crate::reward::QuadraticReward;
 use serde::{Deserialize, Serialize};
 
+/// The most observation (and action) components a task may declare.
+pub const MAX_COMPONENTS: usize = 1024;
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VariableSpec {
@@ -92,8 +95,8 @@ impl TaskConfig {
         }
         check.in_range("control_dt", self.control_dt, 1e-6, 10.0)?;
         check.count("episode_steps", self.episode_steps, 1, 1_000_000)?;
-        check.count("observation", self.observation.len(), 1, 1024)?;
-        check.count("action", self.action.len(), 1, 1024)?;
+        check.count("observation", self.observation.len(), 1, MAX_COMPONENTS)?;
+        check.count("action", self.action.len(), 1, MAX_COMPONENTS)?;
         for (i, a) in self.action.iter().enumerate() {
             let c = check.section(&format!("action[{i}]"));
             c.all_finite("min", &[a.min])?;

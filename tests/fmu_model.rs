@@ -20,7 +20,7 @@ fn drive(m: &mut ControllerFmu, x: &mut Vec<f64>, t0: usize, n: usize) -> Vec<u6
         }
         m.set_boolean(v::EPISODE_END, end).unwrap();
         m.do_step(0.0, 0.05, &log).unwrap();
-        let u = m.get_real(v::ACTION);
+        let u = m.get_real(v::Layout::new(5, 1).action(0));
         bits.push(u.to_bits());
         *x = if end {
             vec![0.0, 0.0, 0.0, -1.0, 0.0]

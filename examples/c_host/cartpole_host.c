@@ -247,8 +247,10 @@ int main(int argc, char **argv) {
     CHECK(api.exit_init(c));
 
     {
-        const fmi2ValueReference obs_vr[5] = {0, 1, 2, 3, 4};
-        const fmi2ValueReference act_vr = LIMBIC_VR_ACTION, end_vr = LIMBIC_VR_EPISODE_END;
+        const fmi2ValueReference obs_vr[5] = {
+            LIMBIC_VR_OBSERVATION(0), LIMBIC_VR_OBSERVATION(1), LIMBIC_VR_OBSERVATION(2),
+            LIMBIC_VR_OBSERVATION(3), LIMBIC_VR_OBSERVATION(4)};
+        const fmi2ValueReference act_vr = LIMBIC_VR_ACTION(5, 0), end_vr = LIMBIC_VR_EPISODE_END;
         const fmi2ValueReference ret_vr = LIMBIC_VR_EPISODE_RETURN;
         const fmi2ValueReference h_vr = LIMBIC_VR_HORIZON_USED;
         for (int e = 0; e < episodes; e++) {
@@ -293,8 +295,10 @@ int main(int argc, char **argv) {
         CHECK(api.exit_init(c2));
         CHECK(api.deserialize(c2, bytes, size, &state2));
         CHECK(api.set_state(c2, state2));
-        const fmi2ValueReference obs_vr[5] = {0, 1, 2, 3, 4};
-        const fmi2ValueReference act_vr = LIMBIC_VR_ACTION, end_vr = LIMBIC_VR_EPISODE_END;
+        const fmi2ValueReference obs_vr[5] = {
+            LIMBIC_VR_OBSERVATION(0), LIMBIC_VR_OBSERVATION(1), LIMBIC_VR_OBSERVATION(2),
+            LIMBIC_VR_OBSERVATION(3), LIMBIC_VR_OBSERVATION(4)};
+        const fmi2ValueReference act_vr = LIMBIC_VR_ACTION(5, 0), end_vr = LIMBIC_VR_EPISODE_END;
         const fmi2Real obs[5] = {0.1, 0.0, 0.5, -0.9, 0.43};
         const fmi2Boolean go_on = fmi2False;
         fmi2Real u1 = 0.0, u2 = 0.0;

@@ -50,7 +50,9 @@ pub fn run(task: &TaskConfig, quick: bool) -> Result<FmiBench, JobError> {
     model.set_boolean(v::LEARNING, false).map_err(fail)?;
     model.exit_initialization(&log).map_err(fail)?;
 
-    let obs_vr: Vec<u32> = (0..5).collect();
+    let layout = v::Layout::of(task);
+    let obs_vr: Vec<u32> = (0..OBS.len()).map(|i| layout.observation(i)).collect();
+    let action_vr = layout.action(0);
     let (rounds, steps) = if quick { (15, 100) } else { (41, 400) };
     let mut t_lib = Vec::with_capacity(rounds);
     let mut t_model = Vec::with_capacity(rounds);
@@ -64,18 +66,18 @@ pub fn run(task: &TaskConfig, quick: bool) -> Result<FmiBench, JobError> {
             slave.set_real(&obs_vr, &OBS)?;
             slave.set_boolean(&[v::EPISODE_END], &[false])?;
             slave.do_step(slave_time, 0.05)?;
-            slave.get_real(&[v::ACTION], &mut action)?;
+            slave.get_real(&[action_vr], &mut action)?;
             slave_time += 0.05;
         }
         let lib_us = t.elapsed().as_secs_f64() * 1e6 / steps as f64;
         let t = Instant::now();
         for _ in 0..steps {
             for (i, &x) in OBS.iter().enumerate() {
-                model.set_real(i as u32, x).map_err(fail)?;
+                model.set_real(layout.observation(i), x).map_err(fail)?;
             }
             model.set_boolean(v::EPISODE_END, false).map_err(fail)?;
             model.do_step(model_time, 0.05, &log).map_err(fail)?;
-            action[0] = std::hint::black_box(model.get_real(v::ACTION));
+            action[0] = std::hint::black_box(model.get_real(action_vr));
             model_time += 0.05;
         }
         let model_us = t.elapsed().as_secs_f64() * 1e6 / steps as f64;
@@ -88,7 +90,7 @@ pub fn run(task: &TaskConfig, quick: bool) -> Result<FmiBench, JobError> {
     let calls = 20_000;
     let t = Instant::now();
     for _ in 0..calls {
-        slave.get_real(&[v::ACTION], &mut action)?;
+        slave.get_real(&[action_vr], &mut action)?;
     }
     let get_real_ns = t.elapsed().as_secs_f64() * 1e9 / calls as f64;
     let _ = std::fs::remove_dir_all(&dir);

@@ -16,12 +16,22 @@ use limbic::task::TaskConfig;
 use limbic::Rng;
 use std::path::Path;
 
-pub const OBSERVATION: u32 = 0;
-pub const TOUCHED_LIMIT: u32 = 100;
-pub const ACTION: u32 = 200;
-pub const RESET: u32 = 300;
-pub const SEED: u32 = 400;
-pub const EPISODES: u32 = 401;
+use limbic::fmu::variables::FIXED_BASE;
+
+/// Observation i at reference i, action j right after the observations (as the controller lays
+/// out its task blocks); the plant's own variables at fixed references above any task's blocks.
+pub fn observation_vr(i: usize) -> u32 {
+    i as u32
+}
+
+pub fn action_vr(task: &TaskConfig, j: usize) -> u32 {
+    (task.observation.len() + j) as u32
+}
+
+pub const TOUCHED_LIMIT: u32 = FIXED_BASE + 100;
+pub const RESET: u32 = FIXED_BASE + 300;
+pub const SEED: u32 = FIXED_BASE + 400;
+pub const EPISODES: u32 = FIXED_BASE + 401;
 
 /// The seed stream of `limbic run` (episode k starts from its k-th draw).
 pub fn episode_seeds(seed: u64) -> Rng {
@@ -30,7 +40,7 @@ pub fn episode_seeds(seed: u64) -> Rng {
 
 /// The GUID of the plant FMU for the task file `task_text`.
 pub fn plant_guid(task_text: &str) -> String {
-    limbic::fmi::description::guid("limbic cart-pole plant fmu layout 1", task_text)
+    limbic::fmi::description::guid("limbic cart-pole plant fmu layout 2", task_text)
 }
 
 /// The plant FMU's variables: the observation as outputs (named as the controller's inputs),
@@ -42,7 +52,7 @@ pub fn plant_variables(task: &TaskConfig) -> Vec<Variable> {
     let mut v = Vec::new();
     for (i, o) in task.observation.iter().enumerate() {
         let name = format!("observation.{}", o.name);
-        let vr = OBSERVATION + i as u32;
+        let vr = observation_vr(i);
         let what = format!("Observed {}", o.description);
         v.push(
             Variable::new(name, vr, Real, (Output, Discrete), what)
@@ -61,7 +71,7 @@ pub fn plant_variables(task: &TaskConfig) -> Vec<Variable> {
     for (j, a) in task.action.iter().enumerate() {
         let name = format!("action.{}", a.name);
         let what = format!("{} in [{}, {}] (clamped)", a.description, a.min, a.max);
-        let vr = ACTION + j as u32;
+        let vr = action_vr(task, j);
         v.push(
             Variable::new(name, vr, Real, (Input, Continuous), what)
                 .unit(a.unit.as_deref())
@@ -161,7 +171,7 @@ impl FmuModel for CartPolePlantFmu {
         let (n, m) = (self.observation.len() as u32, self.action.len() as u32);
         match vr {
             v if v < n => self.observation[v as usize],
-            v if (ACTION..ACTION + m).contains(&v) => self.action[(v - ACTION) as usize],
+            v if v < n + m => self.action[(v - n) as usize],
             _ => f64::NAN,
         }
     }
@@ -183,7 +193,15 @@ impl FmuModel for CartPolePlantFmu {
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmuError> {
-        self.action[(vr - ACTION) as usize] = value;
+        // The FMI layer passes only declared references: the Real inputs are the actions.
+        let n = self.observation.len() as u32;
+        match vr
+            .checked_sub(n)
+            .and_then(|j| self.action.get_mut(j as usize))
+        {
+            Some(a) => *a = value,
+            None => return Err(FmuError::new(format!("Real {vr} cannot be set"))),
+        }
         Ok(())
     }
 

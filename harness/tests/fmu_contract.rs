@@ -296,7 +296,14 @@ fn null_pointers_and_unknown_value_references_are_refused() {
         ),
         (
             "set an output",
-            |s| unsafe { (s.lib.set_real)(s.component, [v::ACTION].as_ptr(), 1, [0.5].as_ptr()) },
+            |s| unsafe {
+                (s.lib.set_real)(
+                    s.component,
+                    [v::Layout::new(5, 1).action(0)].as_ptr(),
+                    1,
+                    [0.5].as_ptr(),
+                )
+            },
             "cannot be set",
         ),
         (
@@ -355,10 +362,11 @@ fn non_finite_inputs_are_refused_and_reset_recovers() {
     let lib = library(&fmu);
     let mut s = slave(&lib, &fmu);
     s.initialize(0.0).unwrap();
+    let action_vr = v::Layout::of(&task).action(0);
     let mut x = HANGING.to_vec();
     drive(&mut s, &mut x, 0, 5, 30);
     let mut before = [0.0; 1];
-    s.get_real(&[v::ACTION], &mut before).unwrap();
+    s.get_real(&[action_vr], &mut before).unwrap();
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         s.clear_log();
         let obs = [0.0, 0.0, bad, -1.0, 0.0];
@@ -374,14 +382,14 @@ fn non_finite_inputs_are_refused_and_reset_recovers() {
         // No action was computed from it: the outputs are still the last step's, and no
         // step can be taken until the instance is reset.
         let mut after = [0.0; 1];
-        s.get_real(&[v::ACTION], &mut after).unwrap();
+        s.get_real(&[action_vr], &mut after).unwrap();
         assert_eq!(after[0].to_bits(), before[0].to_bits());
         assert!(s.do_step(0.25, 0.05).is_err());
         s.reset().unwrap();
         s.initialize(0.0).unwrap();
         let mut y = HANGING.to_vec();
         drive(&mut s, &mut y, 0, 3, 30);
-        s.get_real(&[v::ACTION], &mut before).unwrap();
+        s.get_real(&[action_vr], &mut before).unwrap();
         assert!(before[0].is_finite());
     }
 }
@@ -513,9 +521,7 @@ fn the_c_header_declares_what_the_library_exports() {
     let _ = library(&fmu);
     // The header's value references are the FMU's.
     let constants = [
-        ("LIMBIC_VR_OBSERVATION", v::OBSERVATION),
-        ("LIMBIC_VR_REWARD", v::REWARD_IN),
-        ("LIMBIC_VR_ACTION", v::ACTION),
+        ("LIMBIC_VR_FIXED_BASE", v::FIXED_BASE),
         ("LIMBIC_VR_DECISION_TIME", v::DECISION_TIME),
         ("LIMBIC_VR_EMOTION", v::EMOTION),
         ("LIMBIC_VR_SPE", v::SPE),
@@ -546,12 +552,16 @@ fn the_c_header_declares_what_the_library_exports() {
         ("LIMBIC_VR_LEARNING", v::LEARNING),
         ("LIMBIC_VR_EXTERNAL_REWARD", v::EXTERNAL_REWARD),
     ];
-    let in_header = header.matches("LIMBIC_VR_").count();
+    let in_header = header
+        .lines()
+        .filter(|l| l.trim().starts_with("LIMBIC_VR_") && l.contains(" = "))
+        .count();
     assert_eq!(
         in_header,
         constants.len(),
         "every LIMBIC_VR_ constant is checked"
     );
+    header_layout_macros_match(&header);
     for (name, value) in constants {
         let line = header
             .lines()
@@ -567,4 +577,55 @@ fn the_c_header_declares_what_the_library_exports() {
             .unwrap();
         assert_eq!(n, value, "{name}");
     }
+}
+
+/// The header's macros for the task-sized blocks give the references the FMU lays out: a C
+/// program evaluates them for a few task sizes.
+fn header_layout_macros_match(_header: &str) {
+    let dir = std::env::temp_dir().join(format!("limbic-header-layout-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let source = dir.join("layout.c");
+    std::fs::write(
+        &source,
+        r#"#include <stdio.h>
+#include "limbic_fmi2.h"
+int main(void) {
+    const int sizes[3][2] = {{5, 1}, {21, 6}, {1024, 1024}};
+    for (int k = 0; k < 3; k++) {
+        int n = sizes[k][0], m = sizes[k][1];
+        printf("%u %u %u %u\n", (unsigned)LIMBIC_VR_OBSERVATION(n - 1), (unsigned)LIMBIC_VR_REWARD(n),
+               (unsigned)LIMBIC_VR_ACTION(n, 0), (unsigned)LIMBIC_VR_ACTION(n, m - 1));
+    }
+    return 0;
+}
+"#,
+    )
+    .unwrap();
+    let include = concat!(env!("CARGO_MANIFEST_DIR"), "/../include");
+    let exe = dir.join("layout");
+    let built = std::process::Command::new("gcc")
+        .args(["-std=c99", "-Wall", "-Werror", "-I", include, "-o"])
+        .arg(&exe)
+        .arg(&source)
+        .status()
+        .unwrap();
+    assert!(built.success());
+    let out = std::process::Command::new(&exe).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    let expected: String = [(5, 1), (21, 6), (1024, 1024)]
+        .iter()
+        .map(|&(n, m)| {
+            let l = v::Layout::new(n, m);
+            format!(
+                "{} {} {} {}\n",
+                l.observation(n - 1),
+                l.reward(),
+                l.action(0),
+                l.action(m - 1)
+            )
+        })
+        .collect();
+    assert_eq!(text, expected);
+    assert!(v::Layout::new(1024, 1024).end() <= v::FIXED_BASE);
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -8,7 +8,6 @@ mod common;
 use common::*;
 use limbic::fmi::description::check_variables;
 use limbic::fmi::{Causality, VarType, Variability, Variable};
-use limbic::fmu::variables as v;
 use limbic_harness::fmu_build::{build_plant_fmu, locate_library, PLANT_LIBRARY};
 use limbic_harness::master::{archive, Fmi2Library, Slave};
 use std::path::PathBuf;
@@ -179,7 +178,6 @@ fn other_step_sizes_and_discontinuous_steps_are_refused() {
         s.do_step(t, 0.05).unwrap();
         t = (t + 0.05) * (1.0 + 1e-15);
     }
-    let _ = v::ACTION;
 }
 
 #[test]
@@ -204,4 +202,49 @@ fn shared_value_references_and_names_are_caught() {
     check_variables(&limbic_harness::plant_fmu::plant_variables(&task)).unwrap();
     let jaco = limbic_harness::tasks::load("jaco").unwrap();
     check_variables(&limbic::fmu::variables::controller_variables(&jaco)).unwrap();
+}
+
+#[test]
+fn value_references_follow_the_task_dimensions_and_never_collide() {
+    use limbic::fmu::variables::{controller_variables, Layout, FIXED_BASE, REWARD_OUT};
+    // Before the layout followed the dimensions, the 101st observation took the reward's
+    // reference: a task with 300 observations and 3 actions has unique references now.
+    let mut task = small_task();
+    let first_obs = task.observation[0].clone();
+    task.observation = (0..300)
+        .map(|i| {
+            let mut o = first_obs.clone();
+            o.name = format!("o{i}");
+            o
+        })
+        .collect();
+    let first_action = task.action[0].clone();
+    task.action = (0..3)
+        .map(|j| {
+            let mut a = first_action.clone();
+            a.name = format!("a{j}");
+            a
+        })
+        .collect();
+    let vars = controller_variables(&task);
+    check_variables(&vars).unwrap();
+    let vr = |name: &str| {
+        vars.iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("{name}"))
+            .value_reference
+    };
+    let layout = Layout::of(&task);
+    assert_eq!(vr("observation.o299"), 299);
+    assert_eq!(vr("reward"), 300);
+    assert_eq!(vr("action.a0"), layout.action(0));
+    assert_eq!(vr("action.a2"), 303);
+    assert_eq!(vr("reward_last"), REWARD_OUT);
+    assert!(vars
+        .iter()
+        .filter(|v| !v.name.starts_with("observation.") && !v.name.starts_with("action."))
+        .filter(|v| v.name != "reward")
+        .all(|v| v.value_reference >= FIXED_BASE));
+    let plant = limbic_harness::plant_fmu::plant_variables(&task);
+    check_variables(&plant).unwrap();
 }

@@ -32,7 +32,7 @@ pub const WEIGHTS_FILE: &str = "weights.json";
 
 /// The GUID of a controller FMU for the task file `task_text`.
 pub fn guid(task_text: &str) -> String {
-    crate::fmi::description::guid("limbic controller fmu layout 1", task_text)
+    crate::fmi::description::guid("limbic controller fmu layout 2", task_text)
 }
 
 /// What the last step produced.
@@ -276,13 +276,11 @@ impl FmuModel for ControllerFmu {
     }
 
     fn get_real(&self, vr: u32) -> f64 {
-        let (n, m) = (self.observation.len() as u32, self.out.action.len() as u32);
+        let layout = Layout::new(self.observation.len(), self.out.action.len());
         match vr {
-            v if (OBSERVATION..OBSERVATION + n).contains(&v) => {
-                self.observation[(v - OBSERVATION) as usize]
-            }
-            v if (ACTION..ACTION + m).contains(&v) => self.out.action[(v - ACTION) as usize],
-            REWARD_IN => self.reward_in,
+            v if v < layout.reward() => self.observation[v as usize],
+            v if v == layout.reward() => self.reward_in,
+            v if v < layout.end() => self.out.action[(v - layout.action(0)) as usize],
             DECISION_TIME => self.out.decision_time,
             EMOTION => self.out.emotion,
             SPE => self.out.spe,
@@ -329,12 +327,10 @@ impl FmuModel for ControllerFmu {
     }
 
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmuError> {
-        let n = self.observation.len() as u32;
+        let layout = Layout::new(self.observation.len(), self.out.action.len());
         match vr {
-            v if (OBSERVATION..OBSERVATION + n).contains(&v) => {
-                self.observation[(v - OBSERVATION) as usize] = value
-            }
-            REWARD_IN => self.reward_in = value,
+            v if v < layout.reward() => self.observation[v as usize] = value,
+            v if v == layout.reward() => self.reward_in = value,
             EXPLORATION_STD => self.params.exploration_std = value,
             EMOTION_GAIN => self.params.emotion_gain = value,
             DECISION_BUDGET => self.params.decision_budget = value,

@@ -1,43 +1,83 @@
-//! The controller FMU's variables, made from the task configuration: the observation and the
-//! action components by name, then the controller's signals and parameters. Value references
-//! are fixed per role (observations from 0, actions from 200, ...) so that a master that knows
-//! one task's layout knows them all.
+//! The controller FMU's variables, made from the task configuration. The task-sized blocks are
+//! laid out from the task's dimensions, one after the other from 0 (see [`Layout`]); the
+//! controller's own signals and parameters sit at fixed references above any task's blocks, so
+//! that a master that knows them for one task knows them for all, and no task can collide with
+//! them (the description generator checks that every reference is unique).
 
 use crate::fmi::{Causality, VarType, Variability, Variable};
-use crate::task::TaskConfig;
+use crate::task::{TaskConfig, MAX_COMPONENTS};
 
-pub const OBSERVATION: u32 = 0;
-pub const REWARD_IN: u32 = 100;
-pub const ACTION: u32 = 200;
-pub const DECISION_TIME: u32 = 300;
-pub const EMOTION: u32 = 301;
-pub const SPE: u32 = 302;
-pub const RPE: u32 = 303;
-pub const EPISODE_RETURN: u32 = 304;
-pub const REWARD_OUT: u32 = 305;
-pub const CRITIC_LOSS: u32 = 306;
-pub const ERS: u32 = 307;
-pub const SPE_RAW: u32 = 308;
-pub const RPE_RAW: u32 = 309;
-pub const EXPLORATION_STD: u32 = 400;
-pub const EMOTION_GAIN: u32 = 401;
-pub const DECISION_BUDGET: u32 = 402;
-pub const ERS_GAIN: u32 = 403;
-pub const METHOD: u32 = 500;
-pub const HORIZON: u32 = 501;
-pub const MAX_HORIZON: u32 = 502;
-pub const SEED: u32 = 503;
-pub const ILQR_HORIZON: u32 = 504;
-pub const MAX_ITERATIONS: u32 = 505;
-pub const EMOTION_VARIANT: u32 = 506;
-pub const ACTION_DELAY: u32 = 507;
-pub const HORIZON_USED: u32 = 600;
-pub const ITERATIONS: u32 = 601;
-pub const EPISODES: u32 = 602;
-pub const STEPS: u32 = 603;
-pub const EPISODE_END: u32 = 700;
-pub const LEARNING: u32 = 800;
-pub const EXTERNAL_REWARD: u32 = 801;
+/// Where the task-sized blocks lie: observation i at i, the reward input after the observations,
+/// action j after the reward.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layout {
+    pub observations: u32,
+    pub actions: u32,
+}
+
+impl Layout {
+    pub fn of(task: &TaskConfig) -> Self {
+        Self::new(task.observation.len(), task.action.len())
+    }
+
+    pub fn new(observations: usize, actions: usize) -> Self {
+        Self {
+            observations: observations as u32,
+            actions: actions as u32,
+        }
+    }
+
+    pub fn observation(&self, i: usize) -> u32 {
+        i as u32
+    }
+
+    pub fn reward(&self) -> u32 {
+        self.observations
+    }
+
+    pub fn action(&self, j: usize) -> u32 {
+        self.observations + 1 + j as u32
+    }
+
+    /// One past the last task-sized reference.
+    pub fn end(&self) -> u32 {
+        self.observations + 1 + self.actions
+    }
+}
+
+/// The controller's fixed references start here: above the largest blocks a task may declare.
+pub const FIXED_BASE: u32 = 10_000;
+const _: () = assert!(2 * MAX_COMPONENTS as u32 + 1 <= FIXED_BASE);
+
+pub const DECISION_TIME: u32 = FIXED_BASE + 300;
+pub const EMOTION: u32 = FIXED_BASE + 301;
+pub const SPE: u32 = FIXED_BASE + 302;
+pub const RPE: u32 = FIXED_BASE + 303;
+pub const EPISODE_RETURN: u32 = FIXED_BASE + 304;
+pub const REWARD_OUT: u32 = FIXED_BASE + 305;
+pub const CRITIC_LOSS: u32 = FIXED_BASE + 306;
+pub const ERS: u32 = FIXED_BASE + 307;
+pub const SPE_RAW: u32 = FIXED_BASE + 308;
+pub const RPE_RAW: u32 = FIXED_BASE + 309;
+pub const EXPLORATION_STD: u32 = FIXED_BASE + 400;
+pub const EMOTION_GAIN: u32 = FIXED_BASE + 401;
+pub const DECISION_BUDGET: u32 = FIXED_BASE + 402;
+pub const ERS_GAIN: u32 = FIXED_BASE + 403;
+pub const METHOD: u32 = FIXED_BASE + 500;
+pub const HORIZON: u32 = FIXED_BASE + 501;
+pub const MAX_HORIZON: u32 = FIXED_BASE + 502;
+pub const SEED: u32 = FIXED_BASE + 503;
+pub const ILQR_HORIZON: u32 = FIXED_BASE + 504;
+pub const MAX_ITERATIONS: u32 = FIXED_BASE + 505;
+pub const EMOTION_VARIANT: u32 = FIXED_BASE + 506;
+pub const ACTION_DELAY: u32 = FIXED_BASE + 507;
+pub const HORIZON_USED: u32 = FIXED_BASE + 600;
+pub const ITERATIONS: u32 = FIXED_BASE + 601;
+pub const EPISODES: u32 = FIXED_BASE + 602;
+pub const STEPS: u32 = FIXED_BASE + 603;
+pub const EPISODE_END: u32 = FIXED_BASE + 700;
+pub const LEARNING: u32 = FIXED_BASE + 800;
+pub const EXTERNAL_REWARD: u32 = FIXED_BASE + 801;
 
 /// `method`'s codes.
 pub const METHODS: [&str; 4] = ["mf", "mb", "ilqr", "emotion"];
@@ -56,12 +96,13 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
     use VarType::*;
     use Variability::*;
     let c = &task.controller;
+    let layout = Layout::of(task);
     let mut b = Vec::new();
     for (i, v) in task.observation.iter().enumerate() {
         b.push(
             Variable::new(
                 format!("observation.{}", v.name),
-                OBSERVATION + i as u32,
+                layout.observation(i),
                 Real,
                 (Input, Continuous),
                 format!("Observed {} (set before each fmi2DoStep)", v.description),
@@ -71,7 +112,7 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
     }
     b.push(Variable::new(
         "reward",
-        REWARD_IN,
+        layout.reward(),
         Real,
         (Input, Continuous),
         "Reward of the transition into this step's observation; read only when \
@@ -93,7 +134,7 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
         b.push(
             Variable::new(
                 format!("action.{}", a.name),
-                ACTION + j as u32,
+                layout.action(j),
                 Real,
                 (Output, Discrete),
                 format!(

@@ -76,8 +76,8 @@ pub fn run_coupled(
     pl.initialize(0.0)?;
     let (obs_vr, act_vr) = crate::fmu_build::controller_ports(task);
     let (d, m) = (task.state_dim(), task.action_dim());
-    let plant_obs: Vec<u32> = (0..d as u32).map(|i| plant_fmu::OBSERVATION + i).collect();
-    let plant_act: Vec<u32> = (0..m as u32).map(|j| plant_fmu::ACTION + j).collect();
+    let plant_obs: Vec<u32> = (0..d).map(plant_fmu::observation_vr).collect();
+    let plant_act: Vec<u32> = (0..m).map(|j| plant_fmu::action_vr(task, j)).collect();
     let h = task.control_dt;
     let mut judge = SolvedJudge::from_task(task)?;
     let (mut t, mut obs, mut next, mut u, mut touched) =

@@ -65,7 +65,13 @@ pub fn drive(
         let mut out = [0.0; 5];
         slave
             .get_real(
-                &[v::ACTION, v::EMOTION, v::SPE, v::EPISODE_RETURN, v::RPE],
+                &[
+                    v::Layout::new(5, 1).action(0),
+                    v::EMOTION,
+                    v::SPE,
+                    v::EPISODE_RETURN,
+                    v::RPE,
+                ],
                 &mut out,
             )
             .unwrap();
