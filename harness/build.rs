@@ -20,6 +20,20 @@ fn main() {
         .warnings_into_errors(true)
         .compile("limbic_fmi_logger");
 
+    // The Bullet shim only with the `bullet` feature (on by default; off for the plant FMU,
+    // which simulates the cart-pole and must need nothing but the C runtime).
+    if std::env::var_os("CARGO_FEATURE_BULLET").is_some() {
+        build_bullet_shim();
+    }
+
+    // With the `torch` feature: tch sets no rpath; write libtorch's folder into ours.
+    println!("cargo:rerun-if-env-changed=DEP_TCH_LIBTORCH_LIB");
+    if let Ok(lib) = std::env::var("DEP_TCH_LIBTORCH_LIB") {
+        println!("cargo:rustc-link-arg=-Wl,-rpath,{lib}");
+    }
+}
+
+fn build_bullet_shim() {
     println!("cargo:rerun-if-changed=csrc/jaco_bullet.cpp");
     println!("cargo:rerun-if-changed=csrc/jaco_bullet.h");
     let include = std::env::var("LIMBIC_BULLET_INCLUDE").unwrap_or(BULLET_INCLUDE.to_string());
@@ -47,11 +61,5 @@ fn main() {
         .compile("limbic_jaco_bullet");
     for lib in BULLET_LIBS {
         println!("cargo:rustc-link-lib=dylib={lib}");
-    }
-
-    // With the `torch` feature: tch sets no rpath; write libtorch's folder into ours.
-    println!("cargo:rerun-if-env-changed=DEP_TCH_LIBTORCH_LIB");
-    if let Ok(lib) = std::env::var("DEP_TCH_LIBTORCH_LIB") {
-        println!("cargo:rustc-link-arg=-Wl,-rpath,{lib}");
     }
 }

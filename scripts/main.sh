@@ -10,4 +10,6 @@ cd "$(dirname "$0")/.."
 source scripts/setup.sh
 # The default members: everything but the torch backend, which needs libtorch (test.sh).
 cargo build --release
+# The FMU's libraries linked against glibc 2.17, so the packaged FMU loads on older systems.
+source scripts/portable.sh
 target/release/limbic run --task cartpole --episodes 20 --seed 0 --out results/run "$@"

@@ -13,4 +13,7 @@ source scripts/masters.sh
 # crates (fmu/, harness/plant-fmu/) produce. The harness's `torch` feature adds
 # `limbic run --backend torch` (libtorch never reaches the FMU: a test checks its ldd).
 cargo build --release --workspace --features limbic-harness/torch
+# The libraries the FMUs ship, linked against glibc 2.17 (cargo-zigbuild); the FMU tests package
+# them and check their symbol versions.
+source scripts/portable.sh
 cargo test --release --workspace --features limbic-harness/torch

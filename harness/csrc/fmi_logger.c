@@ -5,8 +5,17 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-void limbic_master_log_sink(void *env, const char *instance, int status, const char *category,
-                            const char *message);
+/* The componentEnvironment is the master's LogSink, whose first field is the function that
+ * takes the finished text (harness/src/master/slave.rs). */
+typedef void (*limbic_master_sink_fn)(void *env, const char *instance, int status,
+                                      const char *category, const char *message);
+
+static void limbic_master_log_sink(void *env, const char *instance, int status,
+                                   const char *category, const char *message) {
+    if (env) {
+        (*(limbic_master_sink_fn *)env)(env, instance, status, category, message);
+    }
+}
 
 void limbic_master_logger(void *env, const char *instance, int status, const char *category,
                           const char *message, ...) {

@@ -365,6 +365,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 },
         } => {
             let task = tasks::load_with(&task, &set)?;
+            let given_library = library.is_some();
             let library = match library {
                 Some(l) => l,
                 None => crate::fmu_build::locate_library(crate::fmu_build::CONTROLLER_LIBRARY)
@@ -396,7 +397,12 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             println!("wrote {}", path.display());
             // The plant FMU wraps the rapier cart-pole; the Bullet arm runs in the harness.
             if task.plant.get("engine").and_then(|e| e.as_str()) == Some("rapier2d-f64") {
-                let plant_library = library.with_file_name(crate::fmu_build::PLANT_LIBRARY);
+                let plant_library = if given_library {
+                    library.with_file_name(crate::fmu_build::PLANT_LIBRARY)
+                } else {
+                    crate::fmu_build::locate_library(crate::fmu_build::PLANT_LIBRARY)
+                        .map_err(|e| JobError::Fmu(e.to_string()))?
+                };
                 let path = crate::fmu_build::build_plant_fmu(&task, &plant_library, &out)
                     .map_err(fmu_err)?;
                 println!("wrote {}", path.display());

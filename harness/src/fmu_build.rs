@@ -44,7 +44,14 @@ pub const CONTROLLER_LIBRARY: &str = "liblimbic_fmu.so";
 /// The cart-pole plant library's file name as cargo builds it.
 pub const PLANT_LIBRARY: &str = "liblimbic_plant_fmu.so";
 
-/// Find `name` next to the running executable, or one folder up (tests run from `deps/`).
+/// Where `scripts/portable.sh` builds the libraries against glibc 2.17 (cargo-zigbuild), beside
+/// the native build: `target/<this>/release/` next to `target/release/`.
+pub const PORTABLE_TARGET: &str = "x86_64-unknown-linux-gnu";
+
+/// Find `name` next to the running executable, or one folder up (tests run from `deps/`). The
+/// portable build of the same profile is preferred when it is at least as new as the native one
+/// (so an FMU is portable after `scripts/portable.sh`, and a later native rebuild of changed
+/// code is never shadowed by a stale portable library).
 pub fn locate_library(name: &'static str) -> Result<PathBuf, BuildError> {
     let exe = std::env::current_exe().unwrap_or_default();
     let mut dir = exe.parent().map(Path::to_path_buf);
@@ -52,7 +59,11 @@ pub fn locate_library(name: &'static str) -> Result<PathBuf, BuildError> {
         let Some(d) = dir else { break };
         let candidate = d.join(name);
         if candidate.is_file() {
-            return Ok(candidate);
+            let portable = portable_sibling(&d, name);
+            return Ok(match portable {
+                Some(p) if modified(&p) >= modified(&candidate) => p,
+                _ => candidate,
+            });
         }
         dir = d.parent().map(Path::to_path_buf);
     }
@@ -60,6 +71,26 @@ pub fn locate_library(name: &'static str) -> Result<PathBuf, BuildError> {
         name,
         exe: exe.display().to_string(),
     })
+}
+
+/// `target/release/` (or its `deps/`, where tests run) →
+/// `target/x86_64-unknown-linux-gnu/release/<name>`, when it exists.
+fn portable_sibling(dir: &Path, name: &str) -> Option<PathBuf> {
+    let profile_dir = if dir.file_name()? == "deps" {
+        dir.parent()?
+    } else {
+        dir
+    };
+    let p = profile_dir
+        .parent()?
+        .join(PORTABLE_TARGET)
+        .join(profile_dir.file_name()?)
+        .join(name);
+    p.is_file().then_some(p)
+}
+
+fn modified(p: &Path) -> Option<std::time::SystemTime> {
+    std::fs::metadata(p).and_then(|m| m.modified()).ok()
 }
 
 /// `limbic_<task>`.

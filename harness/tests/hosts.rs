@@ -22,7 +22,7 @@ fn fmus(task: &TaskConfig, name: &str) -> (PathBuf, PathBuf) {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&dir);
     let controller = locate_library(CONTROLLER_LIBRARY).unwrap();
-    let plant = controller.with_file_name(PLANT_LIBRARY);
+    let plant = locate_library(PLANT_LIBRARY).unwrap();
     assert!(
         plant.exists(),
         "{} is missing: build the workspace first (scripts/test.sh does)",

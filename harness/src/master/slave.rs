@@ -31,12 +31,19 @@ pub struct LogLine {
     pub message: String,
 }
 
-/// Where the logger callback puts messages (the instance's componentEnvironment).
-#[derive(Debug, Default)]
+/// Where the logger callback puts messages: the instance's componentEnvironment. `deliver` comes
+/// first: the C shim reads it at
+/// `env` and calls it with the formatted message, so that no Rust function needs an exported
+/// C name (an exported name would leak out of every shared library that links the harness,
+/// such as the plant FMU's).
+#[repr(C)]
 pub struct LogSink {
+    deliver: SinkFn,
     pub lines: Mutex<Vec<LogLine>>,
     pub echo: bool,
 }
+
+type SinkFn = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char);
 
 extern "C" {
     /// The variadic logger, in `csrc/fmi_logger.c`.
@@ -64,8 +71,7 @@ unsafe fn text(p: *const c_char) -> String {
 ///
 /// `env` is the `LogSink` this module registered as componentEnvironment (or null); the strings
 /// are NUL-terminated or null.
-#[no_mangle]
-pub unsafe extern "C" fn limbic_master_log_sink(
+unsafe extern "C" fn deliver_to_sink(
     env: *mut c_void,
     instance: *const c_char,
     status: c_int,
@@ -116,6 +122,7 @@ impl Slave {
         echo: bool,
     ) -> Result<Slave, SlaveError> {
         let sink = Box::new(LogSink {
+            deliver: deliver_to_sink,
             lines: Mutex::new(Vec::new()),
             echo,
         });

@@ -24,6 +24,7 @@ struct RawArm {
     _private: [u8; 0],
 }
 
+#[cfg(feature = "bullet")]
 extern "C" {
     fn limbic_arm_create(
         links: *const LinkSpec,
@@ -45,6 +46,52 @@ extern "C" {
         rotation: *mut f64,
     ) -> c_int;
 }
+
+/// Without the `bullet` feature (the plant FMU's build: it simulates only the cart-pole and must
+/// need nothing but the C runtime) the shim's entry points refuse: no arm is ever created, so
+/// the other calls are never reached.
+#[cfg(not(feature = "bullet"))]
+mod without_bullet {
+    use super::{LinkSpec, RawArm};
+    use std::ffi::{c_char, c_int};
+
+    pub unsafe fn limbic_arm_create(
+        _links: *const LinkSpec,
+        _n_links: c_int,
+        _gravity: *const f64,
+        _tool: *const f64,
+        _physics_dt: f64,
+        err: *mut c_char,
+        err_len: usize,
+    ) -> *mut RawArm {
+        let msg = b"this build of the harness has no Bullet (feature `bullet` off)\0";
+        let n = msg.len().min(err_len);
+        if n > 0 {
+            // SAFETY: the caller passes a writable buffer of err_len bytes.
+            unsafe { std::ptr::copy_nonoverlapping(msg.as_ptr().cast(), err, n) };
+            unsafe { *err.add(n - 1) = 0 };
+        }
+        std::ptr::null_mut()
+    }
+    pub unsafe fn limbic_arm_free(_arm: *mut RawArm) {}
+    pub unsafe fn limbic_arm_reset(_arm: *mut RawArm, _q: *const f64, _qd: *const f64) -> c_int {
+        -1
+    }
+    pub unsafe fn limbic_arm_step(_arm: *mut RawArm, _t: *const f64, _steps: c_int) -> c_int {
+        -1
+    }
+    pub unsafe fn limbic_arm_read(
+        _arm: *const RawArm,
+        _q: *mut f64,
+        _qd: *mut f64,
+        _ee: *mut f64,
+        _rotation: *mut f64,
+    ) -> c_int {
+        -1
+    }
+}
+#[cfg(not(feature = "bullet"))]
+use without_bullet::*;
 
 #[derive(Debug, thiserror::Error)]
 pub enum BulletError {
