@@ -116,77 +116,83 @@ unsafe fn call(sl: &mut Slave, f: &str, state_bytes: &[u8]) -> c_int {
     let mut i = [0 as c_int; 1];
     let mut s: *const c_char = null();
     let vr_obs = [0u32];
-    match f {
-        "fmi2SetDebugLogging" => (lib.set_debug_logging)(c, 1, 0, null()),
-        "fmi2SetupExperiment" => (lib.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0),
-        "fmi2EnterInitializationMode" => (lib.enter_initialization_mode)(c),
-        "fmi2ExitInitializationMode" => (lib.exit_initialization_mode)(c),
-        "fmi2Terminate" => (lib.terminate)(c),
-        "fmi2Reset" => (lib.reset)(c),
-        "fmi2GetReal" => (lib.get_real)(c, vr_obs.as_ptr(), 1, r.as_mut_ptr()),
-        "fmi2GetInteger" => (lib.get_integer)(c, [v::HORIZON_USED].as_ptr(), 1, i.as_mut_ptr()),
-        "fmi2GetBoolean" => (lib.get_boolean)(c, [v::LEARNING].as_ptr(), 1, i.as_mut_ptr()),
-        "fmi2GetString" => (lib.get_string)(c, null(), 0, null_mut()),
-        "fmi2SetReal" => (lib.set_real)(c, vr_obs.as_ptr(), 1, [0.25].as_ptr()),
-        "fmi2SetInteger" => (lib.set_integer)(c, null(), 0, null()),
-        "fmi2SetBoolean" => (lib.set_boolean)(c, [v::EPISODE_END].as_ptr(), 1, [0].as_ptr()),
-        "fmi2SetString" => (lib.set_string)(c, null(), 0, null()),
-        "fmi2GetFMUstate" | "fmi2FreeFMUstate" => {
-            let mut st: *mut c_void = null_mut();
-            let a = (lib.get_fmu_state)(c, &mut st);
-            if a != OK {
-                return a;
-            }
-            (lib.free_fmu_state)(c, &mut st)
-        }
-        "fmi2SetFMUstate"
-        | "fmi2SerializedFMUstateSize"
-        | "fmi2SerializeFMUstate"
-        | "fmi2DeSerializeFMUstate" => {
-            let mut st: *mut c_void = null_mut();
-            let a = (lib.deserialize_fmu_state)(
-                c,
-                state_bytes.as_ptr() as *const c_char,
-                state_bytes.len(),
-                &mut st,
-            );
-            if a != OK {
-                return a;
-            }
-            let mut size = 0usize;
-            let mut buf = vec![0u8; state_bytes.len()];
-            let b = match f {
-                "fmi2SetFMUstate" => (lib.set_fmu_state)(c, st),
-                "fmi2SerializedFMUstateSize" => (lib.serialized_fmu_state_size)(c, st, &mut size),
-                "fmi2SerializeFMUstate" => {
-                    (lib.serialize_fmu_state)(c, st, buf.as_mut_ptr() as *mut c_char, buf.len())
+    // SAFETY: `c` is the slave's live instance; every array is a live local of the stated length
+    // (or null with length 0), every out-pointer a live local.
+    unsafe {
+        match f {
+            "fmi2SetDebugLogging" => (lib.set_debug_logging)(c, 1, 0, null()),
+            "fmi2SetupExperiment" => (lib.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0),
+            "fmi2EnterInitializationMode" => (lib.enter_initialization_mode)(c),
+            "fmi2ExitInitializationMode" => (lib.exit_initialization_mode)(c),
+            "fmi2Terminate" => (lib.terminate)(c),
+            "fmi2Reset" => (lib.reset)(c),
+            "fmi2GetReal" => (lib.get_real)(c, vr_obs.as_ptr(), 1, r.as_mut_ptr()),
+            "fmi2GetInteger" => (lib.get_integer)(c, [v::HORIZON_USED].as_ptr(), 1, i.as_mut_ptr()),
+            "fmi2GetBoolean" => (lib.get_boolean)(c, [v::LEARNING].as_ptr(), 1, i.as_mut_ptr()),
+            "fmi2GetString" => (lib.get_string)(c, null(), 0, null_mut()),
+            "fmi2SetReal" => (lib.set_real)(c, vr_obs.as_ptr(), 1, [0.25].as_ptr()),
+            "fmi2SetInteger" => (lib.set_integer)(c, null(), 0, null()),
+            "fmi2SetBoolean" => (lib.set_boolean)(c, [v::EPISODE_END].as_ptr(), 1, [0].as_ptr()),
+            "fmi2SetString" => (lib.set_string)(c, null(), 0, null()),
+            "fmi2GetFMUstate" | "fmi2FreeFMUstate" => {
+                let mut st: *mut c_void = null_mut();
+                let a = (lib.get_fmu_state)(c, &mut st);
+                if a != OK {
+                    return a;
                 }
-                _ => OK,
-            };
-            let free = (lib.free_fmu_state)(c, &mut st);
-            if b != OK {
-                b
-            } else {
-                free
+                (lib.free_fmu_state)(c, &mut st)
             }
+            "fmi2SetFMUstate"
+            | "fmi2SerializedFMUstateSize"
+            | "fmi2SerializeFMUstate"
+            | "fmi2DeSerializeFMUstate" => {
+                let mut st: *mut c_void = null_mut();
+                let a = (lib.deserialize_fmu_state)(
+                    c,
+                    state_bytes.as_ptr() as *const c_char,
+                    state_bytes.len(),
+                    &mut st,
+                );
+                if a != OK {
+                    return a;
+                }
+                let mut size = 0usize;
+                let mut buf = vec![0u8; state_bytes.len()];
+                let b = match f {
+                    "fmi2SetFMUstate" => (lib.set_fmu_state)(c, st),
+                    "fmi2SerializedFMUstateSize" => {
+                        (lib.serialized_fmu_state_size)(c, st, &mut size)
+                    }
+                    "fmi2SerializeFMUstate" => {
+                        (lib.serialize_fmu_state)(c, st, buf.as_mut_ptr() as *mut c_char, buf.len())
+                    }
+                    _ => OK,
+                };
+                let free = (lib.free_fmu_state)(c, &mut st);
+                if b != OK {
+                    b
+                } else {
+                    free
+                }
+            }
+            "fmi2GetDirectionalDerivative" => {
+                (lib.get_directional_derivative)(c, null(), 0, null(), 0, null(), null_mut())
+            }
+            "fmi2SetRealInputDerivatives" => {
+                (lib.set_real_input_derivatives)(c, null(), 0, null(), null())
+            }
+            "fmi2GetRealOutputDerivatives" => {
+                (lib.get_real_output_derivatives)(c, null(), 0, null(), null_mut())
+            }
+            "fmi2DoStep" => (lib.do_step)(c, 0.0, 0.05, 1),
+            "fmi2CancelStep" => (lib.cancel_step)(c),
+            "fmi2GetStatus" => (lib.get_status)(c, 0, i.as_mut_ptr()),
+            "fmi2GetRealStatus" => (lib.get_real_status)(c, 2, r.as_mut_ptr()),
+            "fmi2GetIntegerStatus" => (lib.get_integer_status)(c, 0, i.as_mut_ptr()),
+            "fmi2GetBooleanStatus" => (lib.get_boolean_status)(c, 3, i.as_mut_ptr()),
+            "fmi2GetStringStatus" => (lib.get_string_status)(c, 1, &mut s),
+            other => panic!("no call for {other}"),
         }
-        "fmi2GetDirectionalDerivative" => {
-            (lib.get_directional_derivative)(c, null(), 0, null(), 0, null(), null_mut())
-        }
-        "fmi2SetRealInputDerivatives" => {
-            (lib.set_real_input_derivatives)(c, null(), 0, null(), null())
-        }
-        "fmi2GetRealOutputDerivatives" => {
-            (lib.get_real_output_derivatives)(c, null(), 0, null(), null_mut())
-        }
-        "fmi2DoStep" => (lib.do_step)(c, 0.0, 0.05, 1),
-        "fmi2CancelStep" => (lib.cancel_step)(c),
-        "fmi2GetStatus" => (lib.get_status)(c, 0, i.as_mut_ptr()),
-        "fmi2GetRealStatus" => (lib.get_real_status)(c, 2, r.as_mut_ptr()),
-        "fmi2GetIntegerStatus" => (lib.get_integer_status)(c, 0, i.as_mut_ptr()),
-        "fmi2GetBooleanStatus" => (lib.get_boolean_status)(c, 3, i.as_mut_ptr()),
-        "fmi2GetStringStatus" => (lib.get_string_status)(c, 1, &mut s),
-        other => panic!("no call for {other}"),
     }
 }
 
@@ -561,7 +567,7 @@ fn the_c_header_declares_what_the_library_exports() {
         constants.len(),
         "every LIMBIC_VR_ constant is checked"
     );
-    header_layout_macros_match(&header);
+    header_layout_macros_match();
     for (name, value) in constants {
         let line = header
             .lines()
@@ -581,7 +587,7 @@ fn the_c_header_declares_what_the_library_exports() {
 
 /// The header's macros for the task-sized blocks give the references the FMU lays out: a C
 /// program evaluates them for a few task sizes.
-fn header_layout_macros_match(_header: &str) {
+fn header_layout_macros_match() {
     let dir = std::env::temp_dir().join(format!("limbic-header-layout-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let source = dir.join("layout.c");

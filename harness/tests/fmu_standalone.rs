@@ -67,7 +67,11 @@ fn the_libraries_need_only_the_c_runtime_of_glibc_2_17_and_export_only_fmi2() {
             );
         }
         let versions = glibc_versions(&run("objdump", &["-T"], &so));
-        assert!(!versions.is_empty(), "{}: no glibc symbols read", so.display());
+        assert!(
+            !versions.is_empty(),
+            "{}: no glibc symbols read",
+            so.display()
+        );
         let newest = versions.iter().max().copied().unwrap();
         assert!(
             newest <= NEWEST_GLIBC,

@@ -47,7 +47,7 @@ impl Layout {
 
 /// The controller's fixed references start here: above the largest blocks a task may declare.
 pub const FIXED_BASE: u32 = 10_000;
-const _: () = assert!(2 * MAX_COMPONENTS as u32 + 1 <= FIXED_BASE);
+const _: () = assert!((2 * MAX_COMPONENTS as u32) < FIXED_BASE);
 
 pub const DECISION_TIME: u32 = FIXED_BASE + 300;
 pub const EMOTION: u32 = FIXED_BASE + 301;

@@ -57,11 +57,15 @@ extern "C" {
     );
 }
 
+/// # Safety
+///
+/// `p` is null or a NUL-terminated string.
 unsafe fn text(p: *const c_char) -> String {
     if p.is_null() {
         String::new()
     } else {
-        CStr::from_ptr(p).to_string_lossy().into_owned()
+        // SAFETY: non-null and NUL-terminated by the caller's contract.
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
     }
 }
 
@@ -81,16 +85,20 @@ unsafe extern "C" fn deliver_to_sink(
     if env.is_null() {
         return;
     }
-    let sink = &*(env as *const LogSink);
+    // SAFETY: `env` is the boxed LogSink of a live Slave (it outlives its instance).
+    let sink = unsafe { &*(env as *const LogSink) };
+    // SAFETY: the FMU passes NUL-terminated strings or null (FMI 2.0 §2.1.5).
+    let (category, message) = unsafe { (text(category), text(message)) };
     let line = LogLine {
         status,
-        category: text(category),
-        message: text(message),
+        category,
+        message,
     };
     if sink.echo {
         eprintln!(
             "[{}] {} {}: {}",
-            text(instance),
+            // SAFETY: as above.
+            unsafe { text(instance) },
             status,
             line.category,
             line.message
@@ -341,12 +349,14 @@ unsafe extern "C" fn calloc_shim(n: usize, size: usize) -> *mut c_void {
     extern "C" {
         fn calloc(n: usize, size: usize) -> *mut c_void;
     }
-    calloc(n, size)
+    // SAFETY: libc's calloc accepts any sizes (null when it cannot allocate).
+    unsafe { calloc(n, size) }
 }
 
 unsafe extern "C" fn free_shim(p: *mut c_void) {
     extern "C" {
         fn free(p: *mut c_void);
     }
-    free(p)
+    // SAFETY: `p` is null or came from calloc_shim (the FMU frees only what it allocated).
+    unsafe { free(p) }
 }

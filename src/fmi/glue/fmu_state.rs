@@ -22,13 +22,20 @@ fn state_offered<M: FmuModel>(inst: &Instance<M>) -> Result<(), FmuError> {
     }
 }
 
+/// The saved state behind `p`, if the registry knows it (anything else is refused unread).
+///
+/// # Safety
+///
+/// No other reference to the state is live during `'a` (the master does not use one FMU state
+/// in two calls at once; FMI 2.0 §2.1.8).
 unsafe fn saved<'a>(p: FmuStatePtr) -> Result<&'a mut SavedState, FmuError> {
     if !registry::STATES.contains(p as *const ()) {
         return Err(FmuError::new(
             "FMUstate is not a state of this FMU (or freed)",
         ));
     }
-    // SAFETY: `p` is a live state made by `store` (the registry says so).
+    // SAFETY: `p` is a live state made by `store` (the registry says so), and unaliased by the
+    // caller's contract.
     let s = unsafe { &mut *(p as *mut SavedState) };
     if s.magic != STATE_MAGIC {
         return Err(FmuError::new(
@@ -39,21 +46,28 @@ unsafe fn saved<'a>(p: FmuStatePtr) -> Result<&'a mut SavedState, FmuError> {
 }
 
 /// Put `bytes` into `*state`: a new state if it is null, else the master's state reused.
+///
+/// # Safety
+///
+/// `state` is non-null and points to the master's writable `fmi2FMUstate`; as for [`saved`].
 unsafe fn store(
     state: *mut FmuStatePtr,
     bytes: Vec<u8>,
     taken_in: Option<State>,
 ) -> Result<Status, FmuError> {
-    if (*state).is_null() {
+    // SAFETY: `state` is valid for reads and writes by the caller's contract.
+    let slot = unsafe { &mut *state };
+    if slot.is_null() {
         let s = Box::new(SavedState {
             magic: STATE_MAGIC,
             taken_in,
             bytes,
         });
-        *state = Box::into_raw(s) as FmuStatePtr;
-        registry::STATES.insert(*state as *const ());
+        *slot = Box::into_raw(s) as FmuStatePtr;
+        registry::STATES.insert(*slot as *const ());
     } else {
-        let s = saved(*state)?;
+        // SAFETY: as for `saved`, by the caller's contract.
+        let s = unsafe { saved(*slot) }?;
         s.bytes = bytes;
         s.taken_in = taken_in;
     }
@@ -66,7 +80,8 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) 
         if state.is_null() {
             return Err(FmuError::new("FMUstate is a null pointer"));
         }
-        store(state, inst.model.save_state(), Some(inst.state))
+        // SAFETY: `state` is non-null (checked) and the master's writable fmi2FMUstate.
+        unsafe { store(state, inst.model.save_state(), Some(inst.state)) }
     })
 }
 
@@ -75,7 +90,8 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) 
 pub unsafe fn set_fmu_state<M: FmuModel>(c: Component, state: FmuStatePtr) -> Status {
     with::<M>(c, Call::FmuState, |inst| {
         state_offered(inst)?;
-        let s = saved(state)?;
+        // SAFETY: the master does not use this state elsewhere during the call.
+        let s = unsafe { saved(state) }?;
         inst.model.restore_state(&s.bytes, &inst.log)?;
         // A restored state may belong to any time: the next step sets the clock.
         inst.expected_time = None;
@@ -95,14 +111,18 @@ pub unsafe fn free_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr)
         if state.is_null() {
             return Err(FmuError::new("FMUstate is a null pointer"));
         }
-        if (*state).is_null() {
+        // SAFETY: non-null (checked): the master's writable fmi2FMUstate.
+        let slot = unsafe { &mut *state };
+        if slot.is_null() {
             return Ok(Status::Ok);
         }
-        let s = saved(*state)?;
-        registry::STATES.remove(*state as *const ());
+        // SAFETY: the master does not use this state elsewhere during the call.
+        let s = unsafe { saved(*slot) }?;
+        let _ = registry::STATES.remove(*slot as *const (), false);
         s.magic = FREED_MAGIC;
-        drop(Box::from_raw(s as *mut SavedState));
-        *state = std::ptr::null_mut();
+        // SAFETY: made by `Box::into_raw` in `store`, out of the registry now: the last use.
+        drop(unsafe { Box::from_raw(s as *mut SavedState) });
+        *slot = std::ptr::null_mut();
         Ok(Status::Ok)
     })
 }
@@ -114,11 +134,13 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
 ) -> Status {
     with::<M>(c, Call::FmuState, |inst| {
         state_offered(inst)?;
-        let s = saved(state)?;
+        // SAFETY: the master does not use this state elsewhere during the call.
+        let s = unsafe { saved(state) }?;
         if size.is_null() {
             return Err(FmuError::new("size is a null pointer"));
         }
-        *size = s.bytes.len();
+        // SAFETY: non-null (checked): the master's writable size_t.
+        unsafe { size.write(s.bytes.len()) };
         Ok(Status::Ok)
     })
 }
@@ -131,14 +153,16 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
 ) -> Status {
     with::<M>(c, Call::FmuState, |inst| {
         state_offered(inst)?;
-        let s = saved(state)?;
+        // SAFETY: the master does not use this state elsewhere during the call.
+        let s = unsafe { saved(state) }?;
         if size < s.bytes.len() {
             return Err(FmuError::new(format!(
                 "buffer of {size} bytes, the state needs {}",
                 s.bytes.len()
             )));
         }
-        let dst = slice_mut(out as *mut u8, s.bytes.len(), "serializedState")?;
+        // SAFETY: the master's buffer holds `size` ≥ the state's length bytes.
+        let dst = unsafe { slice_mut(out as *mut u8, s.bytes.len(), "serializedState") }?;
         dst.copy_from_slice(&s.bytes);
         Ok(Status::Ok)
     })
@@ -155,8 +179,10 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
         if state.is_null() {
             return Err(FmuError::new("FMUstate is a null pointer"));
         }
-        let src = slice(bytes as *const u8, size, "serializedState")?;
+        // SAFETY: the master's serialised state of `size` bytes.
+        let src = unsafe { slice(bytes as *const u8, size, "serializedState") }?;
         inst.model.check_state(src)?;
-        store(state, src.to_vec(), None)
+        // SAFETY: `state` is non-null (checked) and the master's writable fmi2FMUstate.
+        unsafe { store(state, src.to_vec(), None) }
     })
 }

@@ -23,7 +23,8 @@ pub unsafe fn instantiate<M: FmuModel>(
     if functions.is_null() {
         return std::ptr::null_mut();
     }
-    let callbacks = *functions;
+    // SAFETY: non-null (checked): the master's callback table, read once.
+    let callbacks = unsafe { *functions };
     let result = catch_unwind(AssertUnwindSafe(|| {
         let name_str = unsafe { c_str(name, "instanceName") };
         let log = Logger::new(
@@ -83,13 +84,24 @@ pub unsafe fn instantiate<M: FmuModel>(
 
 /// `fmi2FreeInstance`, allowed in every state (also `Fatal`, where the standard allows nothing:
 /// freeing cannot make an instance worse, and refusing would leak it).
-pub unsafe fn free_instance<M: FmuModel>(c: Component) {
-    let Some(inst) = instance::<M>(c) else {
+pub fn free_instance<M: FmuModel>(c: Component) {
+    // A pointer that is not a live instance, or one that another call still holds, is left
+    // alone (freeing it would be undefined behaviour; the master's error leaks it at worst).
+    let Ok(mut claim) = Claimed::<M>::new(c) else {
         return;
     };
-    registry::INSTANCES.remove(c as *const ());
+    let Some(inst) = claim.instance() else {
+        return;
+    };
     inst.magic = FREED_MAGIC;
-    let boxed = Box::from_raw(inst as *mut Instance<M>);
+    let p = inst as *mut Instance<M>;
+    if registry::INSTANCES.remove(c as *const (), true).is_err() {
+        return;
+    }
+    std::mem::forget(claim);
+    // SAFETY: `p` came from `Box::into_raw` in `instantiate`, is no longer in the registry (no
+    // later call can reach it) and the claim that guarded it is gone: this is the last use.
+    let boxed = unsafe { Box::from_raw(p) };
     let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
 }
 
@@ -101,7 +113,8 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
 ) -> Status {
     with::<M>(c, Call::SetDebugLogging, |inst| {
         let mut names = Vec::with_capacity(n);
-        for &p in slice(categories, n, "categories")? {
+        // SAFETY: the master's array of `n` category names.
+        for &p in unsafe { slice(categories, n, "categories") }? {
             names.push(unsafe { c_str(p, "category") }?.to_string());
         }
         let unknown = inst.log.set(on != FALSE, &names);
@@ -113,7 +126,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     })
 }
 
-pub unsafe fn setup_experiment<M: FmuModel>(
+pub fn setup_experiment<M: FmuModel>(
     c: Component,
     _tolerance_defined: Boolean,
     _tolerance: Real,
@@ -135,14 +148,14 @@ pub unsafe fn setup_experiment<M: FmuModel>(
     })
 }
 
-pub unsafe fn enter_initialization_mode<M: FmuModel>(c: Component) -> Status {
+pub fn enter_initialization_mode<M: FmuModel>(c: Component) -> Status {
     with::<M>(c, Call::EnterInitializationMode, |inst| {
         inst.state = State::InitializationMode;
         Ok(Status::Ok)
     })
 }
 
-pub unsafe fn exit_initialization_mode<M: FmuModel>(c: Component) -> Status {
+pub fn exit_initialization_mode<M: FmuModel>(c: Component) -> Status {
     with::<M>(c, Call::ExitInitializationMode, |inst| {
         inst.model.exit_initialization(&inst.log)?;
         inst.state = State::StepComplete;
@@ -150,14 +163,14 @@ pub unsafe fn exit_initialization_mode<M: FmuModel>(c: Component) -> Status {
     })
 }
 
-pub unsafe fn terminate<M: FmuModel>(c: Component) -> Status {
+pub fn terminate<M: FmuModel>(c: Component) -> Status {
     with::<M>(c, Call::Terminate, |inst| {
         inst.state = State::Terminated;
         Ok(Status::Ok)
     })
 }
 
-pub unsafe fn reset<M: FmuModel>(c: Component) -> Status {
+pub fn reset<M: FmuModel>(c: Component) -> Status {
     with::<M>(c, Call::Reset, |inst| {
         inst.model.reset()?;
         inst.state = State::Instantiated;
@@ -167,7 +180,7 @@ pub unsafe fn reset<M: FmuModel>(c: Component) -> Status {
     })
 }
 
-pub unsafe fn do_step<M: FmuModel>(
+pub fn do_step<M: FmuModel>(
     c: Component,
     time: Real,
     step: Real,

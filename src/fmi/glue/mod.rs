@@ -1,14 +1,15 @@
 //! The FMI 2.0 functions, generic over the model. Each one: checks the instance pointer, runs
 //! inside `catch_unwind` (a panic is logged and becomes `fmi2Fatal`), checks the call against
 //! the state machine, checks every pointer and value reference, then dispatches to the model.
-//! Nothing here is global: all state lives in the instance, so instances on different threads
-//! never share anything.
+//! All state lives in the instance but the registry of live addresses (a short lock per
+//! call), so instances on different threads share nothing else.
 //!
 //! # Safety
 //!
 //! Every function takes its pointers as FMI 2.0 defines them: an instance from
-//! `fmi2Instantiate` (checked by its magic number; null, freed and foreign pointers are
-//! refused), arrays of the stated length, NUL-terminated strings. What a master cannot be
+//! `fmi2Instantiate` (looked up in a registry of live instances before it is read through:
+//! null, freed and foreign pointers are refused, and so is a second call on an instance while
+//! one runs), arrays of the stated length, NUL-terminated strings. What a master cannot be
 //! checked on (an array shorter than it says) is the standard's contract with the master.
 #![allow(clippy::missing_safety_doc)]
 
@@ -63,16 +64,37 @@ impl<M: FmuModel> Instance<M> {
     }
 }
 
-/// The instance behind `c`, if `c` is one (null, foreign and freed pointers are refused by the
-/// registry before anything is read through them; with no instance there is no logger to
-/// tell, so the status says it).
-unsafe fn instance<'a, M>(c: Component) -> Option<&'a mut Instance<M>> {
-    if !registry::INSTANCES.contains(c as *const ()) {
-        return None;
+/// A call's hold on the instance behind `c`: made only when the registry knows `c` as a live
+/// instance that no other call holds (null, foreign and freed pointers are refused before
+/// anything is read through them; with no instance there is no logger to tell, so the status
+/// says it), released when dropped.
+struct Claimed<M> {
+    c: Component,
+    _model: std::marker::PhantomData<M>,
+}
+
+impl<M> Claimed<M> {
+    fn new(c: Component) -> Result<Self, registry::Refused> {
+        registry::INSTANCES.claim(c as *const ())?;
+        Ok(Claimed {
+            c,
+            _model: std::marker::PhantomData,
+        })
     }
-    // SAFETY: `c` is a live instance made by `instantiate` (the registry says so).
-    let inst = unsafe { &mut *(c as *mut Instance<M>) };
-    (inst.magic == INSTANCE_MAGIC).then_some(inst)
+
+    fn instance(&mut self) -> Option<&mut Instance<M>> {
+        // SAFETY: `c` is a live instance made by `instantiate` with this library's model type
+        // (the registry says so), and this claim is the only one on it: no other reference to
+        // it exists until the claim is dropped.
+        let inst = unsafe { &mut *(self.c as *mut Instance<M>) };
+        (inst.magic == INSTANCE_MAGIC).then_some(inst)
+    }
+}
+
+impl<M> Drop for Claimed<M> {
+    fn drop(&mut self) {
+        registry::INSTANCES.release(self.c as *const ());
+    }
 }
 
 fn fail(call: Call, e: FmuError, inst_state: &mut State, log: &Logger) -> Status {
@@ -95,18 +117,22 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// Run `f` on the instance with every check of the module's contract.
-unsafe fn with<M: FmuModel>(
+/// Run `f` on the instance with every check of the module's contract. Safe for any `c`: the
+/// registry decides whether it is an instance, and claims it for the call.
+fn with<M: FmuModel>(
     c: Component,
     call: Call,
     f: impl FnOnce(&mut Instance<M>) -> Result<Status, FmuError>,
 ) -> Status {
-    let Some(inst) = instance::<M>(c) else {
+    let Ok(mut claim) = Claimed::<M>::new(c) else {
+        return Status::Error;
+    };
+    let Some(inst) = claim.instance() else {
         return Status::Error;
     };
     let p: *mut Instance<M> = inst;
     let result = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: `p` is the checked instance; nothing else holds it during the call.
+        // SAFETY: `p` is the claimed instance; nothing else holds it during the call.
         let inst = unsafe { &mut *p };
         if !call.allowed_in(inst.state) {
             let e = FmuError::new(format!("not allowed in state {:?}", inst.state));
@@ -131,33 +157,50 @@ unsafe fn with<M: FmuModel>(
     })
 }
 
-fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], FmuError> {
+/// The master's array of `n` elements at `ptr` (null refused unless `n` is 0).
+///
+/// # Safety
+///
+/// A non-null `ptr` points to `n` initialised elements that stay valid and unchanged for `'a`
+/// (FMI 2.0 §2.1.7: the master's arrays have the stated length).
+unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], FmuError> {
     if n == 0 {
         return Ok(&[]);
     }
     if ptr.is_null() {
         return Err(FmuError::new(format!("{what} is a null pointer")));
     }
-    // SAFETY: the master passes arrays of `n` elements (FMI 2.0 §2.1.7).
+    // SAFETY: non-null, and `n` elements long by the caller's contract.
     Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
 }
 
-fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], FmuError> {
+/// The master's writable array of `n` elements at `ptr`.
+///
+/// # Safety
+///
+/// As for [`slice`], and nothing else reads or writes the array during `'a`.
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], FmuError> {
     if n == 0 {
         return Ok(&mut []);
     }
     if ptr.is_null() {
         return Err(FmuError::new(format!("{what} is a null pointer")));
     }
-    // SAFETY: as for `slice`.
+    // SAFETY: as for `slice`, and exclusive by the caller's contract.
     Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
 }
 
+/// The master's NUL-terminated string at `p`.
+///
+/// # Safety
+///
+/// A non-null `p` points to a NUL-terminated string that stays valid for `'a`.
 unsafe fn c_str<'a>(p: FmiString, what: &str) -> Result<&'a str, FmuError> {
     if p.is_null() {
         return Err(FmuError::new(format!("{what} is a null pointer")));
     }
-    CStr::from_ptr(p)
+    // SAFETY: non-null and NUL-terminated by the caller's contract.
+    unsafe { CStr::from_ptr(p) }
         .to_str()
         .map_err(|_| FmuError::new(format!("{what} is not UTF-8")))
 }

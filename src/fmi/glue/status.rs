@@ -8,25 +8,25 @@ fn unsupported(what: &str) -> Result<Status, FmuError> {
     )))
 }
 
-pub unsafe fn get_directional_derivative<M: FmuModel>(c: Component) -> Status {
+pub fn get_directional_derivative<M: FmuModel>(c: Component) -> Status {
     with::<M>(c, Call::GetDirectionalDerivative, |_| {
         unsupported("fmi2GetDirectionalDerivative (providesDirectionalDerivative=\"false\")")
     })
 }
 
-pub unsafe fn set_real_input_derivatives<M: FmuModel>(c: Component) -> Status {
+pub fn set_real_input_derivatives<M: FmuModel>(c: Component) -> Status {
     with::<M>(c, Call::SetRealInputDerivatives, |_| {
         unsupported("fmi2SetRealInputDerivatives (canInterpolateInputs=\"false\")")
     })
 }
 
-pub unsafe fn get_real_output_derivatives<M: FmuModel>(c: Component) -> Status {
+pub fn get_real_output_derivatives<M: FmuModel>(c: Component) -> Status {
     with::<M>(c, Call::GetRealOutputDerivatives, |_| {
         unsupported("fmi2GetRealOutputDerivatives (maxOutputDerivativeOrder=\"0\")")
     })
 }
 
-pub unsafe fn cancel_step<M: FmuModel>(c: Component) -> Status {
+pub fn cancel_step<M: FmuModel>(c: Component) -> Status {
     with::<M>(c, Call::CancelStep, |_| {
         unsupported("fmi2CancelStep (steps never run asynchronously)")
     })

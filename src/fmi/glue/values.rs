@@ -11,8 +11,10 @@ macro_rules! getter {
             value: *mut $ty,
         ) -> Status {
             with::<M>(c, Call::Get, |inst| {
-                let vrs = slice(vr, n, "vr")?;
-                let out = slice_mut(value, n, "value")?;
+                // SAFETY: the master's arrays of `n` value references and `n` values.
+                let vrs = unsafe { slice(vr, n, "vr") }?;
+                // SAFETY: as above; the value array is the master's to be written.
+                let out = unsafe { slice_mut(value, n, "value") }?;
                 for (o, &$vr) in out.iter_mut().zip(vrs) {
                     inst.variable($vt, $vr)?;
                     let $m = &inst.model;
@@ -42,8 +44,10 @@ pub unsafe fn get_string<M: FmuModel>(
     value: *mut FmiString,
 ) -> Status {
     with::<M>(c, Call::Get, |inst| {
-        let vrs = slice(vr, n, "vr")?;
-        slice_mut(value, n, "value")?;
+        // SAFETY: the master's arrays of `n` value references and `n` values.
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        // SAFETY: as above.
+        unsafe { slice_mut(value, n, "value") }?;
         match vrs.first() {
             Some(&v) => inst.variable(VarType::String, v).map(|_| Status::Ok),
             None => Ok(Status::Ok),
@@ -71,6 +75,10 @@ fn check_range(v: &Variable, value: f64) -> Result<(), FmuError> {
 
 /// Set values one by one after checking them all (variable, type, state, value), so a refused
 /// call changes nothing. `as_real` gives the value's range-checked number (None: no range).
+///
+/// # Safety
+///
+/// `vr` and `value` are the master's arrays of `n` elements (or null, refused).
 #[allow(clippy::too_many_arguments)]
 unsafe fn set_values<M: FmuModel, T: Copy>(
     c: Component,
@@ -83,7 +91,8 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
     set: fn(&mut M, u32, T) -> Result<(), FmuError>,
 ) -> Status {
     with::<M>(c, call, |inst| {
-        let (vrs, vals) = (slice(vr, n, "vr")?, slice(value, n, "value")?);
+        // SAFETY: the master's arrays of `n` elements, by the caller's contract.
+        let (vrs, vals) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
         for (&r, &x) in vrs.iter().zip(vals) {
             let var = inst.settable(ty, r)?;
             if let Some(x) = as_real(x) {
@@ -103,16 +112,19 @@ pub unsafe fn set_real<M: FmuModel>(
     n: usize,
     value: *const Real,
 ) -> Status {
-    set_values::<M, Real>(
-        c,
-        Call::SetReal,
-        VarType::Real,
-        vr,
-        n,
-        value,
-        Some,
-        M::set_real,
-    )
+    // SAFETY: the master's arrays, passed on unchanged.
+    unsafe {
+        set_values::<M, Real>(
+            c,
+            Call::SetReal,
+            VarType::Real,
+            vr,
+            n,
+            value,
+            Some,
+            M::set_real,
+        )
+    }
 }
 
 pub unsafe fn set_integer<M: FmuModel>(
@@ -122,16 +134,19 @@ pub unsafe fn set_integer<M: FmuModel>(
     value: *const Integer,
 ) -> Status {
     let as_real = |x: Integer| Some(x as f64);
-    set_values::<M, Integer>(
-        c,
-        Call::SetOther,
-        VarType::Integer,
-        vr,
-        n,
-        value,
-        as_real,
-        M::set_integer,
-    )
+    // SAFETY: the master's arrays, passed on unchanged.
+    unsafe {
+        set_values::<M, Integer>(
+            c,
+            Call::SetOther,
+            VarType::Integer,
+            vr,
+            n,
+            value,
+            as_real,
+            M::set_integer,
+        )
+    }
 }
 
 pub unsafe fn set_boolean<M: FmuModel>(
@@ -141,16 +156,19 @@ pub unsafe fn set_boolean<M: FmuModel>(
     value: *const Boolean,
 ) -> Status {
     let set = |m: &mut M, r: u32, x: Boolean| m.set_boolean(r, x != FALSE);
-    set_values::<M, Boolean>(
-        c,
-        Call::SetOther,
-        VarType::Boolean,
-        vr,
-        n,
-        value,
-        |_| None,
-        set,
-    )
+    // SAFETY: the master's arrays, passed on unchanged.
+    unsafe {
+        set_values::<M, Boolean>(
+            c,
+            Call::SetOther,
+            VarType::Boolean,
+            vr,
+            n,
+            value,
+            |_| None,
+            set,
+        )
+    }
 }
 
 pub unsafe fn set_string<M: FmuModel>(
@@ -160,8 +178,10 @@ pub unsafe fn set_string<M: FmuModel>(
     value: *const FmiString,
 ) -> Status {
     with::<M>(c, Call::SetOther, |inst| {
-        let vrs = slice(vr, n, "vr")?;
-        slice(value, n, "value")?;
+        // SAFETY: the master's arrays of `n` value references and `n` values.
+        let vrs = unsafe { slice(vr, n, "vr") }?;
+        // SAFETY: as above.
+        unsafe { slice(value, n, "value") }?;
         match vrs.first() {
             Some(&v) => inst.settable(VarType::String, v).map(|_| Status::Ok),
             None => Ok(Status::Ok),
