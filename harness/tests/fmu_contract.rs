@@ -489,10 +489,31 @@ fn log_categories_are_honoured_and_percent_signs_survive_printf() {
     );
     s.clear_log();
     drive(&mut s, &mut HANGING.to_vec(), 0, 1, 30);
-    assert!(s
+    // Each call is logged with its arguments.
+    let calls: Vec<String> = s
         .log()
         .iter()
-        .any(|l| l.category == "logFmiCalls" && l.message == "fmi2DoStep"));
+        .filter(|l| l.category == "logFmiCalls")
+        .map(|l| l.message.clone())
+        .collect();
+    assert!(
+        calls
+            .iter()
+            .any(|m| m
+                .starts_with("fmi2DoStep(currentCommunicationPoint=0, communicationStepSize=0.05")),
+        "{calls:?}"
+    );
+    let set_obs = format!(
+        "fmi2SetReal(vr=[0, 1, 2, 3, 4], nvr=5, value=[{:?}, ",
+        HANGING[0]
+    );
+    assert!(calls.iter().any(|m| m.starts_with(&set_obs)), "{calls:?}");
+    assert!(
+        calls
+            .iter()
+            .any(|m| m.starts_with("fmi2GetReal(vr=[6, ") && m.ends_with("nvr=5)")),
+        "{calls:?}"
+    );
     // Episode ends are events.
     s.clear_log();
     drive(&mut s, &mut HANGING.to_vec(), 1, 29, 30);

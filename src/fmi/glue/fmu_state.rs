@@ -75,7 +75,8 @@ unsafe fn store(
 }
 
 pub unsafe fn get_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) -> Status {
-    with::<M>(c, Call::FmuState, |inst| {
+    let shown = || format!("fmi2GetFMUstate(FMUstate={state:?})");
+    with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         if state.is_null() {
             return Err(FmuError::new("FMUstate is a null pointer"));
@@ -88,7 +89,8 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) 
 /// Restores the model; from `Error` the instance also returns to the state the snapshot was
 /// taken in (the standard's way out of an error), else it keeps its state.
 pub unsafe fn set_fmu_state<M: FmuModel>(c: Component, state: FmuStatePtr) -> Status {
-    with::<M>(c, Call::FmuState, |inst| {
+    let shown = || format!("fmi2SetFMUstate(FMUstate={state:?})");
+    with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         // SAFETY: the master does not use this state elsewhere during the call.
         let s = unsafe { saved(state) }?;
@@ -106,7 +108,8 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: Component, state: FmuStatePtr) -> St
 }
 
 pub unsafe fn free_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) -> Status {
-    with::<M>(c, Call::FmuState, |inst| {
+    let shown = || format!("fmi2FreeFMUstate(FMUstate={state:?})");
+    with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         if state.is_null() {
             return Err(FmuError::new("FMUstate is a null pointer"));
@@ -132,7 +135,8 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     state: FmuStatePtr,
     size: *mut usize,
 ) -> Status {
-    with::<M>(c, Call::FmuState, |inst| {
+    let shown = || format!("fmi2SerializedFMUstateSize(FMUstate={state:?})");
+    with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         // SAFETY: the master does not use this state elsewhere during the call.
         let s = unsafe { saved(state) }?;
@@ -151,7 +155,8 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     out: *mut Byte,
     size: usize,
 ) -> Status {
-    with::<M>(c, Call::FmuState, |inst| {
+    let shown = || format!("fmi2SerializeFMUstate(FMUstate={state:?}, size={size})");
+    with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         // SAFETY: the master does not use this state elsewhere during the call.
         let s = unsafe { saved(state) }?;
@@ -174,7 +179,8 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     size: usize,
     state: *mut FmuStatePtr,
 ) -> Status {
-    with::<M>(c, Call::FmuState, |inst| {
+    let shown = || format!("fmi2DeSerializeFMUstate(size={size}, FMUstate={state:?})");
+    with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         if state.is_null() {
             return Err(FmuError::new("FMUstate is a null pointer"));

@@ -111,7 +111,18 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     n: usize,
     categories: *const FmiString,
 ) -> Status {
-    with::<M>(c, Call::SetDebugLogging, |inst| {
+    let shown = || {
+        // SAFETY: the master's array of `n` category names (each read only when non-null).
+        let names: Vec<String> = unsafe { slice(categories, n, "categories") }
+            .map(|ps| {
+                ps.iter()
+                    .map(|&p| unsafe { c_str(p, "category") }.unwrap_or("?").to_string())
+                    .collect()
+            })
+            .unwrap_or_default();
+        format!("fmi2SetDebugLogging(loggingOn={on}, nCategories={n}, categories={names:?})")
+    };
+    with::<M>(c, Call::SetDebugLogging, shown, |inst| {
         let mut names = Vec::with_capacity(n);
         // SAFETY: the master's array of `n` category names.
         for &p in unsafe { slice(categories, n, "categories") }? {
@@ -128,13 +139,19 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
 
 pub fn setup_experiment<M: FmuModel>(
     c: Component,
-    _tolerance_defined: Boolean,
-    _tolerance: Real,
+    tolerance_defined: Boolean,
+    tolerance: Real,
     start_time: Real,
     stop_time_defined: Boolean,
     stop_time: Real,
 ) -> Status {
-    with::<M>(c, Call::SetupExperiment, |inst| {
+    let shown = || {
+        format!(
+            "fmi2SetupExperiment(toleranceDefined={tolerance_defined}, tolerance={tolerance}, \
+             startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time})"
+        )
+    };
+    with::<M>(c, Call::SetupExperiment, shown, |inst| {
         let stop = (stop_time_defined != FALSE).then_some(stop_time);
         if !start_time.is_finite() || stop.is_some_and(|s| s.is_nan() || s < start_time) {
             return Err(FmuError::new(format!(
@@ -149,14 +166,16 @@ pub fn setup_experiment<M: FmuModel>(
 }
 
 pub fn enter_initialization_mode<M: FmuModel>(c: Component) -> Status {
-    with::<M>(c, Call::EnterInitializationMode, |inst| {
+    let shown = || "fmi2EnterInitializationMode()".to_string();
+    with::<M>(c, Call::EnterInitializationMode, shown, |inst| {
         inst.state = State::InitializationMode;
         Ok(Status::Ok)
     })
 }
 
 pub fn exit_initialization_mode<M: FmuModel>(c: Component) -> Status {
-    with::<M>(c, Call::ExitInitializationMode, |inst| {
+    let shown = || "fmi2ExitInitializationMode()".to_string();
+    with::<M>(c, Call::ExitInitializationMode, shown, |inst| {
         inst.model.exit_initialization(&inst.log)?;
         inst.state = State::StepComplete;
         Ok(Status::Ok)
@@ -164,14 +183,16 @@ pub fn exit_initialization_mode<M: FmuModel>(c: Component) -> Status {
 }
 
 pub fn terminate<M: FmuModel>(c: Component) -> Status {
-    with::<M>(c, Call::Terminate, |inst| {
+    let shown = || "fmi2Terminate()".to_string();
+    with::<M>(c, Call::Terminate, shown, |inst| {
         inst.state = State::Terminated;
         Ok(Status::Ok)
     })
 }
 
 pub fn reset<M: FmuModel>(c: Component) -> Status {
-    with::<M>(c, Call::Reset, |inst| {
+    let shown = || "fmi2Reset()".to_string();
+    with::<M>(c, Call::Reset, shown, |inst| {
         inst.model.reset()?;
         inst.state = State::Instantiated;
         inst.last_successful_time = 0.0;
@@ -180,13 +201,14 @@ pub fn reset<M: FmuModel>(c: Component) -> Status {
     })
 }
 
-pub fn do_step<M: FmuModel>(
-    c: Component,
-    time: Real,
-    step: Real,
-    _no_set_prior: Boolean,
-) -> Status {
-    with::<M>(c, Call::DoStep, |inst| {
+pub fn do_step<M: FmuModel>(c: Component, time: Real, step: Real, no_set_prior: Boolean) -> Status {
+    let shown = || {
+        format!(
+            "fmi2DoStep(currentCommunicationPoint={time}, communicationStepSize={step}, \
+             noSetFMUStatePriorToCurrentPoint={no_set_prior})"
+        )
+    };
+    with::<M>(c, Call::DoStep, shown, |inst| {
         if !time.is_finite() || !step.is_finite() || step <= 0.0 {
             return Err(FmuError::new(format!(
                 "currentCommunicationPoint {time}, communicationStepSize {step}: need finite \

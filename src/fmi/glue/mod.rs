@@ -118,10 +118,12 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// Run `f` on the instance with every check of the module's contract. Safe for any `c`: the
-/// registry decides whether it is an instance, and claims it for the call.
+/// registry decides whether it is an instance, and claims it for the call. `shown` writes the
+/// call with its arguments for `logFmiCalls` (only evaluated when that category is on).
 fn with<M: FmuModel>(
     c: Component,
     call: Call,
+    shown: impl FnOnce() -> String,
     f: impl FnOnce(&mut Instance<M>) -> Result<Status, FmuError>,
 ) -> Status {
     let Ok(mut claim) = Claimed::<M>::new(c) else {
@@ -134,12 +136,12 @@ fn with<M: FmuModel>(
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: `p` is the claimed instance; nothing else holds it during the call.
         let inst = unsafe { &mut *p };
+        if inst.log.enabled(Category::Calls) {
+            inst.log.log(Status::Ok, Category::Calls, &shown());
+        }
         if !call.allowed_in(inst.state) {
             let e = FmuError::new(format!("not allowed in state {:?}", inst.state));
             return fail(call, e, &mut inst.state, &inst.log);
-        }
-        if inst.log.enabled(Category::Calls) {
-            inst.log.log(Status::Ok, Category::Calls, call.name());
         }
         match f(inst) {
             Ok(s) => s,
@@ -155,6 +157,23 @@ fn with<M: FmuModel>(
         };
         fail(call, e, &mut inst.state, &inst.log)
     })
+}
+
+/// The master's array for the call log: `[a, b, …]`, at most 16 elements, `null` for null.
+///
+/// # Safety
+///
+/// As for [`slice`].
+unsafe fn shown_array<T: std::fmt::Debug>(ptr: *const T, n: usize) -> String {
+    const MOST: usize = 16;
+    if ptr.is_null() {
+        return "null".into();
+    }
+    // SAFETY: non-null; the master's array of `n` elements by the caller's contract.
+    let all = unsafe { std::slice::from_raw_parts(ptr, n) };
+    let head: Vec<String> = all.iter().take(MOST).map(|x| format!("{x:?}")).collect();
+    let more = if n > MOST { ", …" } else { "" };
+    format!("[{}{more}]", head.join(", "))
 }
 
 /// The master's array of `n` elements at `ptr` (null refused unless `n` is 0).

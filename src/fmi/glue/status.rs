@@ -9,25 +9,29 @@ fn unsupported(what: &str) -> Result<Status, FmuError> {
 }
 
 pub fn get_directional_derivative<M: FmuModel>(c: Component) -> Status {
-    with::<M>(c, Call::GetDirectionalDerivative, |_| {
+    let shown = || "fmi2GetDirectionalDerivative(…)".to_string();
+    with::<M>(c, Call::GetDirectionalDerivative, shown, |_| {
         unsupported("fmi2GetDirectionalDerivative (providesDirectionalDerivative=\"false\")")
     })
 }
 
 pub fn set_real_input_derivatives<M: FmuModel>(c: Component) -> Status {
-    with::<M>(c, Call::SetRealInputDerivatives, |_| {
+    let shown = || "fmi2SetRealInputDerivatives(…)".to_string();
+    with::<M>(c, Call::SetRealInputDerivatives, shown, |_| {
         unsupported("fmi2SetRealInputDerivatives (canInterpolateInputs=\"false\")")
     })
 }
 
 pub fn get_real_output_derivatives<M: FmuModel>(c: Component) -> Status {
-    with::<M>(c, Call::GetRealOutputDerivatives, |_| {
+    let shown = || "fmi2GetRealOutputDerivatives(…)".to_string();
+    with::<M>(c, Call::GetRealOutputDerivatives, shown, |_| {
         unsupported("fmi2GetRealOutputDerivatives (maxOutputDerivativeOrder=\"0\")")
     })
 }
 
 pub fn cancel_step<M: FmuModel>(c: Component) -> Status {
-    with::<M>(c, Call::CancelStep, |_| {
+    let shown = || "fmi2CancelStep()".to_string();
+    with::<M>(c, Call::CancelStep, shown, |_| {
         unsupported("fmi2CancelStep (steps never run asynchronously)")
     })
 }
@@ -40,7 +44,8 @@ pub unsafe fn get_status<M: FmuModel, T>(
     value: *mut T,
     answer: impl FnOnce(&Instance<M>, c_int) -> Option<T>,
 ) -> Status {
-    with::<M>(c, Call::GetStatus, |inst| {
+    let shown = || format!("{}(s={kind})", Call::GetStatus.name());
+    with::<M>(c, Call::GetStatus, shown, |inst| {
         if value.is_null() {
             return Err(FmuError::new("value is a null pointer"));
         }

@@ -3,14 +3,16 @@
 use super::*;
 
 macro_rules! getter {
-    ($name:ident, $ty:ty, $vt:expr, |$m:ident, $vr:ident| $get:expr) => {
+    ($name:ident, $fmi:literal, $ty:ty, $vt:expr, |$m:ident, $vr:ident| $get:expr) => {
         pub unsafe fn $name<M: FmuModel>(
             c: Component,
             vr: *const ValueReference,
             n: usize,
             value: *mut $ty,
         ) -> Status {
-            with::<M>(c, Call::Get, |inst| {
+            // SAFETY: the master's array of `n` value references.
+            let shown = || format!("{}(vr={}, nvr={n})", $fmi, unsafe { shown_array(vr, n) });
+            with::<M>(c, Call::Get, shown, |inst| {
                 // SAFETY: the master's arrays of `n` value references and `n` values.
                 let vrs = unsafe { slice(vr, n, "vr") }?;
                 // SAFETY: as above; the value array is the master's to be written.
@@ -26,11 +28,18 @@ macro_rules! getter {
     };
 }
 
-getter!(get_real, Real, VarType::Real, |m, vr| m.get_real(vr));
-getter!(get_integer, Integer, VarType::Integer, |m, vr| m
-    .get_integer(vr));
+getter!(get_real, "fmi2GetReal", Real, VarType::Real, |m, vr| m
+    .get_real(vr));
+getter!(
+    get_integer,
+    "fmi2GetInteger",
+    Integer,
+    VarType::Integer,
+    |m, vr| m.get_integer(vr)
+);
 getter!(
     get_boolean,
+    "fmi2GetBoolean",
     Boolean,
     VarType::Boolean,
     |m, vr| m.get_boolean(vr) as Boolean
@@ -43,7 +52,13 @@ pub unsafe fn get_string<M: FmuModel>(
     n: usize,
     value: *mut FmiString,
 ) -> Status {
-    with::<M>(c, Call::Get, |inst| {
+    // SAFETY: the master's array of `n` value references.
+    let shown = || {
+        format!("fmi2GetString(vr={}, nvr={n})", unsafe {
+            shown_array(vr, n)
+        })
+    };
+    with::<M>(c, Call::Get, shown, |inst| {
         // SAFETY: the master's arrays of `n` value references and `n` values.
         let vrs = unsafe { slice(vr, n, "vr") }?;
         // SAFETY: as above.
@@ -80,9 +95,9 @@ fn check_range(v: &Variable, value: f64) -> Result<(), FmuError> {
 ///
 /// `vr` and `value` are the master's arrays of `n` elements (or null, refused).
 #[allow(clippy::too_many_arguments)]
-unsafe fn set_values<M: FmuModel, T: Copy>(
+unsafe fn set_values<M: FmuModel, T: Copy + std::fmt::Debug>(
     c: Component,
-    call: Call,
+    (call, fmi): (Call, &str),
     ty: VarType,
     vr: *const ValueReference,
     n: usize,
@@ -90,7 +105,12 @@ unsafe fn set_values<M: FmuModel, T: Copy>(
     as_real: fn(T) -> Option<f64>,
     set: fn(&mut M, u32, T) -> Result<(), FmuError>,
 ) -> Status {
-    with::<M>(c, call, |inst| {
+    let shown = || {
+        // SAFETY: the master's arrays of `n` elements, by the caller's contract.
+        let (vrs, vals) = unsafe { (shown_array(vr, n), shown_array(value, n)) };
+        format!("{fmi}(vr={vrs}, nvr={n}, value={vals})")
+    };
+    with::<M>(c, call, shown, |inst| {
         // SAFETY: the master's arrays of `n` elements, by the caller's contract.
         let (vrs, vals) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
         for (&r, &x) in vrs.iter().zip(vals) {
@@ -116,7 +136,7 @@ pub unsafe fn set_real<M: FmuModel>(
     unsafe {
         set_values::<M, Real>(
             c,
-            Call::SetReal,
+            (Call::SetReal, "fmi2SetReal"),
             VarType::Real,
             vr,
             n,
@@ -138,7 +158,7 @@ pub unsafe fn set_integer<M: FmuModel>(
     unsafe {
         set_values::<M, Integer>(
             c,
-            Call::SetOther,
+            (Call::SetOther, "fmi2SetInteger"),
             VarType::Integer,
             vr,
             n,
@@ -160,7 +180,7 @@ pub unsafe fn set_boolean<M: FmuModel>(
     unsafe {
         set_values::<M, Boolean>(
             c,
-            Call::SetOther,
+            (Call::SetOther, "fmi2SetBoolean"),
             VarType::Boolean,
             vr,
             n,
@@ -177,7 +197,13 @@ pub unsafe fn set_string<M: FmuModel>(
     n: usize,
     value: *const FmiString,
 ) -> Status {
-    with::<M>(c, Call::SetOther, |inst| {
+    // SAFETY: the master's array of `n` value references.
+    let shown = || {
+        format!("fmi2SetString(vr={}, nvr={n})", unsafe {
+            shown_array(vr, n)
+        })
+    };
+    with::<M>(c, Call::SetOther, shown, |inst| {
         // SAFETY: the master's arrays of `n` value references and `n` values.
         let vrs = unsafe { slice(vr, n, "vr") }?;
         // SAFETY: as above.
