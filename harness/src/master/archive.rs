@@ -1,5 +1,6 @@
 //! Unpacking a `.fmu` (a zip archive) and reading what a master needs from its
-//! `modelDescription.xml`: the GUID, the Co-Simulation model identifier and the variables.
+//! `modelDescription.xml` (with an XML parser): the GUID, the Co-Simulation model identifier,
+//! the step size and the variables.
 
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -116,84 +117,62 @@ pub fn read_unpacked(dir: &Path) -> Result<UnpackedFmu, ArchiveError> {
     })
 }
 
-fn unescape(s: &str) -> String {
-    s.replace("&lt;", "<")
-        .replace("&gt;", ">")
-        .replace("&quot;", "\"")
-        .replace("&apos;", "'")
-        .replace("&amp;", "&")
+/// The types a `<ScalarVariable>` may hold (FMI 2.0 §2.2.7).
+const TYPES: [&str; 5] = ["Real", "Integer", "Boolean", "String", "Enumeration"];
+
+/// The first child element of `parent` named `name`.
+fn child<'a, 'i>(parent: roxmltree::Node<'a, 'i>, name: &str) -> Option<roxmltree::Node<'a, 'i>> {
+    parent
+        .children()
+        .find(|n| n.is_element() && n.tag_name().name() == name)
 }
 
-/// The value of attribute `name` in the start tag `tag`.
-fn attr(tag: &str, name: &str) -> Option<String> {
-    let mut rest = tag;
-    let key = format!("{name}=\"");
-    while let Some(i) = rest.find(&key) {
-        let preceded_by_space = i > 0 && rest.as_bytes()[i - 1].is_ascii_whitespace();
-        let after = &rest[i + key.len()..];
-        if preceded_by_space {
-            let end = after.find('"')?;
-            return Some(unescape(&after[..end]));
-        }
-        rest = after;
-    }
-    None
-}
-
-/// The start tag beginning at `from` (up to its `>`).
-fn start_tag(xml: &str, from: usize) -> &str {
-    let end = xml[from..].find('>').map_or(xml.len(), |e| from + e + 1);
-    &xml[from..end]
-}
-
+/// Reads `modelDescription.xml` with an XML parser: any quoting, comments, entities and
+/// element order the XML standard allows are read as the FMU means them.
 pub fn parse_description(xml: &str) -> Result<ModelDescription, ArchiveError> {
     let err = |m: &str| ArchiveError::Description(m.to_string());
-    let root = xml
-        .find("<fmiModelDescription")
-        .ok_or_else(|| err("no <fmiModelDescription>"))?;
-    let guid = attr(start_tag(xml, root), "guid").ok_or_else(|| err("no guid"))?;
-    let cs = xml
-        .find("<CoSimulation")
-        .ok_or_else(|| err("not a Co-Simulation FMU"))?;
-    let model_identifier =
-        attr(start_tag(xml, cs), "modelIdentifier").ok_or_else(|| err("no modelIdentifier"))?;
-    let step_size = xml
-        .find("<DefaultExperiment")
-        .and_then(|i| attr(start_tag(xml, i), "stepSize"))
+    let doc = roxmltree::Document::parse(xml).map_err(|e| err(&e.to_string()))?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "fmiModelDescription" {
+        return Err(err("no <fmiModelDescription>"));
+    }
+    let guid = root.attribute("guid").ok_or_else(|| err("no guid"))?;
+    let cs = child(root, "CoSimulation").ok_or_else(|| err("not a Co-Simulation FMU"))?;
+    let model_identifier = cs
+        .attribute("modelIdentifier")
+        .ok_or_else(|| err("no modelIdentifier"))?;
+    let step_size = child(root, "DefaultExperiment")
+        .and_then(|d| d.attribute("stepSize"))
         .and_then(|s| s.parse().ok());
     let mut variables = Vec::new();
-    let mut pos = 0;
-    while let Some(i) = xml[pos..].find("<ScalarVariable") {
-        let at = pos + i;
-        let tag = start_tag(xml, at);
-        let body_end = xml[at..]
-            .find("</ScalarVariable>")
-            .map_or(xml.len(), |e| at + e);
-        let body = &xml[at + tag.len()..body_end];
-        let type_at = body
-            .find('<')
-            .ok_or_else(|| err("a ScalarVariable without a type element"))?;
-        let type_tag = start_tag(body, type_at);
-        let ty: String = type_tag[1..]
-            .chars()
-            .take_while(|c| c.is_ascii_alphabetic())
-            .collect();
-        let name = attr(tag, "name").ok_or_else(|| err("a ScalarVariable without a name"))?;
-        let vr = attr(tag, "valueReference")
-            .and_then(|v| v.parse().ok())
-            .ok_or_else(|| err(&format!("{name}: no valueReference")))?;
-        variables.push(ScalarVariable {
-            causality: attr(tag, "causality").unwrap_or_else(|| "local".into()),
-            start: attr(type_tag, "start"),
-            value_reference: vr,
-            ty,
-            name,
-        });
-        pos = body_end.max(at + 1);
+    if let Some(list) = child(root, "ModelVariables") {
+        for var in list
+            .children()
+            .filter(|n| n.is_element() && n.tag_name().name() == "ScalarVariable")
+        {
+            let name = var
+                .attribute("name")
+                .ok_or_else(|| err("a ScalarVariable without a name"))?;
+            let value_reference = var
+                .attribute("valueReference")
+                .and_then(|v| v.parse().ok())
+                .ok_or_else(|| err(&format!("{name}: no valueReference")))?;
+            let type_element = var
+                .children()
+                .find(|n| n.is_element() && TYPES.contains(&n.tag_name().name()))
+                .ok_or_else(|| err(&format!("{name}: a ScalarVariable without a type element")))?;
+            variables.push(ScalarVariable {
+                name: name.to_string(),
+                value_reference,
+                causality: var.attribute("causality").unwrap_or("local").to_string(),
+                ty: type_element.tag_name().name().to_string(),
+                start: type_element.attribute("start").map(str::to_string),
+            });
+        }
     }
     Ok(ModelDescription {
-        guid,
-        model_identifier,
+        guid: guid.to_string(),
+        model_identifier: model_identifier.to_string(),
         step_size,
         variables,
     })
@@ -217,5 +196,44 @@ mod tests {
         let uri = fmu.resource_uri();
         assert!(uri.starts_with("file:///"), "{uri}");
         assert!(uri.ends_with("/some%20dir/unpacked/resources"), "{uri}");
+    }
+
+    #[test]
+    fn any_well_formed_description_is_read_as_meant() {
+        // Single quotes, an annotation before the type element, entities, a comment that looks
+        // like a variable, attributes in any order: what string search got wrong.
+        let xml = r#"<?xml version="1.0"?>
+<fmiModelDescription fmiVersion='2.0' modelName='m' guid='{a&amp;b}'>
+  <CoSimulation modelIdentifier='lib_m'/>
+  <DefaultExperiment stopTime="10" stepSize='0.05'/>
+  <!-- <ScalarVariable name="ghost" valueReference="9"><Real/></ScalarVariable> -->
+  <ModelVariables>
+    <ScalarVariable valueReference='3' causality="output" name='x &lt; 1'>
+      <Annotations><Tool name="t"/></Annotations>
+      <Real start='0.5'/>
+    </ScalarVariable>
+    <ScalarVariable name="b" valueReference="7"><Boolean/></ScalarVariable>
+  </ModelVariables>
+</fmiModelDescription>"#;
+        let d = parse_description(xml).unwrap();
+        assert_eq!(d.guid, "{a&b}");
+        assert_eq!(d.model_identifier, "lib_m");
+        assert_eq!(d.step_size, Some(0.05));
+        assert_eq!(d.variables.len(), 2, "{:?}", d.variables);
+        let x = &d.variables[0];
+        assert_eq!(
+            (x.name.as_str(), x.value_reference, x.causality.as_str()),
+            ("x < 1", 3, "output")
+        );
+        assert_eq!((x.ty.as_str(), x.start.as_deref()), ("Real", Some("0.5")));
+        assert_eq!(d.variables[1].causality, "local");
+        assert_eq!(d.variables[1].ty, "Boolean");
+        for bad in [
+            "<fmiModelDescription guid='g'>",
+            "<other guid='g'/>",
+            "<fmiModelDescription guid='g'><ModelExchange modelIdentifier='m'/></fmiModelDescription>",
+        ] {
+            assert!(parse_description(bad).is_err(), "{bad}");
+        }
     }
 }
