@@ -170,6 +170,33 @@ pub enum Command {
         #[arg(long, default_value_t = 3)]
         learn_episodes: usize,
     },
+    /// Drive the controller FMU through its FMI functions for many steps against the plant and
+    /// print resident memory, the FMU state's size and decision times (nothing may creep up).
+    Soak {
+        #[arg(long, default_value = "cartpole")]
+        task: String,
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+        #[arg(long, default_value_t = 1_000_000)]
+        steps: usize,
+        /// An episode ends (and, with learning on, the FMU learns) every this many steps.
+        #[arg(long, default_value_t = 200)]
+        episode_steps: usize,
+        /// Greedy decisions only: nothing learned changes.
+        #[arg(long)]
+        no_learning: bool,
+        /// Default: the task file's `controller.method`.
+        #[arg(long, value_enum)]
+        method: Option<MethodArg>,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// One line (memory, state size, speed) every this many steps.
+        #[arg(long, default_value_t = 100_000)]
+        report_every: usize,
+        /// Where the FMU is unpacked and report.json is written.
+        #[arg(long, default_value = "results/soak")]
+        out: PathBuf,
+    },
     /// List the built-in tasks.
     Tasks,
 }
@@ -535,6 +562,41 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     learn_episodes,
                 )?);
             }
+            Ok(())
+        }
+        Command::Soak {
+            task,
+            set,
+            steps,
+            episode_steps,
+            no_learning,
+            method,
+            seed,
+            report_every,
+            out,
+        } => {
+            let task = tasks::load_with(&task, &set)?;
+            let method = method_for(&task, method, None)?;
+            let setup = crate::jobs::soak::SoakSetup {
+                steps,
+                episode_steps,
+                learning: !no_learning,
+                method,
+                seed,
+                report_every,
+            };
+            let mut plant = plant_for(task.clone())?;
+            let report = crate::jobs::soak::soak(
+                &task,
+                plant.as_mut(),
+                &out.join("fmu"),
+                &setup,
+                crate::jobs::soak::print_sample,
+            )?;
+            crate::jobs::soak::print_summary(&report);
+            let json = serde_json::to_string_pretty(&report).unwrap_or_default();
+            std::fs::create_dir_all(&out).map_err(crate::jobs::io_error(&out))?;
+            limbic::persist::write_atomic(&out.join("report.json"), json.as_bytes())?;
             Ok(())
         }
         Command::Tasks => {

@@ -4,6 +4,7 @@ pub mod controller;
 pub mod experiment;
 pub mod fit;
 pub mod run;
+pub mod soak;
 pub mod solved;
 
 use crate::plant::PlantError;
