@@ -26,6 +26,7 @@ pub unsafe fn instantiate<M: FmuModel>(
     // SAFETY: non-null (checked): the master's callback table, read once.
     let callbacks = unsafe { *functions };
     let result = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: the master's NUL-terminated strings (null refused by c_str), here and below.
         let name_str = unsafe { c_str(name, "instanceName") };
         let log = Logger::new(
             Some(callbacks),
@@ -112,7 +113,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     categories: *const FmiString,
 ) -> Status {
     let shown = || {
-        // SAFETY: the master's array of `n` category names (each read only when non-null).
+        // SAFETY: the master's array of `n` category names, each a NUL-terminated string.
         let names: Vec<String> = unsafe { slice(categories, n, "categories") }
             .map(|ps| {
                 ps.iter()
@@ -126,6 +127,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
         let mut names = Vec::with_capacity(n);
         // SAFETY: the master's array of `n` category names.
         for &p in unsafe { slice(categories, n, "categories") }? {
+            // SAFETY: each category name is the master's NUL-terminated string.
             names.push(unsafe { c_str(p, "category") }?.to_string());
         }
         let unknown = inst.log.set(on != FALSE, &names);

@@ -51,6 +51,7 @@ pub unsafe fn get_status<M: FmuModel, T>(
         }
         match answer(inst, kind) {
             Some(v) => {
+                // SAFETY: non-null (checked): the master's writable status value.
                 unsafe { value.write(v) };
                 Ok(Status::Ok)
             }
