@@ -4,12 +4,10 @@
 //! (H = 0) with learning off, so the step's work is small and the difference shows.
 
 use crate::jobs::JobError;
-use crate::master::{Fmi2Library, Slave};
 use limbic::fmi::{FmuModel, Logger};
 use limbic::fmu::variables as v;
 use limbic::fmu::ControllerFmu;
 use limbic::task::TaskConfig;
-use std::sync::Arc;
 use std::time::Instant;
 
 pub struct FmiBench {
@@ -28,15 +26,7 @@ pub fn run(task: &TaskConfig, quick: bool) -> Result<FmiBench, JobError> {
     let unpacked = crate::master::cosim::prepare_controller_fmu(task, &dir)?;
     let fmu = crate::master::archive::read_unpacked(&unpacked)
         .map_err(|e| JobError::Fmu(e.to_string()))?;
-    let lib = Fmi2Library::open(&fmu.library_path()).map_err(|e| JobError::Fmu(e.to_string()))?;
-    let mut slave = Slave::instantiate(
-        Arc::new(lib),
-        "bench",
-        &fmu.description.guid,
-        Some(&fmu.resource_uri()),
-        false,
-        false,
-    )?;
+    let mut slave = crate::master::coupling::open(&fmu, "bench")?;
     slave.set_integer(&[v::METHOD], &[0])?;
     slave.set_boolean(&[v::LEARNING], &[false])?;
     slave.initialize(0.0)?;

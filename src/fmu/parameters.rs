@@ -1,7 +1,7 @@
 //! The controller FMU's parameters and the agent they build: the fixed ones shape the agent
 //! (a change rebuilds it at the next step), the tunable ones take effect at any step.
 
-use super::variables::METHODS;
+use super::variables::method_code;
 use super::WEIGHTS_FILE;
 use crate::agent::{Agent, DecisionBudget, Method};
 use crate::fmi::FmuError;
@@ -35,10 +35,7 @@ impl Parameters {
     pub(super) fn defaults(task: &TaskConfig) -> Self {
         let c = &task.controller;
         Parameters {
-            method: METHODS
-                .iter()
-                .position(|m| *m == c.method.name())
-                .unwrap_or(3) as i32,
+            method: method_code(c.method),
             horizon: c.mb_horizon as i32,
             ilqr_horizon: c.ilqr_horizon as i32,
             max_horizon: c.emotion.h_max as i32,

@@ -82,6 +82,27 @@ pub const EXTERNAL_REWARD: u32 = FIXED_BASE + 801;
 /// `method`'s codes.
 pub const METHODS: [&str; 4] = ["mf", "mb", "ilqr", "emotion"];
 
+/// The `method` parameter's code for `method`.
+pub fn method_code(method: crate::agent::Method) -> i32 {
+    METHODS
+        .iter()
+        .position(|m| *m == method.name())
+        .unwrap_or(3) as i32
+}
+
+/// The Integer parameters that select `method` in the controller FMU: its code and, for mb and
+/// ilqr, its horizon.
+pub fn method_parameters(method: crate::agent::Method) -> Vec<(u32, i32)> {
+    use crate::agent::Method;
+    let mut params = vec![(METHOD, method_code(method))];
+    match method {
+        Method::Mb { horizon } => params.push((HORIZON, horizon as i32)),
+        Method::Ilqr { horizon } => params.push((ILQR_HORIZON, horizon as i32)),
+        Method::Emotion => {}
+    }
+    params
+}
+
 fn bool_start(b: bool) -> &'static str {
     if b {
         "true"
@@ -188,10 +209,7 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
             description,
         ));
     }
-    let method_code = METHODS
-        .iter()
-        .position(|m| *m == c.method.name())
-        .unwrap_or(3);
+    let method_code = method_code(c.method);
     b.push(
         Variable::new(
             "method",

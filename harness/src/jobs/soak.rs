@@ -5,14 +5,12 @@
 
 use crate::jobs::controller::resident_bytes;
 use crate::jobs::JobError;
-use crate::master::{Fmi2Library, Slave};
 use crate::plant::Plant;
 use limbic::agent::Method;
-use limbic::fmu::variables::{self as v, Layout, METHODS};
+use limbic::fmu::variables::{self as v, Layout};
 use limbic::task::TaskConfig;
 use serde::Serialize;
 use std::path::Path;
-use std::sync::Arc;
 use std::time::Instant;
 
 #[derive(Debug, Clone)]
@@ -71,29 +69,13 @@ pub fn soak(
     let unpacked = crate::master::cosim::prepare_controller_fmu(task, dir)?;
     let fmu = crate::master::archive::read_unpacked(&unpacked)
         .map_err(|e| JobError::Fmu(e.to_string()))?;
-    let lib = Fmi2Library::open(&fmu.library_path()).map_err(|e| JobError::Fmu(e.to_string()))?;
-    let mut slave = Slave::instantiate(
-        Arc::new(lib),
-        "soak",
-        &fmu.description.guid,
-        Some(&fmu.resource_uri()),
-        false,
-        false,
-    )?;
-    let code = METHODS
-        .iter()
-        .position(|m| *m == setup.method.name())
-        .unwrap_or(3) as i32;
+    let mut slave = crate::master::coupling::open(&fmu, "soak")?;
     let seed = i32::try_from(setup.seed)
         .map_err(|_| JobError::Usage(format!("seed {} does not fit", setup.seed)))?;
-    slave.set_integer(&[v::METHOD, v::SEED], &[code, seed])?;
-    match setup.method {
-        Method::Mb { horizon } if horizon > 0 => {
-            slave.set_integer(&[v::HORIZON], &[horizon as i32])?
-        }
-        Method::Ilqr { horizon } => slave.set_integer(&[v::ILQR_HORIZON], &[horizon as i32])?,
-        _ => {}
-    }
+    let mut params = v::method_parameters(setup.method);
+    params.push((v::SEED, seed));
+    let (vrs, vals): (Vec<u32>, Vec<i32>) = params.into_iter().unzip();
+    slave.set_integer(&vrs, &vals)?;
     slave.set_boolean(&[v::LEARNING], &[setup.learning])?;
     slave.initialize(0.0)?;
 

@@ -8,7 +8,7 @@ use super::slave::{Slave, SlaveError};
 use crate::jobs::controller::{EpisodeEnd, FmuSummary, LoopController, StepDecision};
 use crate::jobs::JobError;
 use limbic::agent::Method;
-use limbic::fmu::variables::{self as v, METHODS};
+use limbic::fmu::variables as v;
 use limbic::task::TaskConfig;
 use std::sync::Arc;
 use std::time::Instant;
@@ -52,18 +52,10 @@ impl FmuController {
             echo_log,
             echo_log,
         )?;
-        let code = METHODS
-            .iter()
-            .position(|m| *m == method.name())
-            .unwrap_or(3) as i32;
         let seed = i32::try_from(seed)
             .map_err(|_| JobError::Fmu(format!("seed {seed} does not fit the FMU's Integer")))?;
-        let mut params = vec![(v::METHOD, code), (v::SEED, seed)];
-        match method {
-            Method::Mb { horizon } => params.push((v::HORIZON, horizon as i32)),
-            Method::Ilqr { horizon } => params.push((v::ILQR_HORIZON, horizon as i32)),
-            Method::Emotion => {}
-        }
+        let mut params = v::method_parameters(method);
+        params.push((v::SEED, seed));
         let (vrs, vals): (Vec<u32>, Vec<i32>) = params.into_iter().unzip();
         slave.set_integer(&vrs, &vals)?;
         slave.initialize(0.0)?;

@@ -44,7 +44,8 @@ pub struct ControllerSetup {
     pub action_delay: i32,
 }
 
-fn open(fmu: &UnpackedFmu, name: &str) -> Result<Slave, JobError> {
+/// Open `fmu`'s library and instantiate it as `name`, logging off.
+pub fn open(fmu: &UnpackedFmu, name: &str) -> Result<Slave, JobError> {
     let lib = Fmi2Library::open(&fmu.library_path()).map_err(|e| JobError::Fmu(e.to_string()))?;
     Ok(Slave::instantiate(
         Arc::new(lib),
