@@ -87,6 +87,31 @@ fn run_all(
     run_all_with(task, jobs, episodes, threads, out, None)
 }
 
+/// Where an experiment's run of `method` and `seed` lives, and how it is run (in-process,
+/// quietly, for all `episodes`, with the plant changed if `change` is given).
+fn planned_run(
+    out: &Path,
+    method: Method,
+    seed: u64,
+    episodes: usize,
+    change: Option<&PlantChange>,
+) -> (PathBuf, RunOptions) {
+    let dir = match change {
+        None => run_dir(out, &method, seed),
+        Some(_) => change_run_dir(out, &method, seed),
+    };
+    let options = RunOptions {
+        method,
+        episodes,
+        seed,
+        quiet: true,
+        stop_when_solved: false,
+        plant_change: change.cloned(),
+        backend: Backend::InProcess,
+    };
+    (dir, options)
+}
+
 /// [`run_all`], with the plant changed during every run if `change` is given.
 fn run_all_with(
     task: &TaskConfig,
@@ -105,19 +130,7 @@ fn run_all_with(
                 let Some((k, (method, seed))) = queue.lock().expect("queue").next() else {
                     break;
                 };
-                let dir = match change {
-                    None => run_dir(out, &method, seed),
-                    Some(_) => change_run_dir(out, &method, seed),
-                };
-                let options = RunOptions {
-                    method,
-                    episodes,
-                    seed,
-                    quiet: true,
-                    stop_when_solved: false,
-                    plant_change: change.cloned(),
-                    backend: Backend::InProcess,
-                };
+                let (dir, options) = planned_run(out, method, seed, episodes, change);
                 let outcome = match previous_run(&dir, task, &options) {
                     Some(r) => Ok(r),
                     None => crate::cli::plant_for(task.clone())
@@ -245,19 +258,7 @@ pub fn plan(
     Ok(jobs
         .into_iter()
         .map(|(method, seed)| {
-            let dir = match change {
-                None => run_dir(out, &method, seed),
-                Some(_) => change_run_dir(out, &method, seed),
-            };
-            let options = RunOptions {
-                method,
-                episodes,
-                seed,
-                quiet: true,
-                stop_when_solved: false,
-                plant_change: change.clone(),
-                backend: Backend::InProcess,
-            };
+            let (dir, options) = planned_run(out, method, seed, episodes, change.as_ref());
             PlannedRun {
                 method: method.name().to_string(),
                 horizon: method.horizon(),
