@@ -17,7 +17,8 @@
  *   Real outputs    10300 decision_time [s], 10301 emotion, 10302 spe, 10303 rpe,
  *                   10304 episode_return, 10305 reward_last, 10306 critic_loss, 10307 ers,
  *                   10308 spe_raw, 10309 rpe_raw
- *   Integer outputs 10600 horizon_used, 10601 iterations, 10602 episodes, 10603 steps
+ *   Integer outputs 10600 horizon_used, 10601 iterations, 10602 episodes, 10603 steps,
+ *                   10604 kept_out (transitions of the episode kept out of training)
  *   Parameters      10500 method (0 mf, 1 mb, 2 ilqr, 3 emotion), 10501 horizon, 10502 max_horizon,
  *                   10503 seed, 10504 ilqr_horizon, 10400 exploration_std, 10401 emotion_gain,
  *                   10800 learning, 10801 external_reward; tunable: 10402 decision_budget [s]
@@ -196,6 +197,7 @@ enum {
     LIMBIC_VR_ITERATIONS = 10601,
     LIMBIC_VR_EPISODES = 10602,
     LIMBIC_VR_STEPS = 10603,
+    LIMBIC_VR_KEPT_OUT = 10604,
     LIMBIC_VR_EPISODE_END = 10700,
     LIMBIC_VR_LEARNING = 10800,
     LIMBIC_VR_EXTERNAL_REWARD = 10801

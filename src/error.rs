@@ -41,6 +41,14 @@ pub enum DataError {
         expected: usize,
         got: usize,
     },
+    #[error("{what}: value {value} at index {index} is outside its range [{min}, {max}]")]
+    OutOfRange {
+        what: &'static str,
+        index: usize,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
     #[error("{0}")]
     Insufficient(String),
 }
@@ -74,6 +82,25 @@ pub fn check_finite(what: &'static str, values: &[f64]) -> Result<(), DataError>
             what,
             index,
             value: values[index],
+        }),
+    }
+}
+
+/// Reject a value outside its declared range [min_i, max_i] (NaN included).
+pub fn check_range(
+    what: &'static str,
+    values: &[f64],
+    (min, max): (&[f64], &[f64]),
+) -> Result<(), DataError> {
+    let outside = |i: usize| !(values[i] >= min[i] && values[i] <= max[i]);
+    match (0..values.len()).find(|&i| outside(i)) {
+        None => Ok(()),
+        Some(index) => Err(DataError::OutOfRange {
+            what,
+            index,
+            value: values[index],
+            min: min[index],
+            max: max[index],
         }),
     }
 }

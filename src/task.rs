@@ -16,6 +16,18 @@ use serde::{Deserialize, Serialize};
 /// The most observation (and action) components a task may declare.
 pub const MAX_COMPONENTS: usize = 1024;
 
+/// The range an observation has when its task file declares none: any value a sensor in SI
+/// units produces. A task should declare its plant's physical range (it becomes the min/max
+/// of the FMU's input, and a value outside it is refused before it reaches learning).
+pub const DEFAULT_OBSERVATION_BOUND: f64 = 1e6;
+
+fn default_min() -> f64 {
+    -DEFAULT_OBSERVATION_BOUND
+}
+fn default_max() -> f64 {
+    DEFAULT_OBSERVATION_BOUND
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VariableSpec {
@@ -23,6 +35,11 @@ pub struct VariableSpec {
     pub description: String,
     #[serde(default)]
     pub unit: Option<String>,
+    /// The physical range of the observation (default ±[`DEFAULT_OBSERVATION_BOUND`]).
+    #[serde(default = "default_min")]
+    pub min: f64,
+    #[serde(default = "default_max")]
+    pub max: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -97,12 +114,17 @@ impl TaskConfig {
         check.count("episode_steps", self.episode_steps, 1, 1_000_000)?;
         check.count("observation", self.observation.len(), 1, MAX_COMPONENTS)?;
         check.count("action", self.action.len(), 1, MAX_COMPONENTS)?;
-        for (i, a) in self.action.iter().enumerate() {
-            let c = check.section(&format!("action[{i}]"));
-            c.all_finite("min", &[a.min])?;
-            c.all_finite("max", &[a.max])?;
-            if a.min >= a.max {
-                return Err(c.fail("max", format!("{} must exceed min {}", a.max, a.min)));
+        let observed = self.observation.iter().map(|o| (o.min, o.max));
+        let acted = self.action.iter().map(|a| (a.min, a.max));
+        let named = std::iter::repeat("observation")
+            .zip(observed.enumerate())
+            .chain(std::iter::repeat("action").zip(acted.enumerate()));
+        for (section, (i, (min, max))) in named {
+            let c = check.section(&format!("{section}[{i}]"));
+            c.all_finite("min", &[min])?;
+            c.all_finite("max", &[max])?;
+            if min >= max {
+                return Err(c.fail("max", format!("{max} must exceed min {min}")));
             }
         }
         self.reward.validate(
@@ -114,6 +136,14 @@ impl TaskConfig {
         self.controller
             .validate(&check.section("controller"), self.action_dim())?;
         Ok(())
+    }
+
+    /// Observation ranges as (min, max) vectors.
+    pub fn observation_bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (
+            self.observation.iter().map(|o| o.min).collect(),
+            self.observation.iter().map(|o| o.max).collect(),
+        )
     }
 
     /// Action bounds as (min, max) vectors.

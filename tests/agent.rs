@@ -38,6 +38,67 @@ fn non_finite_observations_are_refused_and_change_nothing() {
 }
 
 #[test]
+fn observations_outside_their_declared_range_are_refused_and_change_nothing() {
+    let task = task();
+    let mut agent = Agent::new(&task, Method::Mb { horizon: 2 }, 1).unwrap();
+    let x = [0.0, 0.0, 0.0, -1.0, 0.0];
+    let mut bad = x;
+    bad[2] = task.observation[2].max * 1.5;
+    assert!(matches!(
+        agent.decide(&bad),
+        Err(AgentError::Data(DataError::OutOfRange { index: 2, .. }))
+    ));
+    assert!(agent.record(&x, &[0.0], &bad, 0).is_err());
+    assert_eq!(agent.replay.len(), 0);
+    // A task file with no range for an observation: ±1e6.
+    let text = include_str!("../models/cartpole.json")
+        .replace(r#""unit": "m", "min": -1.5, "max": 1.5"#, r#""unit": "m""#);
+    let open = TaskConfig::from_json(&text, "cartpole without a range for x").unwrap();
+    assert_eq!(
+        open.observation[0].min,
+        -limbic::task::DEFAULT_OBSERVATION_BOUND
+    );
+    assert_eq!(
+        open.observation[0].max,
+        limbic::task::DEFAULT_OBSERVATION_BOUND
+    );
+}
+
+/// A far glitch after the warm-up, in a stream the model (unfitted here) cannot judge: kept
+/// out of the replay buffer and counted; the stream's own values are stored.
+#[test]
+fn a_far_glitch_is_kept_out_of_the_replay_buffer_and_counted() {
+    let mut agent = Agent::new(&task(), Method::Mb { horizon: 2 }, 1).unwrap();
+    let mut rng = limbic::rng::Rng::seed_from_u64(2);
+    let mut x = vec![0.0, 0.0, 0.0, -1.0, 0.0];
+    let steps = limbic::agent::outliers::WARMUP as usize + 50;
+    for _ in 0..steps {
+        let next: Vec<f64> = vec![
+            0.1 * rng.normal(),
+            0.1 * rng.normal(),
+            rng.normal(),
+            -1.0,
+            0.0,
+        ];
+        agent.record(&x, &[0.0], &next, 0).unwrap();
+        x = next;
+    }
+    assert_eq!(agent.replay.len(), steps);
+    assert_eq!(agent.gate.kept_out_episode, 0);
+    let mut glitch = x.clone();
+    glitch[1] = 19.0; // inside v's range [-20, 20], 190 deviations out
+    agent.record(&x, &[0.0], &glitch, 0).unwrap();
+    agent.record(&glitch, &[0.0], &x, 0).unwrap();
+    assert_eq!(agent.replay.len(), steps, "into and out of the glitch");
+    assert_eq!(agent.gate.kept_out_episode, 2);
+    agent.start_episode();
+    assert_eq!(
+        (agent.gate.kept_out_episode, agent.gate.kept_out_total),
+        (0, 2)
+    );
+}
+
+#[test]
 fn bad_configurations_are_refused() {
     let mut t = task();
     assert!(matches!(

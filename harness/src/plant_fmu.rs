@@ -57,6 +57,7 @@ pub fn plant_variables(task: &TaskConfig) -> Vec<Variable> {
         v.push(
             Variable::new(name, vr, Real, (Output, Discrete), what)
                 .unit(o.unit.as_deref())
+                .range(Some(o.min), Some(o.max))
                 .calculated(),
         );
     }

@@ -575,6 +575,7 @@ fn the_c_header_declares_what_the_library_exports() {
         ("LIMBIC_VR_ITERATIONS", v::ITERATIONS),
         ("LIMBIC_VR_EPISODES", v::EPISODES),
         ("LIMBIC_VR_STEPS", v::STEPS),
+        ("LIMBIC_VR_KEPT_OUT", v::KEPT_OUT),
         ("LIMBIC_VR_EPISODE_END", v::EPISODE_END),
         ("LIMBIC_VR_LEARNING", v::LEARNING),
         ("LIMBIC_VR_EXTERNAL_REWARD", v::EXTERNAL_REWARD),

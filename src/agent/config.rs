@@ -77,10 +77,21 @@ pub struct ControllerConfig {
     /// 1 for one that steps every FMU from the previous values (Jacobi). See `Agent::act_after`.
     #[serde(default)]
     pub action_delay: usize,
+    /// Deviations beyond which a transition that the model did not predict either is kept out
+    /// of training (null: every transition is stored). See `agent::outliers`.
+    #[serde(default = "default_outlier_z")]
+    pub outlier_z: Option<f64>,
     pub ilqr: IlqrConfig,
     pub actor_critic: ActorCriticConfig,
     pub emotion: EmotionConfig,
 }
+
+fn default_outlier_z() -> Option<f64> {
+    Some(DEFAULT_OUTLIER_Z)
+}
+
+/// The default of `controller.outlier_z`.
+pub const DEFAULT_OUTLIER_Z: f64 = 10.0;
 
 impl ControllerConfig {
     pub fn validate(&self, c: &Check, action_dim: usize) -> Result<(), ConfigError> {
@@ -101,6 +112,9 @@ impl ControllerConfig {
             c.in_range("decision_budget_us", b, 1.0, 1e9)?;
         }
         c.count("action_delay", self.action_delay, 0, 1)?;
+        if let Some(z) = self.outlier_z {
+            c.in_range("outlier_z", z, 1.0, 1e12)?;
+        }
         if let Some(i) = self.max_iterations_per_decision {
             c.count("max_iterations_per_decision", i, 0, 10_000)?;
         }

@@ -6,6 +6,7 @@ mod backend;
 mod budget;
 mod config;
 mod delay;
+pub mod outliers;
 mod planning;
 mod snapshot;
 mod weights;
@@ -23,10 +24,11 @@ use crate::emotion::errors::state_prediction_error_against;
 use crate::emotion::modulation::state_prediction_error;
 use crate::emotion::Variant;
 use crate::emotion::{EmotionModulator, EmotionReading};
-use crate::error::{check_finite, check_len, ConfigError, DataError};
+use crate::error::{check_finite, check_len, check_range, ConfigError, DataError};
 use crate::gac::GuideWorkspace;
 use crate::rng::Rng;
 use crate::task::TaskConfig;
+use outliers::{prediction_z, OutlierGate};
 use serde::Serialize;
 use std::time::Instant;
 use thiserror::Error;
@@ -78,6 +80,11 @@ pub struct Agent {
     method: Method,
     lower: Vec<f64>,
     upper: Vec<f64>,
+    /// The observations' declared ranges.
+    obs_lower: Vec<f64>,
+    obs_upper: Vec<f64>,
+    /// Keeps single outliers out of the replay buffer.
+    pub gate: OutlierGate,
     pub ensemble: Ensemble,
     pub actor_critic: ActorCritic,
     ilqr: Ilqr,
@@ -137,6 +144,7 @@ impl Agent {
         }
         let (n, m) = (task.state_dim(), task.action_dim());
         let (lower, upper) = task.action_bounds();
+        let (obs_lower, obs_upper) = task.observation_bounds();
         let mut rng = Rng::seed_from_u64(seed);
         let ensemble = Ensemble::new(task.dynamics.clone(), n, m, &mut rng);
         let mut actor_critic =
@@ -172,6 +180,9 @@ impl Agent {
             method,
             lower,
             upper,
+            gate: OutlierGate::new(&obs_lower, &obs_upper),
+            obs_lower,
+            obs_upper,
             ensemble,
             actor_critic,
             rng,
@@ -225,11 +236,13 @@ impl Agent {
     pub fn start_episode(&mut self) {
         self.plan_len = 0;
         self.episode_return = 0.0;
+        self.gate.start_episode();
     }
 
     fn check_state(&self, x: &[f64]) -> Result<(), DataError> {
         check_len("observation", x, self.task.state_dim())?;
-        check_finite("observation", x)
+        check_finite("observation", x)?;
+        check_range("observation", x, (&self.obs_lower, &self.obs_upper))
     }
 
     /// The action to apply while learning: uniform random during the warm-up episodes, then
@@ -287,13 +300,29 @@ impl Agent {
         check_len("action", u, self.task.action_dim())?;
         check_finite("action", u)?;
         check_finite("reward", &[r])?;
+        let z_max = self.config.outlier_z.unwrap_or(f64::INFINITY);
+        let unusual = self.gate.value_z(x, r, next) > z_max;
+        let residual = self.ensemble.residual_variance().is_some();
+        // The model's prediction, when the emotion or the gate needs it.
+        if self.emotion.is_some() || (unusual && residual) {
+            self.ensemble
+                .predict(x, u, &mut self.pred_mean, &mut self.pred_var);
+        }
+        let kept_out = unusual
+            && self
+                .ensemble
+                .residual_variance()
+                .is_none_or(|res| prediction_z(&self.pred_mean, &self.pred_var, res, next) > z_max);
+        self.gate.update(r, next);
         if store {
-            self.replay.push(x, u, r, next, episode)?;
+            if kept_out {
+                self.gate.count_kept_out();
+            } else {
+                self.replay.push(x, u, r, next, episode)?;
+            }
         }
         self.episode_return += r;
         if let Some(em) = self.emotion.as_mut() {
-            self.ensemble
-                .predict(x, u, &mut self.pred_mean, &mut self.pred_var);
             let spe = match (em.config.variant, self.ensemble.residual_variance()) {
                 (Variant::Limbic, Some(res)) => {
                     state_prediction_error_against(&self.pred_mean, &self.pred_var, next, res)

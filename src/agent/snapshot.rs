@@ -27,6 +27,7 @@ impl Snapshot for Agent {
         w.f64s(&self.plan);
         w.u64(self.plan_len as u64);
         w.u64(self.episodes_learned as u64);
+        self.gate.save(w);
     }
 
     fn restore(&mut self, r: &mut Reader<'_>) -> Result<(), PersistError> {
@@ -58,6 +59,7 @@ impl Snapshot for Agent {
             return Err(PersistError::Corrupt("warm-start length".into()));
         }
         self.episodes_learned = r.usize()?;
+        self.gate.restore(r)?;
         Ok(())
     }
 }

@@ -14,7 +14,7 @@ pub const CATEGORIES: [(&str, &str); 4] = [
     ),
     (
         "logStatusWarning",
-        "Why a call returned fmi2Warning (on unless switched off)",
+        "Why a call returned fmi2Warning, and data kept out of learning (on unless switched off)",
     ),
     (
         "logEvents",
@@ -108,6 +108,10 @@ impl Logger {
 
     pub fn error(&self, message: &str) {
         self.log(Status::Error, Category::Error, message);
+    }
+
+    pub fn warning(&self, message: &str) {
+        self.log(Status::Warning, Category::Warning, message);
     }
 
     pub fn event(&self, message: &str) {

@@ -53,6 +53,7 @@ pub struct Outputs {
     pub iterations: i32,
     pub episodes: i32,
     pub steps: i32,
+    pub kept_out: i32,
 }
 
 pub struct ControllerFmu {
@@ -156,11 +157,24 @@ impl ControllerFmu {
             } else {
                 self.task.reward.reward(x, u)
             };
+            let before = agent.gate.kept_out_total;
             agent
                 .observe(x, u, r, &self.observation, episode, params.learning)
                 .map_err(|e| FmuError::new(e.to_string()))?;
             self.out.reward_last = r;
+            if agent.gate.kept_out_total > before {
+                log.warning(&format!(
+                    "episode {}, step {}: the transition into observation {:?} (reward {r}) is \
+                     far from every value seen and the model did not predict it: kept out of \
+                     training",
+                    episode + 1,
+                    self.out.steps,
+                    self.observation
+                ));
+            }
         }
+        // Of the episode just ended in an episode_end step (the count restarts after it).
+        self.out.kept_out = agent.gate.kept_out_episode as i32;
         self.out.episode_return = agent.episode_return();
         if self.episode_end {
             let ret = agent.episode_return();
@@ -313,6 +327,7 @@ impl FmuModel for ControllerFmu {
             ITERATIONS => self.out.iterations,
             EPISODES => self.out.episodes,
             STEPS => self.out.steps,
+            KEPT_OUT => self.out.kept_out,
             _ => 0,
         }
     }

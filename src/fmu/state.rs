@@ -8,7 +8,7 @@ use crate::fmi::FmuError;
 use crate::persist::{Reader, Snapshot, Writer};
 
 const MAGIC: &[u8; 8] = b"LMBCFMUS";
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 
 /// A state decoded and checked, ready to swap in.
 pub(super) struct Decoded {
@@ -78,7 +78,13 @@ pub(super) fn encode(m: &ControllerFmu) -> Vec<u8> {
     ] {
         w.f64(v);
     }
-    for v in [o.horizon_used, o.iterations, o.episodes, o.steps] {
+    for v in [
+        o.horizon_used,
+        o.iterations,
+        o.episodes,
+        o.steps,
+        o.kept_out,
+    ] {
         w.u32(v as u32);
     }
     w.bool(m.pending.is_some());
@@ -132,11 +138,17 @@ pub(super) fn decode(m: &ControllerFmu, bytes: &[u8]) -> Result<Decoded, FmuErro
         out.spe_raw,
         out.rpe_raw,
     ] = reals;
-    let mut ints = [0i32; 4];
+    let mut ints = [0i32; 5];
     for v in &mut ints {
         *v = r.u32().map_err(bad)? as i32;
     }
-    [out.horizon_used, out.iterations, out.episodes, out.steps] = ints;
+    [
+        out.horizon_used,
+        out.iterations,
+        out.episodes,
+        out.steps,
+        out.kept_out,
+    ] = ints;
     let pending = if r.bool().map_err(bad)? {
         let mut x = vec![0.0; m.observation.len()];
         let mut u = vec![0.0; m.out.action.len()];

@@ -75,6 +75,7 @@ pub const HORIZON_USED: u32 = FIXED_BASE + 600;
 pub const ITERATIONS: u32 = FIXED_BASE + 601;
 pub const EPISODES: u32 = FIXED_BASE + 602;
 pub const STEPS: u32 = FIXED_BASE + 603;
+pub const KEPT_OUT: u32 = FIXED_BASE + 604;
 pub const EPISODE_END: u32 = FIXED_BASE + 700;
 pub const LEARNING: u32 = FIXED_BASE + 800;
 pub const EXTERNAL_REWARD: u32 = FIXED_BASE + 801;
@@ -126,9 +127,14 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
                 layout.observation(i),
                 Real,
                 (Input, Continuous),
-                format!("Observed {} (set before each fmi2DoStep)", v.description),
+                format!(
+                    "Observed {} (set before each fmi2DoStep; a value outside [min, max] is \
+                     refused)",
+                    v.description
+                ),
             )
-            .unit(v.unit.as_deref()),
+            .unit(v.unit.as_deref())
+            .range(Some(v.min), Some(v.max)),
         );
     }
     b.push(Variable::new(
@@ -164,7 +170,8 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
                     a.description, a.min, a.max
                 ),
             )
-            .unit(a.unit.as_deref()),
+            .unit(a.unit.as_deref())
+            .range(Some(a.min), Some(a.max)),
         );
     }
     let outputs: [(&str, u32, &str, Option<&str>); 10] = [
@@ -199,6 +206,13 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
             "Episodes completed (ended by episode_end)",
         ),
         ("steps", STEPS, "Decisions made in the current episode"),
+        (
+            "kept_out",
+            KEPT_OUT,
+            "Transitions of this episode (of the episode just ended, in an episode_end step) \
+             kept out of training as outliers: far from every value seen and not predicted by \
+             the model (controller.outlier_z)",
+        ),
     ];
     for (name, vr, description) in int_outputs {
         b.push(Variable::new(

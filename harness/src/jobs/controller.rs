@@ -24,6 +24,8 @@ pub struct EpisodeEnd {
     pub learning_seconds: f64,
     pub critic_loss: f64,
     pub ers: Option<f64>,
+    /// Transitions of the episode kept out of training as outliers (`agent::outliers`).
+    pub kept_out: usize,
 }
 
 pub trait LoopController {
@@ -134,6 +136,7 @@ impl LoopController for InProcess {
 
     fn end_episode(&mut self, obs: &[f64], episode: u32) -> Result<EpisodeEnd, JobError> {
         self.record(obs, episode)?;
+        let kept_out = self.agent.gate.kept_out_episode as usize;
         let learning = self.agent.end_episode_with(self.trainer.as_mut())?;
         self.agent.start_episode();
         Ok(EpisodeEnd {
@@ -141,6 +144,7 @@ impl LoopController for InProcess {
             learning_seconds: learning.seconds,
             critic_loss: learning.actor_critic.critic_loss,
             ers: learning.ers,
+            kept_out,
         })
     }
 

@@ -88,6 +88,9 @@ pub struct EpisodeReport {
     pub spe_percentiles: Option<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rpe_percentiles: Option<[f64; 3]>,
+    /// Transitions kept out of training as outliers (`controller.outlier_z`).
+    #[serde(default)]
+    pub kept_out: usize,
 }
 
 /// p10, p50, p90 of `values` (None if empty).
@@ -248,6 +251,7 @@ pub fn run_with_traces(
             ers: learning.ers,
             spe_percentiles: deciles(&trace.spe),
             rpe_percentiles: deciles(&trace.rpe),
+            kept_out: learning.kept_out,
         };
         if !trace.emotion.is_empty() {
             traces.push(trace);
