@@ -57,19 +57,26 @@ impl Logger {
 
     /// `fmi2SetDebugLogging`: with no categories, every category follows `on` (errors and
     /// warnings stay on); otherwise just the named ones. Unknown names are returned.
+    /// Switch `categories` (all of them when empty) on or off. Unknown names are returned and
+    /// nothing is changed then: a refused call changes nothing.
     pub fn set(&mut self, on: bool, categories: &[String]) -> Vec<String> {
         if categories.is_empty() {
             self.enabled = [true, true, on, on];
             return Vec::new();
         }
-        let mut unknown = Vec::new();
+        let index = |c: &str| CATEGORIES.iter().position(|(n, _)| *n == c);
+        let unknown: Vec<String> = categories
+            .iter()
+            .filter(|c| *c != "logAll" && index(c).is_none())
+            .cloned()
+            .collect();
+        if !unknown.is_empty() {
+            return unknown;
+        }
         for c in categories {
-            if c == "logAll" {
-                self.enabled = [on; 4];
-            } else if let Some(i) = CATEGORIES.iter().position(|(n, _)| n == c) {
-                self.enabled[i] = on;
-            } else {
-                unknown.push(c.clone());
+            match index(c) {
+                Some(i) => self.enabled[i] = on,
+                None => self.enabled = [on; 4],
             }
         }
         unknown
@@ -122,4 +129,22 @@ impl Logger {
 /// A C string with any interior NUL replaced, so that no message is ever lost to one.
 fn to_c_string(s: &str) -> CString {
     CString::new(s.replace('\0', "\u{FFFD}")).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Found while writing the FMI fuzz test: fmi2SetDebugLogging with a known and an unknown
+    /// category returned fmi2Error but had already switched the known one.
+    #[test]
+    fn a_refused_category_list_changes_no_switch() {
+        let mut log = Logger::new(None, "test", false);
+        let before = log.enabled;
+        let unknown = log.set(true, &["logEvents".into(), "logNothing".into()]);
+        assert_eq!(unknown, vec!["logNothing".to_string()]);
+        assert_eq!(log.enabled, before);
+        assert!(log.set(true, &["logEvents".into()]).is_empty());
+        assert!(log.enabled(Category::Events));
+    }
 }
