@@ -3,6 +3,7 @@
 pub mod controller;
 pub mod experiment;
 pub mod fit;
+pub mod histogram;
 pub mod run;
 pub mod soak;
 pub mod solved;

@@ -4,6 +4,7 @@
 //! and from then on memory must stay flat.
 
 use crate::jobs::controller::resident_bytes;
+use crate::jobs::histogram::Histogram;
 use crate::jobs::JobError;
 use crate::plant::Plant;
 use limbic::agent::Method;
@@ -42,9 +43,13 @@ pub struct SoakReport {
     pub steps: usize,
     pub episode_steps: usize,
     pub samples: Vec<SoakSample>,
+    /// Decisions (steps that are not an episode's end), in a fixed histogram (within 2.3%).
     pub decision_p50_us: f64,
     pub decision_p99_us: f64,
     pub decision_max_us: f64,
+    /// Episode ends (the last transition, and learning when it is on).
+    pub episode_end_p50_us: f64,
+    pub episode_end_max_us: f64,
     pub steps_per_s: f64,
 }
 
@@ -86,7 +91,7 @@ pub fn soak(
     let act_vr: Vec<u32> = (0..task.action.len()).map(|j| layout.action(j)).collect();
     let mut obs = vec![0.0; obs_vr.len()];
     let mut action = vec![0.0; act_vr.len()];
-    let mut decision_us = Vec::with_capacity(setup.steps);
+    let (mut decisions, mut ends) = (Histogram::default(), Histogram::default());
     let mut samples = Vec::new();
     let (dt, episode_steps) = (task.control_dt, setup.episode_steps.max(1));
     let mut episodes = 0usize;
@@ -100,7 +105,8 @@ pub fn soak(
         slave.set_boolean(&[v::EPISODE_END], &[end])?;
         let t = Instant::now();
         slave.do_step(step as f64 * dt, dt)?;
-        decision_us.push(t.elapsed().as_secs_f64() * 1e6);
+        let us = t.elapsed().as_secs_f64() * 1e6;
+        if end { &mut ends } else { &mut decisions }.add(us);
         if end {
             episodes += 1;
             plant.reset(setup.seed.wrapping_add(episodes as u64));
@@ -125,20 +131,17 @@ pub fn soak(
         }
     }
     let seconds = start.elapsed().as_secs_f64();
-    decision_us.sort_by(f64::total_cmp);
-    let pct = |q: f64| {
-        let i = ((decision_us.len() as f64 - 1.0) * q).round() as usize;
-        decision_us.get(i).copied().unwrap_or(0.0)
-    };
     Ok(SoakReport {
         task: task.name.clone(),
         method: setup.method.name().to_string(),
         learning: setup.learning,
         steps: setup.steps,
         episode_steps,
-        decision_p50_us: pct(0.5),
-        decision_p99_us: pct(0.99),
-        decision_max_us: decision_us.last().copied().unwrap_or(0.0),
+        decision_p50_us: decisions.quantile(0.5),
+        decision_p99_us: decisions.quantile(0.99),
+        decision_max_us: decisions.max(),
+        episode_end_p50_us: ends.quantile(0.5),
+        episode_end_max_us: ends.max(),
         steps_per_s: setup.steps as f64 / seconds.max(1e-9),
         samples,
     })
@@ -160,7 +163,8 @@ pub fn print_summary(r: &SoakReport) {
     let mib = |b: u64| b as f64 / (1024.0 * 1024.0);
     println!(
         "soak {} {} (learning {}): {} steps, {:.0} steps/s; decision p50 {:.1} µs, p99 {:.1} µs, \
-         max {:.1} µs; RSS first {:.1} MiB, last {:.1} MiB, max {:.1} MiB",
+         max {:.1} µs; episode end p50 {:.1} ms, max {:.1} ms; RSS first {:.1} MiB, last {:.1} \
+         MiB, max {:.1} MiB",
         r.task,
         r.method,
         if r.learning { "on" } else { "off" },
@@ -169,6 +173,8 @@ pub fn print_summary(r: &SoakReport) {
         r.decision_p50_us,
         r.decision_p99_us,
         r.decision_max_us,
+        r.episode_end_p50_us / 1e3,
+        r.episode_end_max_us / 1e3,
         mib(first),
         mib(last),
         mib(max)
