@@ -334,11 +334,9 @@ impl ReferenceStateMachine for Ref {
                 r.expected_time = None;
                 r.restored = Some(i);
             }
-            T::FreeState(i) => {
-                if !r.states.is_empty() {
-                    let i = i as usize % r.states.len();
-                    r.states[i].0 = false;
-                }
+            T::FreeState(i) if !r.states.is_empty() => {
+                let i = i as usize % r.states.len();
+                r.states[i].0 = false;
             }
             T::Serialize { .. } => r.serialized += 1,
             T::Deserialize(_) => r.states.push((true, None)),
@@ -379,10 +377,8 @@ fn call_of(r: &Ref, t: &T) -> (Call, bool) {
         T::Unsupported(_) => (Call::Always, false),
         T::GetStatus(_) => (Call::Status, true),
         T::GetState => (Call::Always, true),
-        T::SetState(i) | T::FreeState(i) if matches!(t, T::FreeState(_)) && r.states.is_empty() => {
-            let _ = i;
-            (Call::Always, true) // fmi2FreeFMUstate of a null state: nothing to do
-        }
+        // fmi2FreeFMUstate of a null state: nothing to do.
+        T::FreeState(_) if r.states.is_empty() => (Call::Always, true),
         T::SetState(i) | T::FreeState(i) => (Call::Always, live(i)),
         T::Serialize { state, short } => (Call::Always, live(state) && !short),
         T::Deserialize(b) => (

@@ -239,3 +239,59 @@ fn the_c_host_compiles_strictly_and_runs_clean_under_valgrind() {
         "{out}"
     );
 }
+
+/// The threaded C host (examples/c_host/threads_host.c): one instance per thread, a seeded mix
+/// of steps, FMU states, serialisation, resets, instance churn and hostile calls. Each worker's
+/// checksum of statuses and outputs is the same alone and with the others running; helgrind
+/// reports no data race with 4 threads; memcheck (the random call sequence, with the library
+/// unloaded at the end) no error and no leak.
+#[test]
+fn the_threaded_c_host_agrees_with_itself_and_is_race_free_under_helgrind() {
+    let (controller, _) = fmus(&small_task(), "hosts_threads");
+    let dir = controller.with_extension("unpacked");
+    limbic_harness::master::unpack(&controller, &dir).unwrap();
+    let source = root().join("examples/c_host/threads_host.c");
+    let include = root().join("include");
+    let c_bin = dir.with_extension("threads_c99");
+    let cpp_bin = dir.with_extension("threads_cpp17");
+    let strict = ["-Wall", "-Wextra", "-Werror", "-O2", "-I"];
+    run(Command::new("gcc")
+        .arg("-std=c99")
+        .args(strict)
+        .arg(&include)
+        .arg(&source)
+        .arg("-o")
+        .arg(&c_bin)
+        .args(["-ldl", "-lm", "-lpthread"]));
+    run(Command::new("g++")
+        .args(["-std=c++17", "-x", "c++"])
+        .args(strict)
+        .arg(&include)
+        .arg(&source)
+        .arg("-o")
+        .arg(&cpp_bin)
+        .args(["-ldl", "-lpthread"]));
+    let out = run(Command::new(&c_bin).arg(&dir).args(["8", "400"]));
+    assert!(
+        out.contains("all 8 workers agree with their single-threaded runs"),
+        "{out}"
+    );
+    let out = run(Command::new("valgrind")
+        .args(["--tool=helgrind", "--error-exitcode=9"])
+        .arg(&cpp_bin)
+        .arg(&dir)
+        .args(["4", "100"]));
+    assert!(out.contains("ERROR SUMMARY: 0 errors"), "{out}");
+    assert!(out.contains("all 4 workers agree"), "{out}");
+    let out = run(Command::new("valgrind")
+        .args([
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite,indirect",
+            "--error-exitcode=9",
+        ])
+        .arg(&c_bin)
+        .arg(&dir)
+        .args(["2", "300"]));
+    assert!(out.contains("ERROR SUMMARY: 0 errors"), "{out}");
+    assert!(out.contains("All heap blocks were freed"), "{out}");
+}

@@ -226,6 +226,7 @@ unsafe fn c_str<'a>(p: FmiString, what: &str) -> Result<&'a str, FmuError> {
 
 mod fmu_state;
 mod lifecycle;
+mod lock;
 mod registry;
 mod status;
 mod values;

@@ -8,11 +8,11 @@
 //! the master's logger callback) is refused instead of aliasing the first call's `&mut`. The
 //! sets are the library's only shared state; they hold addresses and that flag, nothing else.
 
+use super::lock::Lock;
 use std::collections::BTreeMap;
-use std::sync::Mutex;
 
 /// Address → whether a call holds it now.
-pub(super) struct Registry(Mutex<BTreeMap<usize, bool>>);
+pub(super) struct Registry(Lock<BTreeMap<usize, bool>>);
 
 /// Why an address could not be claimed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,51 +25,52 @@ pub(super) enum Refused {
 
 impl Registry {
     pub(super) const fn new() -> Self {
-        Registry(Mutex::new(BTreeMap::new()))
-    }
-
-    fn map(&self) -> std::sync::MutexGuard<'_, BTreeMap<usize, bool>> {
-        // Nothing panics while the lock is held; a poisoned map is still a valid map.
-        self.0.lock().unwrap_or_else(|e| e.into_inner())
+        Registry(Lock::new(BTreeMap::new()))
     }
 
     pub(super) fn insert(&self, p: *const ()) {
-        self.map().insert(p as usize, false);
+        self.0.with(|map| map.insert(p as usize, false));
     }
 
     /// Removes `p` if it is live and no call holds it (or the caller's own claim does, `claimed`).
     pub(super) fn remove(&self, p: *const (), claimed: bool) -> Result<(), Refused> {
-        let mut map = self.map();
-        match map.get(&(p as usize)) {
+        self.0.with(|map| match map.get(&(p as usize)) {
             None => Err(Refused::NotLive),
             Some(&busy) if busy != claimed => Err(Refused::Busy),
             Some(_) => {
                 map.remove(&(p as usize));
+                if map.is_empty() {
+                    // An emptied map keeps its root node; a host that unloads the library
+                    // after freeing everything would see it leak (valgrind: definitely lost).
+                    *map = BTreeMap::new();
+                }
                 Ok(())
             }
-        }
+        })
     }
 
     pub(super) fn contains(&self, p: *const ()) -> bool {
-        !p.is_null() && self.map().contains_key(&(p as usize))
+        !p.is_null() && self.0.with(|map| map.contains_key(&(p as usize)))
     }
 
     /// Marks `p` as held by the calling function, if it is live and free.
     pub(super) fn claim(&self, p: *const ()) -> Result<(), Refused> {
-        match self.map().get_mut(&(p as usize)) {
+        self.0.with(|map| match map.get_mut(&(p as usize)) {
             None => Err(Refused::NotLive),
             Some(busy) if *busy => Err(Refused::Busy),
             Some(busy) => {
                 *busy = true;
                 Ok(())
             }
-        }
+        })
     }
 
     pub(super) fn release(&self, p: *const ()) {
-        if let Some(busy) = self.map().get_mut(&(p as usize)) {
-            *busy = false;
-        }
+        self.0.with(|map| {
+            if let Some(busy) = map.get_mut(&(p as usize)) {
+                *busy = false;
+            }
+        })
     }
 }
 
