@@ -20,7 +20,7 @@ fn after_the_replay_buffer_fills_nothing_grows() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("soak");
     let _ = std::fs::remove_dir_all(&dir);
     let setup = SoakSetup {
-        steps: 4_000,
+        steps: 10_000,
         episode_steps: 100,
         learning: true,
         method: Method::Mb { horizon: 2 },
@@ -28,8 +28,8 @@ fn after_the_replay_buffer_fills_nothing_grows() {
         report_every: 500,
     };
     let report = soak(&task, &mut plant, &dir, &setup, |_| {}).unwrap();
-    assert_eq!(report.samples.len(), 8);
-    assert_eq!(report.samples.last().unwrap().episodes, 40);
+    assert_eq!(report.samples.len(), 20);
+    assert_eq!(report.samples.last().unwrap().episodes, 100);
     // The buffer holds 600 transitions after 7 episodes (99 transitions each): from the sample
     // at step 1000 on the state's size stays within a few bytes (measured: it alternates by 8
     // bytes between samples), however long it runs.
