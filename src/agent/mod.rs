@@ -313,8 +313,9 @@ impl Agent {
                 .ensemble
                 .residual_variance()
                 .is_none_or(|res| prediction_z(&self.pred_mean, &self.pred_var, res, next) > z_max);
-        self.gate.update(r, next);
         if store {
+            // The gate describes what training has seen: with learning off nothing changes.
+            self.gate.update(r, next);
             if kept_out {
                 self.gate.count_kept_out();
             } else {
