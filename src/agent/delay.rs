@@ -12,8 +12,10 @@ use crate::error::{check_finite, check_len};
 
 impl Agent {
     /// The decision (as [`Agent::act`]) for the state the plant will be in once it has applied
-    /// `pending` from `x`: the model's x̂ = μ̄(x, pending). During the random warm-up, and
-    /// before the model has learned anything, the action is drawn at `x` as usual.
+    /// `pending` from `x`: the model's x̂ = μ̄(x, pending), clamped into the observations'
+    /// declared ranges (the model may extrapolate past a physical bound, e.g. sin θ = 1.05; the
+    /// plant cannot). During the random warm-up, and before the model has learned anything, the
+    /// action is drawn at `x` as usual.
     pub fn act_after(
         &mut self,
         x: &[f64],
@@ -29,6 +31,10 @@ impl Agent {
         let mut ahead = std::mem::take(&mut self.ahead);
         planning_dynamics(&mut self.ensemble, self.config.planning_precision)
             .step(x, pending, &mut ahead);
+        for (i, a) in ahead.iter_mut().enumerate() {
+            // NaN stays NaN (and is refused by `act`).
+            *a = a.clamp(self.obs_lower[i], self.obs_upper[i]);
+        }
         let d = self.act(&ahead, explore);
         self.ahead = ahead;
         d
