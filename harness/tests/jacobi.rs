@@ -47,8 +47,9 @@ fn delay_aware_control_learns_in_a_jacobi_master_and_delay_blind_control_does_wo
     let aware = run(Scheme::Jacobi, 1);
     let blind = run(Scheme::Jacobi, 0);
     // Measured with seed 0 over 12 episodes: Gauss-Seidel first solved in episode 4 (3
-    // solved, last 5 episodes −99); Jacobi with action_delay 1 first solved in episode 7 (5
-    // solved, −79); Jacobi with action_delay 0 never (0 solved, −184).
+    // solved, last 5 episodes −99); Jacobi with action_delay 1 first solved in episode 9 (4
+    // solved, −88; 7 before its predicted states were clamped into the observation ranges);
+    // Jacobi with action_delay 0 never (0 solved, −184).
     let (gs_first, _, _) = gauss_seidel;
     let (first, _, tail) = aware;
     let (blind_first, blind_solved, blind_tail) = blind;
