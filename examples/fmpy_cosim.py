@@ -10,6 +10,10 @@ action for the coming period) and the plant second. An episode starts with a pla
 `reset` set (the plant draws its initial state) and ends with a controller step that has
 `episode_end` set (the controller records the last transition and learns). With the same seed
 the returns are those of `limbic run --in-process --seed S` on the same task.
+
+FMI 2.0 and FMI 3.0 FMUs (`limbic fmu build --fmi 3`) both work: the script reads the model
+description's fmiVersion and drives an FMU2Slave or an FMU3Slave; the returns are the same to the
+last bit.
 """
 import argparse
 import json
@@ -18,23 +22,53 @@ import sys
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 
 
 class Fmu:
-    """One FMU, unpacked and instantiated."""
+    """One FMU, unpacked and instantiated, behind the calls this loop needs (FMI 2.0's names
+    map to FMI 3.0's: Real is Float64, Integer is Int32, setup and initialisation are one call).
+    """
 
     def __init__(self, path, name):
         self.md = read_model_description(path)
         self.dir = extract(path)
-        self.slave = FMU2Slave(
-            guid=self.md.guid,
+        self.fmi3 = self.md.fmiVersion.startswith("3")
+        common = dict(
+            guid=self.md.guid,  # fmpy's name for FMI 3.0's instantiationToken too
             unzipDirectory=self.dir,
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=name,
         )
+        if self.fmi3:
+            self.slave = FMU3Slave(**common)
+        else:
+            self.slave = FMU2Slave(**common)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.slave.instantiate()
         self.time = 0.0
+
+    def initialize(self, seed):
+        if self.fmi3:
+            self.slave.setInt32([self.vr["seed"]], [seed])
+            self.slave.enterInitializationMode(startTime=0.0)
+        else:
+            self.slave.setInteger([self.vr["seed"]], [seed])
+            self.slave.setupExperiment(startTime=0.0)
+            self.slave.enterInitializationMode()
+        self.slave.exitInitializationMode()
+
+    def get_real(self, refs):
+        return self.slave.getFloat64(refs) if self.fmi3 else self.slave.getReal(refs)
+
+    def set_real(self, refs, values):
+        if self.fmi3:
+            self.slave.setFloat64(refs, values)
+        else:
+            self.slave.setReal(refs, values)
+
+    def get_integer(self, refs):
+        return self.slave.getInt32(refs) if self.fmi3 else self.slave.getInteger(refs)
 
     def names(self, prefix, causality):
         return [
@@ -79,10 +113,7 @@ def main():
     end, ret, horizon = ctrl.vr["episode_end"], ctrl.vr["episode_return"], ctrl.vr["horizon_used"]
 
     for fmu in (ctrl, plant):
-        fmu.slave.setInteger([fmu.vr["seed"]], [args.seed])
-        fmu.slave.setupExperiment(startTime=0.0)
-        fmu.slave.enterInitializationMode()
-        fmu.slave.exitInitializationMode()
+        fmu.initialize(args.seed)
 
     returns = []
     for episode in range(args.episodes):
@@ -91,16 +122,16 @@ def main():
         plant.slave.setBoolean([plant.vr["reset"]], [False])
         horizons = 0
         for _ in range(steps):
-            ctrl.slave.setReal(c_obs, plant.slave.getReal(p_obs))
+            ctrl.set_real(c_obs, plant.get_real(p_obs))
             ctrl.slave.setBoolean([end], [False])
             ctrl.step(h)
-            horizons += ctrl.slave.getInteger([horizon])[0]
-            plant.slave.setReal(p_act, ctrl.slave.getReal(c_act))
+            horizons += ctrl.get_integer([horizon])[0]
+            plant.set_real(p_act, ctrl.get_real(c_act))
             plant.step(h)
-        ctrl.slave.setReal(c_obs, plant.slave.getReal(p_obs))
+        ctrl.set_real(c_obs, plant.get_real(p_obs))
         ctrl.slave.setBoolean([end], [True])
         ctrl.step(h)  # the controller learns here
-        returns.append(ctrl.slave.getReal([ret])[0])
+        returns.append(ctrl.get_real([ret])[0])
         print(
             f"episode {episode + 1:>3}/{args.episodes}  return {returns[-1]:>9.2f}  "
             f"mean horizon {horizons / steps:.2f}",

@@ -43,6 +43,10 @@ pub enum FmuCommand {
         /// of the FMU starts from them.
         #[arg(long)]
         weights: Option<PathBuf>,
+        /// The FMI standard of the archive: 2 (FMI 2.0, the default) or 3 (FMI 3.0). One
+        /// library serves both; the model description and the binary's folder differ.
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+        fmi: u8,
     },
 }
 
@@ -389,8 +393,14 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     library,
                     state,
                     weights,
+                    fmi,
                 },
         } => {
+            let version = if fmi == 3 {
+                limbic::fmi::Version::Fmi3
+            } else {
+                limbic::fmi::Version::Fmi2
+            };
             let task = tasks::load_with(&task, &set)?;
             let given_library = library.is_some();
             let library = match library {
@@ -413,7 +423,8 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 None => None,
             };
             let fmu_err = |e: crate::fmu_build::BuildError| JobError::Fmu(e.to_string());
-            let path = crate::fmu_build::build_controller_fmu(
+            let path = crate::fmu_build::build_controller_fmu_for(
+                version,
                 &task,
                 &library,
                 &out,
@@ -430,8 +441,9 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     crate::fmu_build::locate_library(crate::fmu_build::PLANT_LIBRARY)
                         .map_err(|e| JobError::Fmu(e.to_string()))?
                 };
-                let path = crate::fmu_build::build_plant_fmu(&task, &plant_library, &out)
-                    .map_err(fmu_err)?;
+                let path =
+                    crate::fmu_build::build_plant_fmu_for(version, &task, &plant_library, &out)
+                        .map_err(fmu_err)?;
                 println!("wrote {}", path.display());
             } else {
                 println!(

@@ -1,10 +1,12 @@
 //! `limbic fmu build`: package a task's controller as `limbic_<task>.fmu` — the generated
-//! `modelDescription.xml`, the shared library as `binaries/linux64/limbic_<task>.so`, the task
+//! `modelDescription.xml` (FMI 2.0, or FMI 3.0 with `--fmi 3`), the shared library as
+//! `binaries/linux64/limbic_<task>.so` (FMI 3.0: `binaries/x86_64-linux/`), the task
 //! configuration (and optionally a starting state) in `resources/`, and an HTML page of the
 //! variables in `documentation/`.
 
-use limbic::fmi::description::{check_variables, model_description, xml_escape, Description};
-use limbic::fmi::{Causality, Variable};
+use limbic::fmi::description::{binaries_dir, check_variables, describe, xml_escape, Description};
+use limbic::fmi::description3::check_variables3;
+use limbic::fmi::{Causality, Variable, Version};
 use limbic::fmu::{ControllerFmu, INITIAL_STATE_FILE, TASK_FILE};
 use limbic::nn::interchange::WeightFile;
 use limbic::task::TaskConfig;
@@ -101,6 +103,14 @@ pub fn controller_identifier(task: &TaskConfig) -> String {
 /// The exact text the FMU's `resources/task.json` holds (its GUID is a hash of it).
 pub fn task_text(task: &TaskConfig) -> String {
     serde_json::to_string_pretty(task).expect("a task configuration serialises")
+}
+
+/// The variable table's checks for `version` (FMI 3.0 also wants references unique across types).
+fn check_version(version: Version, variables: &[Variable]) -> Result<(), String> {
+    match version {
+        Version::Fmi2 => check_variables(variables),
+        Version::Fmi3 => check_variables3(variables),
+    }
 }
 
 /// The entries of one FMU archive.
@@ -234,32 +244,54 @@ pub fn build_controller_fmu(
     initial_state: Option<&[u8]>,
     weights: Option<&WeightFile>,
 ) -> Result<PathBuf, BuildError> {
+    build_controller_fmu_for(
+        Version::Fmi2,
+        task,
+        library,
+        out_dir,
+        initial_state,
+        weights,
+    )
+}
+
+/// [`build_controller_fmu`] for either standard (the library carries both).
+pub fn build_controller_fmu_for(
+    version: Version,
+    task: &TaskConfig,
+    library: &Path,
+    out_dir: &Path,
+    initial_state: Option<&[u8]>,
+    weights: Option<&WeightFile>,
+) -> Result<PathBuf, BuildError> {
     let id = controller_identifier(task);
     let text = task_text(task);
     let model = ControllerFmu::new(task.clone(), &text);
     let variables = limbic::fmi::FmuModel::variables(&model).to_vec();
-    check_variables(&variables).map_err(|message| BuildError::Variables {
+    check_version(version, &variables).map_err(|message| BuildError::Variables {
         fmu: id.clone(),
         message,
     })?;
-    let xml = model_description(&Description {
-        model_name: &id,
-        model_identifier: &id,
-        guid: model.guid(),
-        description: &format!(
-            "limbic: emotion-modulated model-based / model-free learning controller for {}",
-            task.description
-        ),
-        step_size: task.control_dt,
-        stop_time: episode_seconds(task),
-        variable_step: false,
-        variables: &variables,
-        has_state: true,
-    });
+    let xml = describe(
+        version,
+        &Description {
+            model_name: &id,
+            model_identifier: &id,
+            guid: model.guid(),
+            description: &format!(
+                "limbic: emotion-modulated model-based / model-free learning controller for {}",
+                task.description
+            ),
+            step_size: task.control_dt,
+            stop_time: episode_seconds(task),
+            variable_step: false,
+            variables: &variables,
+            has_state: true,
+        },
+    );
     let so = std::fs::read(library).map_err(io(library))?;
     let mut e = Entries(Vec::new());
     e.add("modelDescription.xml", xml.into_bytes(), 0o644);
-    e.add(&format!("binaries/linux64/{id}.so"), so, 0o755);
+    e.add(&format!("{}/{id}.so", binaries_dir(version)), so, 0o755);
     e.add(&format!("resources/{TASK_FILE}"), text.into_bytes(), 0o644);
     if let Some(state) = initial_state {
         e.add(
@@ -319,29 +351,42 @@ pub fn build_plant_fmu(
     library: &Path,
     out_dir: &Path,
 ) -> Result<PathBuf, BuildError> {
+    build_plant_fmu_for(Version::Fmi2, task, library, out_dir)
+}
+
+/// [`build_plant_fmu`] for either standard (the library carries both).
+pub fn build_plant_fmu_for(
+    version: Version,
+    task: &TaskConfig,
+    library: &Path,
+    out_dir: &Path,
+) -> Result<PathBuf, BuildError> {
     let id = plant_identifier(task);
     let text = task_text(task);
     let guid = crate::plant_fmu::plant_guid(&text);
     let variables = crate::plant_fmu::plant_variables(task);
-    check_variables(&variables).map_err(|message| BuildError::Variables {
+    check_version(version, &variables).map_err(|message| BuildError::Variables {
         fmu: id.clone(),
         message,
     })?;
-    let xml = model_description(&Description {
-        model_name: &id,
-        model_identifier: &id,
-        guid: &guid,
-        description: &format!("limbic's rapier plant for {}", task.description),
-        step_size: task.control_dt,
-        stop_time: episode_seconds(task),
-        variable_step: false,
-        variables: &variables,
-        has_state: false,
-    });
+    let xml = describe(
+        version,
+        &Description {
+            model_name: &id,
+            model_identifier: &id,
+            guid: &guid,
+            description: &format!("limbic's rapier plant for {}", task.description),
+            step_size: task.control_dt,
+            stop_time: episode_seconds(task),
+            variable_step: false,
+            variables: &variables,
+            has_state: false,
+        },
+    );
     let so = std::fs::read(library).map_err(io(library))?;
     let mut e = Entries(Vec::new());
     e.add("modelDescription.xml", xml.into_bytes(), 0o644);
-    e.add(&format!("binaries/linux64/{id}.so"), so, 0o755);
+    e.add(&format!("{}/{id}.so", binaries_dir(version)), so, 0o755);
     e.add(&format!("resources/{TASK_FILE}"), text.into_bytes(), 0o644);
     e.add(
         "documentation/index.html",

@@ -4,7 +4,8 @@
 //! master that refuses a call must be told why.
 
 use super::types::{CallbackFunctions, ComponentEnvironment, Status};
-use std::ffi::{c_int, CString};
+use super::types3::LogMessageCallback;
+use std::ffi::{c_int, c_void, CString};
 
 /// The log categories every limbic FMU declares, with their descriptions.
 pub const CATEGORIES: [(&str, &str); 4] = [
@@ -34,9 +35,18 @@ pub enum Category {
     Calls = 3,
 }
 
+/// Where messages go: FMI 2.0's printf-style callback (with the instance name) or FMI 3.0's
+/// plain one (the message as it is, the instance environment first).
+#[derive(Clone, Copy)]
+enum Sink {
+    None,
+    Fmi2(CallbackFunctions),
+    Fmi3(*mut c_void, LogMessageCallback),
+}
+
 /// The master's callback and the switches that filter what reaches it.
 pub struct Logger {
-    callbacks: Option<CallbackFunctions>,
+    sink: Sink,
     instance_name: CString,
     enabled: [bool; 4],
 }
@@ -49,7 +59,21 @@ unsafe impl Send for Logger {}
 impl Logger {
     pub fn new(callbacks: Option<CallbackFunctions>, instance_name: &str, on: bool) -> Self {
         Logger {
-            callbacks,
+            sink: callbacks.map_or(Sink::None, Sink::Fmi2),
+            instance_name: to_c_string(instance_name),
+            enabled: [true, true, on, on],
+        }
+    }
+
+    /// A logger for an FMI 3.0 instance: `logMessage` with the master's `instanceEnvironment`.
+    pub fn new_fmi3(
+        environment: *mut c_void,
+        callback: LogMessageCallback,
+        instance_name: &str,
+        on: bool,
+    ) -> Self {
+        Logger {
+            sink: Sink::Fmi3(environment, callback),
             instance_name: to_c_string(instance_name),
             enabled: [true, true, on, on],
         }
@@ -90,26 +114,41 @@ impl Logger {
         if !self.enabled(category) {
             return;
         }
-        let Some(CallbackFunctions {
-            logger: Some(logger),
-            component_environment,
-            ..
-        }) = self.callbacks
-        else {
-            return;
-        };
-        let message = to_c_string(&message.replace('%', "%%"));
         let category = to_c_string(CATEGORIES[category as usize].0);
-        // SAFETY: the master gave this callback for this instance; every string is
-        // NUL-terminated and outlives the call.
-        unsafe {
-            logger(
-                component_environment as ComponentEnvironment,
-                self.instance_name.as_ptr(),
-                status as c_int,
-                category.as_ptr(),
-                message.as_ptr(),
-            );
+        match self.sink {
+            Sink::None => {}
+            Sink::Fmi2(CallbackFunctions {
+                logger: Some(logger),
+                component_environment,
+                ..
+            }) => {
+                let message = to_c_string(&message.replace('%', "%%"));
+                // SAFETY: the master gave this callback for this instance; every string is
+                // NUL-terminated and outlives the call.
+                unsafe {
+                    logger(
+                        component_environment as ComponentEnvironment,
+                        self.instance_name.as_ptr(),
+                        status as c_int,
+                        category.as_ptr(),
+                        message.as_ptr(),
+                    );
+                }
+            }
+            Sink::Fmi2(_) => {}
+            Sink::Fmi3(environment, Some(logger)) => {
+                let message = to_c_string(message);
+                // SAFETY: as above (FMI 3.0's callback is not printf-style: no escaping).
+                unsafe {
+                    logger(
+                        environment,
+                        status as c_int,
+                        category.as_ptr(),
+                        message.as_ptr(),
+                    )
+                };
+            }
+            Sink::Fmi3(_, None) => {}
         }
     }
 

@@ -36,6 +36,38 @@ impl State {
     }
 }
 
+/// The standard an instance was made through. Both share this table: FMI 3.0's Step Mode is
+/// [`State::StepComplete`], its Step Discarded [`State::StepFailed`], and a Co-Simulation FMU
+/// without event mode (`hasEventMode="false"`) never enters the other FMI 3.0 states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Version {
+    Fmi2,
+    Fmi3,
+}
+
+impl Version {
+    /// The functions' prefix: `fmi2` or `fmi3`.
+    pub fn prefix(self) -> &'static str {
+        match self {
+            Version::Fmi2 => "fmi2",
+            Version::Fmi3 => "fmi3",
+        }
+    }
+
+    /// An FMU state function's C name: `fmi2GetFMUstate`, `fmi3GetFMUState`, …
+    pub fn fmu_state_function(self, verb: &str) -> String {
+        let word = match self {
+            Version::Fmi2 => "FMUstate",
+            Version::Fmi3 => "FMUState",
+        };
+        match (self, verb) {
+            (_, "SerializedSize") => format!("{}Serialized{word}Size", self.prefix()),
+            (Version::Fmi3, "DeSerialize") => "fmi3DeserializeFMUState".into(),
+            _ => format!("{}{verb}{word}", self.prefix()),
+        }
+    }
+}
+
 /// Every call that takes an instance (the state-free `fmi2GetTypesPlatform`, `fmi2GetVersion`
 /// and `fmi2Instantiate` need no entry).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,9 +89,42 @@ pub enum Call {
     DoStep,
     CancelStep,
     GetStatus,
+    /// An FMI 3.0 function for a feature limbic does not offer (event mode, clocks,
+    /// configuration mode, derivatives, …), by its C name: allowed wherever the instance is
+    /// usable, it returns fmi3Error with a log line saying what is missing.
+    Unsupported(&'static str),
 }
 
 impl Call {
+    /// The C name in the instance's standard, for log messages.
+    pub fn name_in(self, version: Version) -> &'static str {
+        match version {
+            Version::Fmi2 => self.name(),
+            Version::Fmi3 => self.name3(),
+        }
+    }
+
+    fn name3(self) -> &'static str {
+        match self {
+            Call::SetDebugLogging => "fmi3SetDebugLogging",
+            Call::FreeInstance => "fmi3FreeInstance",
+            Call::SetupExperiment | Call::EnterInitializationMode => "fmi3EnterInitializationMode",
+            Call::ExitInitializationMode => "fmi3ExitInitializationMode",
+            Call::Terminate => "fmi3Terminate",
+            Call::Reset => "fmi3Reset",
+            Call::Get => "fmi3Get{Float64,Int32,Boolean,…}",
+            Call::SetReal => "fmi3SetFloat64",
+            Call::SetOther => "fmi3Set{Int32,Boolean,…}",
+            Call::FmuState => "fmi3{Get,Set,Free,Serialize,Deserialize}FMUState",
+            Call::GetDirectionalDerivative => "fmi3GetDirectionalDerivative",
+            Call::SetRealInputDerivatives => "fmi3SetInputDerivatives",
+            Call::GetRealOutputDerivatives => "fmi3GetOutputDerivatives",
+            Call::DoStep => "fmi3DoStep",
+            Call::CancelStep | Call::GetStatus => self.name(),
+            Call::Unsupported(name) => name,
+        }
+    }
+
     /// The C name, for log messages.
     pub fn name(self) -> &'static str {
         match self {
@@ -80,6 +145,7 @@ impl Call {
             Call::DoStep => "fmi2DoStep",
             Call::CancelStep => "fmi2CancelStep",
             Call::GetStatus => "fmi2Get{,Real,Integer,Boolean,String}Status",
+            Call::Unsupported(name) => name,
         }
     }
 
@@ -104,7 +170,7 @@ impl Call {
             Error,
         ]);
         match self {
-            Call::SetDebugLogging => settable | StepInProgress.bit(),
+            Call::SetDebugLogging | Call::Unsupported(_) => settable | StepInProgress.bit(),
             Call::FreeInstance | Call::Reset | Call::FmuState => settable,
             Call::SetupExperiment | Call::EnterInitializationMode => Instantiated.bit(),
             Call::ExitInitializationMode => InitializationMode.bit(),

@@ -2,3 +2,4 @@
 //! `limbic_harness::plant_fmu`.
 
 limbic::export_fmi2!(limbic_harness::plant_fmu::CartPolePlantFmu);
+limbic::export_fmi3!(limbic_harness::plant_fmu::CartPolePlantFmu);

@@ -75,7 +75,7 @@ unsafe fn store(
 }
 
 pub unsafe fn get_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) -> Status {
-    let shown = || format!("fmi2GetFMUstate(FMUstate={state:?})");
+    let shown = |v: Version| format!("{}(FMUstate={state:?})", v.fmu_state_function("Get"));
     with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         if state.is_null() {
@@ -89,7 +89,7 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) 
 /// Restores the model; from `Error` the instance also returns to the state the snapshot was
 /// taken in (the standard's way out of an error), else it keeps its state.
 pub unsafe fn set_fmu_state<M: FmuModel>(c: Component, state: FmuStatePtr) -> Status {
-    let shown = || format!("fmi2SetFMUstate(FMUstate={state:?})");
+    let shown = |v: Version| format!("{}(FMUstate={state:?})", v.fmu_state_function("Set"));
     with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         // SAFETY: the master does not use this state elsewhere during the call.
@@ -108,7 +108,7 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: Component, state: FmuStatePtr) -> St
 }
 
 pub unsafe fn free_fmu_state<M: FmuModel>(c: Component, state: *mut FmuStatePtr) -> Status {
-    let shown = || format!("fmi2FreeFMUstate(FMUstate={state:?})");
+    let shown = |v: Version| format!("{}(FMUstate={state:?})", v.fmu_state_function("Free"));
     with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         if state.is_null() {
@@ -135,7 +135,12 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     state: FmuStatePtr,
     size: *mut usize,
 ) -> Status {
-    let shown = || format!("fmi2SerializedFMUstateSize(FMUstate={state:?})");
+    let shown = |v: Version| {
+        format!(
+            "{}(FMUstate={state:?})",
+            v.fmu_state_function("SerializedSize")
+        )
+    };
     with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         // SAFETY: the master does not use this state elsewhere during the call.
@@ -155,7 +160,10 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     out: *mut Byte,
     size: usize,
 ) -> Status {
-    let shown = || format!("fmi2SerializeFMUstate(FMUstate={state:?}, size={size})");
+    let shown = |v: Version| {
+        let f = v.fmu_state_function("Serialize");
+        format!("{f}(FMUstate={state:?}, size={size})")
+    };
     with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         // SAFETY: the master does not use this state elsewhere during the call.
@@ -179,7 +187,10 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     size: usize,
     state: *mut FmuStatePtr,
 ) -> Status {
-    let shown = || format!("fmi2DeSerializeFMUstate(size={size}, FMUstate={state:?})");
+    let shown = |v: Version| {
+        let f = v.fmu_state_function("DeSerialize");
+        format!("{f}(size={size}, FMUstate={state:?})")
+    };
     with::<M>(c, Call::FmuState, shown, |inst| {
         state_offered(inst)?;
         if state.is_null() {

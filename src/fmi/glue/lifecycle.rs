@@ -48,32 +48,10 @@ pub unsafe fn instantiate<M: FmuModel>(
                 Some(resource_path(uri).map_err(FmuError::new)?)
             };
             let model = M::instantiate(resources.as_deref(), guid, &log)?;
-            let mut by_vr: [Vec<Option<u16>>; 4] = Default::default();
-            for (i, v) in model.variables().iter().enumerate() {
-                let table = &mut by_vr[type_index(v.ty)];
-                let vr = v.value_reference as usize;
-                if table.len() <= vr {
-                    table.resize(vr + 1, None);
-                }
-                table[vr] = Some(i as u16);
-            }
-            Ok((model, by_vr))
+            Ok(model)
         })();
         match built {
-            Ok((model, by_vr)) => {
-                let inst = Box::new(Instance {
-                    magic: INSTANCE_MAGIC,
-                    state: State::Instantiated,
-                    log,
-                    model,
-                    by_vr,
-                    last_successful_time: 0.0,
-                    expected_time: None,
-                });
-                let c = Box::into_raw(inst) as Component;
-                registry::INSTANCES.insert(c as *const ());
-                c
-            }
+            Ok(model) => register(Version::Fmi2, model, log),
             Err(e) => {
                 log.error(&format!("fmi2Instantiate: {}", e.message));
                 std::ptr::null_mut()
@@ -81,6 +59,32 @@ pub unsafe fn instantiate<M: FmuModel>(
         }
     }));
     result.unwrap_or(std::ptr::null_mut())
+}
+
+/// A new instance of `model` in the registry of live instances, as the master's handle.
+pub(super) fn register<M: FmuModel>(version: Version, model: M, log: Logger) -> Component {
+    let mut by_vr: [Vec<Option<u16>>; 4] = Default::default();
+    for (i, v) in model.variables().iter().enumerate() {
+        let table = &mut by_vr[type_index(v.ty)];
+        let vr = v.value_reference as usize;
+        if table.len() <= vr {
+            table.resize(vr + 1, None);
+        }
+        table[vr] = Some(i as u16);
+    }
+    let inst = Box::new(Instance {
+        magic: INSTANCE_MAGIC,
+        version,
+        state: State::Instantiated,
+        log,
+        model,
+        by_vr,
+        last_successful_time: 0.0,
+        expected_time: None,
+    });
+    let c = Box::into_raw(inst) as Component;
+    registry::INSTANCES.insert(c as *const ());
+    c
 }
 
 /// `fmi2FreeInstance`, allowed in every state (also `Fatal`, where the standard allows nothing:
@@ -112,7 +116,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     n: usize,
     categories: *const FmiString,
 ) -> Status {
-    let shown = || {
+    let shown = |v: Version| {
         // SAFETY: the master's array of `n` category names, each a NUL-terminated string.
         let names: Vec<String> = unsafe { slice(categories, n, "categories") }
             .map(|ps| {
@@ -121,7 +125,8 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
                     .collect()
             })
             .unwrap_or_default();
-        format!("fmi2SetDebugLogging(loggingOn={on}, nCategories={n}, categories={names:?})")
+        let f = v.prefix();
+        format!("{f}SetDebugLogging(loggingOn={on}, nCategories={n}, categories={names:?})")
     };
     with::<M>(c, Call::SetDebugLogging, shown, |inst| {
         let mut names = Vec::with_capacity(n);
@@ -147,7 +152,7 @@ pub fn setup_experiment<M: FmuModel>(
     stop_time_defined: Boolean,
     stop_time: Real,
 ) -> Status {
-    let shown = || {
+    let shown = |_: Version| {
         format!(
             "fmi2SetupExperiment(toleranceDefined={tolerance_defined}, tolerance={tolerance}, \
              startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time})"
@@ -155,20 +160,53 @@ pub fn setup_experiment<M: FmuModel>(
     };
     with::<M>(c, Call::SetupExperiment, shown, |inst| {
         let stop = (stop_time_defined != FALSE).then_some(stop_time);
+        inst.setup(start_time, stop)?;
+        Ok(Status::Ok)
+    })
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// The experiment's start and stop time (`fmi2SetupExperiment`, part of FMI 3.0's
+    /// `fmi3EnterInitializationMode`).
+    pub(super) fn setup(&mut self, start_time: Real, stop: Option<Real>) -> Result<(), FmuError> {
         if !start_time.is_finite() || stop.is_some_and(|s| s.is_nan() || s < start_time) {
             return Err(FmuError::new(format!(
                 "startTime {start_time} / stopTime {stop:?} are not a time interval"
             )));
         }
-        inst.model.setup_experiment(start_time, stop);
-        inst.last_successful_time = start_time;
-        inst.expected_time = None;
-        Ok(Status::Ok)
-    })
+        self.model.setup_experiment(start_time, stop);
+        self.last_successful_time = start_time;
+        self.expected_time = None;
+        Ok(())
+    }
+
+    /// One communication step from `time` (both standards' DoStep after its own checks).
+    pub(super) fn step(&mut self, time: Real, step: Real) -> Result<(), FmuError> {
+        if !time.is_finite() || !step.is_finite() || step <= 0.0 {
+            return Err(FmuError::new(format!(
+                "currentCommunicationPoint {time}, communicationStepSize {step}: need finite \
+                 values and a positive step"
+            )));
+        }
+        if let Some(expected) = self.expected_time {
+            // Masters compute communication points in their own arithmetic: allow a rounding
+            // error, but not a gap or an overlap.
+            if (time - expected).abs() > 1e-6 * step + 1e-12 * expected.abs() {
+                return Err(FmuError::new(format!(
+                    "currentCommunicationPoint {time} does not continue the last step, which \
+                     ended at {expected}"
+                )));
+            }
+        }
+        self.model.do_step(time, step, &self.log)?;
+        self.last_successful_time = time + step;
+        self.expected_time = Some(time + step);
+        Ok(())
+    }
 }
 
 pub fn enter_initialization_mode<M: FmuModel>(c: Component) -> Status {
-    let shown = || "fmi2EnterInitializationMode()".to_string();
+    let shown = |_: Version| "fmi2EnterInitializationMode()".to_string();
     with::<M>(c, Call::EnterInitializationMode, shown, |inst| {
         inst.state = State::InitializationMode;
         Ok(Status::Ok)
@@ -176,7 +214,7 @@ pub fn enter_initialization_mode<M: FmuModel>(c: Component) -> Status {
 }
 
 pub fn exit_initialization_mode<M: FmuModel>(c: Component) -> Status {
-    let shown = || "fmi2ExitInitializationMode()".to_string();
+    let shown = |v: Version| format!("{}ExitInitializationMode()", v.prefix());
     with::<M>(c, Call::ExitInitializationMode, shown, |inst| {
         inst.model.exit_initialization(&inst.log)?;
         inst.state = State::StepComplete;
@@ -185,7 +223,7 @@ pub fn exit_initialization_mode<M: FmuModel>(c: Component) -> Status {
 }
 
 pub fn terminate<M: FmuModel>(c: Component) -> Status {
-    let shown = || "fmi2Terminate()".to_string();
+    let shown = |v: Version| format!("{}Terminate()", v.prefix());
     with::<M>(c, Call::Terminate, shown, |inst| {
         inst.state = State::Terminated;
         Ok(Status::Ok)
@@ -193,7 +231,7 @@ pub fn terminate<M: FmuModel>(c: Component) -> Status {
 }
 
 pub fn reset<M: FmuModel>(c: Component) -> Status {
-    let shown = || "fmi2Reset()".to_string();
+    let shown = |v: Version| format!("{}Reset()", v.prefix());
     with::<M>(c, Call::Reset, shown, |inst| {
         inst.model.reset()?;
         inst.state = State::Instantiated;
@@ -204,32 +242,14 @@ pub fn reset<M: FmuModel>(c: Component) -> Status {
 }
 
 pub fn do_step<M: FmuModel>(c: Component, time: Real, step: Real, no_set_prior: Boolean) -> Status {
-    let shown = || {
+    let shown = |_: Version| {
         format!(
             "fmi2DoStep(currentCommunicationPoint={time}, communicationStepSize={step}, \
              noSetFMUStatePriorToCurrentPoint={no_set_prior})"
         )
     };
     with::<M>(c, Call::DoStep, shown, |inst| {
-        if !time.is_finite() || !step.is_finite() || step <= 0.0 {
-            return Err(FmuError::new(format!(
-                "currentCommunicationPoint {time}, communicationStepSize {step}: need finite \
-                 values and a positive step"
-            )));
-        }
-        if let Some(expected) = inst.expected_time {
-            // Masters compute communication points in their own arithmetic: allow a rounding
-            // error, but not a gap or an overlap.
-            if (time - expected).abs() > 1e-6 * step + 1e-12 * expected.abs() {
-                return Err(FmuError::new(format!(
-                    "currentCommunicationPoint {time} does not continue the last step, which \
-                     ended at {expected}"
-                )));
-            }
-        }
-        inst.model.do_step(time, step, &inst.log)?;
-        inst.last_successful_time = time + step;
-        inst.expected_time = Some(time + step);
+        inst.step(time, step)?;
         Ok(Status::Ok)
     })
 }

@@ -14,7 +14,7 @@
 #![allow(clippy::missing_safety_doc)]
 
 use super::logger::{Category, Logger};
-use super::machine::{Call, State};
+use super::machine::{Call, State, Version};
 use super::model::{FmuError, FmuModel, VarType, Variable};
 use super::resources::resource_path;
 use super::types::*;
@@ -26,6 +26,8 @@ const FREED_MAGIC: u64 = 0x4652_4545_4446_4D55;
 
 pub struct Instance<M> {
     magic: u64,
+    /// The standard the instance was made through (names in log messages; FMI 3.0's `time`).
+    version: Version,
     state: State,
     log: Logger,
     model: M,
@@ -97,8 +99,8 @@ impl<M> Drop for Claimed<M> {
     }
 }
 
-fn fail(call: Call, e: FmuError, inst_state: &mut State, log: &Logger) -> Status {
-    log.error(&format!("{}: {}", call.name(), e.message));
+fn fail(call: Call, version: Version, e: FmuError, inst_state: &mut State, log: &Logger) -> Status {
+    log.error(&format!("{}: {}", call.name_in(version), e.message));
     if e.fatal {
         *inst_state = State::Fatal;
         Status::Fatal
@@ -119,11 +121,12 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 
 /// Run `f` on the instance with every check of the module's contract. Safe for any `c`: the
 /// registry decides whether it is an instance, and claims it for the call. `shown` writes the
-/// call with its arguments for `logFmiCalls` (only evaluated when that category is on).
+/// call with its arguments for `logFmiCalls` (only evaluated when that category is on; it is
+/// told the instance's standard, which names some functions differently).
 fn with<M: FmuModel>(
     c: Component,
     call: Call,
-    shown: impl FnOnce() -> String,
+    shown: impl FnOnce(Version) -> String,
     f: impl FnOnce(&mut Instance<M>) -> Result<Status, FmuError>,
 ) -> Status {
     let Ok(mut claim) = Claimed::<M>::new(c) else {
@@ -137,15 +140,16 @@ fn with<M: FmuModel>(
         // SAFETY: `p` is the claimed instance; nothing else holds it during the call.
         let inst = unsafe { &mut *p };
         if inst.log.enabled(Category::Calls) {
-            inst.log.log(Status::Ok, Category::Calls, &shown());
+            inst.log
+                .log(Status::Ok, Category::Calls, &shown(inst.version));
         }
         if !call.allowed_in(inst.state) {
             let e = FmuError::new(format!("not allowed in state {:?}", inst.state));
-            return fail(call, e, &mut inst.state, &inst.log);
+            return fail(call, inst.version, e, &mut inst.state, &inst.log);
         }
         match f(inst) {
             Ok(s) => s,
-            Err(e) => fail(call, e, &mut inst.state, &inst.log),
+            Err(e) => fail(call, inst.version, e, &mut inst.state, &inst.log),
         }
     }));
     result.unwrap_or_else(|panic| {
@@ -155,7 +159,7 @@ fn with<M: FmuModel>(
             fatal: true,
             message: format!("internal error (panic): {}", panic_message(&*panic)),
         };
-        fail(call, e, &mut inst.state, &inst.log)
+        fail(call, inst.version, e, &mut inst.state, &inst.log)
     })
 }
 
@@ -224,6 +228,7 @@ unsafe fn c_str<'a>(p: FmiString, what: &str) -> Result<&'a str, FmuError> {
         .map_err(|_| FmuError::new(format!("{what} is not UTF-8")))
 }
 
+pub mod fmi3;
 mod fmu_state;
 mod lifecycle;
 mod lock;

@@ -9,28 +9,28 @@ fn unsupported(what: &str) -> Result<Status, FmuError> {
 }
 
 pub fn get_directional_derivative<M: FmuModel>(c: Component) -> Status {
-    let shown = || "fmi2GetDirectionalDerivative(…)".to_string();
+    let shown = |_: Version| "fmi2GetDirectionalDerivative(…)".to_string();
     with::<M>(c, Call::GetDirectionalDerivative, shown, |_| {
         unsupported("fmi2GetDirectionalDerivative (providesDirectionalDerivative=\"false\")")
     })
 }
 
 pub fn set_real_input_derivatives<M: FmuModel>(c: Component) -> Status {
-    let shown = || "fmi2SetRealInputDerivatives(…)".to_string();
+    let shown = |_: Version| "fmi2SetRealInputDerivatives(…)".to_string();
     with::<M>(c, Call::SetRealInputDerivatives, shown, |_| {
         unsupported("fmi2SetRealInputDerivatives (canInterpolateInputs=\"false\")")
     })
 }
 
 pub fn get_real_output_derivatives<M: FmuModel>(c: Component) -> Status {
-    let shown = || "fmi2GetRealOutputDerivatives(…)".to_string();
+    let shown = |_: Version| "fmi2GetRealOutputDerivatives(…)".to_string();
     with::<M>(c, Call::GetRealOutputDerivatives, shown, |_| {
         unsupported("fmi2GetRealOutputDerivatives (maxOutputDerivativeOrder=\"0\")")
     })
 }
 
 pub fn cancel_step<M: FmuModel>(c: Component) -> Status {
-    let shown = || "fmi2CancelStep()".to_string();
+    let shown = |_: Version| "fmi2CancelStep()".to_string();
     with::<M>(c, Call::CancelStep, shown, |_| {
         unsupported("fmi2CancelStep (steps never run asynchronously)")
     })
@@ -44,7 +44,7 @@ pub unsafe fn get_status<M: FmuModel, T>(
     value: *mut T,
     answer: impl FnOnce(&Instance<M>, c_int) -> Option<T>,
 ) -> Status {
-    let shown = || format!("{}(s={kind})", Call::GetStatus.name());
+    let shown = |_: Version| format!("{}(s={kind})", Call::GetStatus.name());
     with::<M>(c, Call::GetStatus, shown, |inst| {
         if value.is_null() {
             return Err(FmuError::new("value is a null pointer"));

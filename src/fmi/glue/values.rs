@@ -11,7 +11,8 @@ macro_rules! getter {
             value: *mut $ty,
         ) -> Status {
             // SAFETY: the master's array of `n` value references.
-            let shown = || format!("{}(vr={}, nvr={n})", $fmi, unsafe { shown_array(vr, n) });
+            let shown =
+                |_: Version| format!("{}(vr={}, nvr={n})", $fmi, unsafe { shown_array(vr, n) });
             with::<M>(c, Call::Get, shown, |inst| {
                 // SAFETY: the master's arrays of `n` value references and `n` values.
                 let vrs = unsafe { slice(vr, n, "vr") }?;
@@ -53,7 +54,7 @@ pub unsafe fn get_string<M: FmuModel>(
     value: *mut FmiString,
 ) -> Status {
     // SAFETY: the master's array of `n` value references.
-    let shown = || {
+    let shown = |_: Version| {
         format!("fmi2GetString(vr={}, nvr={n})", unsafe {
             shown_array(vr, n)
         })
@@ -68,6 +69,18 @@ pub unsafe fn get_string<M: FmuModel>(
             None => Ok(Status::Ok),
         }
     })
+}
+
+/// FMI 3.0's `nValues` must be `nValueReferences`: every limbic variable is a scalar.
+pub(super) fn same_count(n: usize, n_values: usize) -> Result<(), FmuError> {
+    if n == n_values {
+        Ok(())
+    } else {
+        Err(FmuError::new(format!(
+            "nValues = {n_values} for {n} value references: every variable of this FMU is a \
+             scalar, so they must be equal"
+        )))
+    }
 }
 
 fn check_range(v: &Variable, value: f64) -> Result<(), FmuError> {
@@ -95,22 +108,28 @@ fn check_range(v: &Variable, value: f64) -> Result<(), FmuError> {
 ///
 /// `vr` and `value` are the master's arrays of `n` elements (or null, refused).
 #[allow(clippy::too_many_arguments)]
-unsafe fn set_values<M: FmuModel, T: Copy + std::fmt::Debug>(
+pub(super) unsafe fn set_values<M: FmuModel, T: Copy + std::fmt::Debug>(
     c: Component,
     (call, fmi): (Call, &str),
     ty: VarType,
     vr: *const ValueReference,
-    n: usize,
+    (n, n_values): (usize, Option<usize>),
     value: *const T,
     as_real: fn(T) -> Option<f64>,
     set: fn(&mut M, u32, T) -> Result<(), FmuError>,
 ) -> Status {
-    let shown = || {
+    let shown = |_: Version| {
         // SAFETY: the master's arrays of `n` elements, by the caller's contract.
         let (vrs, vals) = unsafe { (shown_array(vr, n), shown_array(value, n)) };
-        format!("{fmi}(vr={vrs}, nvr={n}, value={vals})")
+        match n_values {
+            None => format!("{fmi}(vr={vrs}, nvr={n}, value={vals})"),
+            Some(nv) => format!("{fmi}(vr={vrs}, nvr={n}, values={vals}, nValues={nv})"),
+        }
     };
     with::<M>(c, call, shown, |inst| {
+        if let Some(nv) = n_values {
+            same_count(n, nv)?;
+        }
         // SAFETY: the master's arrays of `n` elements, by the caller's contract.
         let (vrs, vals) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
         for (&r, &x) in vrs.iter().zip(vals) {
@@ -139,7 +158,7 @@ pub unsafe fn set_real<M: FmuModel>(
             (Call::SetReal, "fmi2SetReal"),
             VarType::Real,
             vr,
-            n,
+            (n, None),
             value,
             Some,
             M::set_real,
@@ -161,7 +180,7 @@ pub unsafe fn set_integer<M: FmuModel>(
             (Call::SetOther, "fmi2SetInteger"),
             VarType::Integer,
             vr,
-            n,
+            (n, None),
             value,
             as_real,
             M::set_integer,
@@ -183,7 +202,7 @@ pub unsafe fn set_boolean<M: FmuModel>(
             (Call::SetOther, "fmi2SetBoolean"),
             VarType::Boolean,
             vr,
-            n,
+            (n, None),
             value,
             |_| None,
             set,
@@ -198,7 +217,7 @@ pub unsafe fn set_string<M: FmuModel>(
     value: *const FmiString,
 ) -> Status {
     // SAFETY: the master's array of `n` value references.
-    let shown = || {
+    let shown = |_: Version| {
         format!("fmi2SetString(vr={}, nvr={n})", unsafe {
             shown_array(vr, n)
         })
