@@ -406,22 +406,22 @@ macro_rules! export_fmi3 {
             )
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetClock(
+        pub extern "C" fn fmi3GetClock(
             instance: fmi3_t::Instance,
-            vr: *const Fmi3Vr,
-            nvr: usize,
-            values: *mut fmi3_t::Clock,
+            _vr: *const Fmi3Vr,
+            _nvr: usize,
+            _values: *mut fmi3_t::Clock,
         ) -> Fmi3Status {
-            fmi3_glue::get_none::<$model, fmi3_t::Clock>(instance, "fmi3GetClock", vr, nvr, values, nvr)
+            fmi3_glue::unsupported::<$model>(instance, "fmi3GetClock", "no clocks")
         }
         #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetClock(
+        pub extern "C" fn fmi3SetClock(
             instance: fmi3_t::Instance,
-            vr: *const Fmi3Vr,
-            nvr: usize,
-            values: *const fmi3_t::Clock,
+            _vr: *const Fmi3Vr,
+            _nvr: usize,
+            _values: *const fmi3_t::Clock,
         ) -> Fmi3Status {
-            fmi3_glue::set_none::<$model, fmi3_t::Clock>(instance, "fmi3SetClock", vr, nvr, values, nvr)
+            fmi3_glue::unsupported::<$model>(instance, "fmi3SetClock", "no clocks")
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3GetFMUState(

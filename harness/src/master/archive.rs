@@ -1,6 +1,9 @@
 //! Unpacking a `.fmu` (a zip archive) and reading what a master needs from its
-//! `modelDescription.xml` (with an XML parser): the GUID, the Co-Simulation model identifier,
-//! the step size and the variables.
+//! `modelDescription.xml` (with an XML parser, FMI 2.0 or 3.0): the standard, the GUID (FMI
+//! 3.0's instantiationToken), the Co-Simulation model identifier, the step size and the
+//! variables.
+
+pub use limbic::fmi::Version;
 
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -19,13 +22,14 @@ pub enum ArchiveError {
     Description(String),
 }
 
-/// One `<ScalarVariable>`.
+/// One `<ScalarVariable>` (FMI 2.0) or typed variable element (FMI 3.0).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScalarVariable {
     pub name: String,
     pub value_reference: u32,
     pub causality: String,
-    /// `Real`, `Integer`, `Boolean` or `String`.
+    /// FMI 2.0's type name: `Real`, `Integer`, `Boolean`, `String`, `Enumeration` (FMI 3.0's
+    /// `Float64` reads as `Real` and `Int32` as `Integer`; its other types keep their names).
     pub ty: String,
     pub start: Option<String>,
 }
@@ -33,6 +37,8 @@ pub struct ScalarVariable {
 /// What a master reads from `modelDescription.xml`.
 #[derive(Debug, Clone)]
 pub struct ModelDescription {
+    pub version: Version,
+    /// The GUID (FMI 2.0) or instantiationToken (FMI 3.0).
     pub guid: String,
     pub model_identifier: String,
     pub step_size: Option<f64>,
@@ -53,20 +59,34 @@ pub struct UnpackedFmu {
 }
 
 impl UnpackedFmu {
-    /// `binaries/linux64/<modelIdentifier>.so`.
+    /// `binaries/linux64/<modelIdentifier>.so` (FMI 3.0: `binaries/x86_64-linux/`).
     pub fn library_path(&self) -> PathBuf {
         self.dir
-            .join("binaries/linux64")
+            .join(limbic::fmi::description::binaries_dir(
+                self.description.version,
+            ))
             .join(format!("{}.so", self.description.model_identifier))
     }
 
-    /// `resources/` as the `file:///` URI that `fmi2Instantiate` takes: absolute (a relative
-    /// folder is made absolute against the working directory) and percent-encoded.
-    pub fn resource_uri(&self) -> String {
+    /// `resources/` as an absolute path (a relative folder is made absolute against the
+    /// working directory).
+    fn resources(&self) -> PathBuf {
         let relative = self.dir.join("resources");
-        let path = std::fs::canonicalize(&relative)
+        std::fs::canonicalize(&relative)
             .or_else(|_| std::path::absolute(&relative))
-            .unwrap_or(relative);
+            .unwrap_or(relative)
+    }
+
+    /// `resources/` as the native path with a trailing separator that
+    /// `fmi3InstantiateCoSimulation` takes.
+    pub fn resource_path(&self) -> String {
+        format!("{}/", self.resources().display())
+    }
+
+    /// `resources/` as the `file:///` URI that `fmi2Instantiate` takes: absolute and
+    /// percent-encoded.
+    pub fn resource_uri(&self) -> String {
+        let path = self.resources();
         let mut uri = String::from("file://");
         for b in path.to_string_lossy().bytes() {
             if b.is_ascii_alphanumeric() || b"/-_.~".contains(&b) {
@@ -136,7 +156,16 @@ pub fn parse_description(xml: &str) -> Result<ModelDescription, ArchiveError> {
     if root.tag_name().name() != "fmiModelDescription" {
         return Err(err("no <fmiModelDescription>"));
     }
-    let guid = root.attribute("guid").ok_or_else(|| err("no guid"))?;
+    let version = match root.attribute("fmiVersion") {
+        Some(v) if v.starts_with("3.") => Version::Fmi3,
+        _ => Version::Fmi2,
+    };
+    let guid = match version {
+        Version::Fmi2 => root.attribute("guid").ok_or_else(|| err("no guid"))?,
+        Version::Fmi3 => root
+            .attribute("instantiationToken")
+            .ok_or_else(|| err("no instantiationToken"))?,
+    };
     let cs = child(root, "CoSimulation").ok_or_else(|| err("not a Co-Simulation FMU"))?;
     let model_identifier = cs
         .attribute("modelIdentifier")
@@ -146,31 +175,45 @@ pub fn parse_description(xml: &str) -> Result<ModelDescription, ArchiveError> {
         .and_then(|s| s.parse().ok());
     let mut variables = Vec::new();
     if let Some(list) = child(root, "ModelVariables") {
-        for var in list
-            .children()
-            .filter(|n| n.is_element() && n.tag_name().name() == "ScalarVariable")
-        {
+        for var in list.children().filter(|n| n.is_element()) {
+            if version == Version::Fmi2 && var.tag_name().name() != "ScalarVariable" {
+                continue;
+            }
             let name = var
                 .attribute("name")
-                .ok_or_else(|| err("a ScalarVariable without a name"))?;
+                .ok_or_else(|| err("a variable without a name"))?;
+            // FMI 2.0 types the variable in a child element, FMI 3.0 by its own tag.
+            let (type_element, ty) = match version {
+                Version::Fmi2 => {
+                    let t = var
+                        .children()
+                        .find(|n| n.is_element() && TYPES.contains(&n.tag_name().name()))
+                        .ok_or_else(|| {
+                            err(&format!("{name}: a ScalarVariable without a type element"))
+                        })?;
+                    (t, t.tag_name().name())
+                }
+                Version::Fmi3 => match var.tag_name().name() {
+                    "Float64" => (var, "Real"),
+                    "Int32" => (var, "Integer"),
+                    other => (var, other),
+                },
+            };
             let value_reference = var
                 .attribute("valueReference")
                 .and_then(|v| v.parse().ok())
                 .ok_or_else(|| err(&format!("{name}: no valueReference")))?;
-            let type_element = var
-                .children()
-                .find(|n| n.is_element() && TYPES.contains(&n.tag_name().name()))
-                .ok_or_else(|| err(&format!("{name}: a ScalarVariable without a type element")))?;
             variables.push(ScalarVariable {
                 name: name.to_string(),
                 value_reference,
                 causality: var.attribute("causality").unwrap_or("local").to_string(),
-                ty: type_element.tag_name().name().to_string(),
+                ty: ty.to_string(),
                 start: type_element.attribute("start").map(str::to_string),
             });
         }
     }
     Ok(ModelDescription {
+        version,
         guid: guid.to_string(),
         model_identifier: model_identifier.to_string(),
         step_size,
@@ -187,6 +230,7 @@ mod tests {
         let fmu = UnpackedFmu {
             dir: PathBuf::from("some dir/unpacked"),
             description: ModelDescription {
+                version: Version::Fmi2,
                 guid: String::new(),
                 model_identifier: "m".into(),
                 step_size: None,

@@ -3,18 +3,17 @@
 //! a step with `episode_end` set, in which the FMU learns.
 
 use super::archive::UnpackedFmu;
-use super::library::Fmi2Library;
-use super::slave::{Slave, SlaveError};
+use super::instance::FmiInstance;
+use super::slave::SlaveError;
 use crate::jobs::controller::{EpisodeEnd, FmuSummary, LoopController, StepDecision};
 use crate::jobs::JobError;
 use limbic::agent::Method;
 use limbic::fmu::variables as v;
 use limbic::task::TaskConfig;
-use std::sync::Arc;
 use std::time::Instant;
 
 pub struct FmuController {
-    slave: Slave,
+    slave: Box<dyn FmiInstance>,
     resident_before: u64,
     observation: Vec<u32>,
     action: Vec<u32>,
@@ -42,16 +41,7 @@ impl FmuController {
         echo_log: bool,
     ) -> Result<Self, JobError> {
         let resident_before = crate::jobs::controller::resident_bytes();
-        let lib =
-            Fmi2Library::open(&fmu.library_path()).map_err(|e| JobError::Fmu(e.to_string()))?;
-        let mut slave = Slave::instantiate(
-            Arc::new(lib),
-            "controller",
-            &fmu.description.guid,
-            Some(&fmu.resource_uri()),
-            echo_log,
-            echo_log,
-        )?;
+        let mut slave = super::instance::open(fmu, "controller", echo_log, echo_log)?;
         let seed = i32::try_from(seed)
             .map_err(|_| JobError::Fmu(format!("seed {seed} does not fit the FMU's Integer")))?;
         let mut params = v::method_parameters(method);
@@ -88,8 +78,8 @@ impl FmuController {
     }
 
     /// The instance, for saving its state.
-    pub fn slave(&mut self) -> &mut Slave {
-        &mut self.slave
+    pub fn slave(&mut self) -> &mut dyn FmiInstance {
+        &mut *self.slave
     }
 }
 
@@ -147,9 +137,18 @@ pub fn prepare_controller_fmu(
     task: &TaskConfig,
     dir: &std::path::Path,
 ) -> Result<std::path::PathBuf, JobError> {
+    prepare_controller_fmu_for(limbic::fmi::Version::Fmi2, task, dir)
+}
+
+/// [`prepare_controller_fmu`] in either standard.
+pub fn prepare_controller_fmu_for(
+    version: limbic::fmi::Version,
+    task: &TaskConfig,
+    dir: &std::path::Path,
+) -> Result<std::path::PathBuf, JobError> {
     let library = crate::fmu_build::locate_library(crate::fmu_build::CONTROLLER_LIBRARY)
         .map_err(|e| JobError::Fmu(e.to_string()))?;
-    let fmu = crate::fmu_build::build_controller_fmu(task, &library, dir, None, None)
+    let fmu = crate::fmu_build::build_controller_fmu_for(version, task, &library, dir, None, None)
         .map_err(|e| JobError::Fmu(e.to_string()))?;
     let unpacked = dir.join("unpacked");
     if unpacked.exists() {

@@ -13,14 +13,12 @@
 //! plant really applied.
 
 use super::archive::UnpackedFmu;
-use super::library::Fmi2Library;
-use super::slave::Slave;
+use super::instance::FmiInstance;
 use crate::jobs::solved::SolvedJudge;
 use crate::jobs::JobError;
 use crate::plant_fmu;
 use limbic::fmu::variables as v;
 use limbic::task::TaskConfig;
-use std::sync::Arc;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scheme {
@@ -44,17 +42,10 @@ pub struct ControllerSetup {
     pub action_delay: i32,
 }
 
-/// Open `fmu`'s library and instantiate it as `name`, logging off.
-pub fn open(fmu: &UnpackedFmu, name: &str) -> Result<Slave, JobError> {
-    let lib = Fmi2Library::open(&fmu.library_path()).map_err(|e| JobError::Fmu(e.to_string()))?;
-    Ok(Slave::instantiate(
-        Arc::new(lib),
-        name,
-        &fmu.description.guid,
-        Some(&fmu.resource_uri()),
-        false,
-        false,
-    )?)
+/// Open `fmu`'s library and instantiate it as `name`, logging off, in the standard its model
+/// description declares (FMI 2.0 or 3.0).
+pub fn open(fmu: &UnpackedFmu, name: &str) -> Result<Box<dyn FmiInstance>, JobError> {
+    super::instance::open(fmu, name, false, false)
 }
 
 /// Couple `controller` and `plant` (both unpacked FMUs of `task`) for `episodes` episodes.

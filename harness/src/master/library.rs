@@ -1,5 +1,6 @@
 //! An FMU's shared library, opened with `libloading`, and every FMI 2.0 Co-Simulation function
-//! in it. Statuses come back as plain ints: a foreign library may return anything.
+//! in it ([`Fmi2Library`]), or every FMI 3.0 function ([`Fmi3Library`], in `library3.rs`).
+//! Statuses come back as plain ints: a foreign library may return anything.
 
 use limbic::fmi::types::CallbackFunctions;
 use std::ffi::{c_char, c_int, c_uint, c_void};
@@ -21,15 +22,16 @@ pub enum LibraryError {
     Symbol { path: String, symbol: &'static str },
 }
 
-macro_rules! fmi2_library {
-    ($($field:ident : $symbol:literal => fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
+macro_rules! fmi_library {
+    ($library:ident, $names:ident, $standard:literal:
+     $($field:ident : $symbol:literal => fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
         /// The loaded library and its functions (the library stays open while this lives).
-        pub struct Fmi2Library {
+        pub struct $library {
             $(pub $field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
             _library: libloading::Library,
         }
 
-        impl Fmi2Library {
+        impl $library {
             /// Open `path` and resolve every function; a missing one is an error.
             pub fn open(path: &Path) -> Result<Self, LibraryError> {
                 let shown = path.display().to_string();
@@ -39,7 +41,7 @@ macro_rules! fmi2_library {
                     LibraryError::Load { path: shown.clone(), source }
                 })?;
                 $(
-                    // SAFETY: the symbol's type is the FMI 2.0 prototype of that name.
+                    // SAFETY: the symbol's type is the standard's prototype of that name.
                     let $field = unsafe {
                         *library
                             .get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>(
@@ -51,16 +53,17 @@ macro_rules! fmi2_library {
                             })?
                     };
                 )*
-                Ok(Fmi2Library { $($field,)* _library: library })
+                Ok($library { $($field,)* _library: library })
             }
         }
 
-        /// Every FMI 2.0 Co-Simulation function name (what `include/limbic_fmi2.h` declares).
-        pub const FMI2_FUNCTIONS: &[&str] = &[$($symbol),*];
+        #[doc = concat!("Every ", $standard, " function name (what the header in `include/` declares).")]
+        pub const $names: &[&str] = &[$($symbol),*];
     };
 }
+pub(crate) use fmi_library;
 
-fmi2_library! {
+fmi_library! { Fmi2Library, FMI2_FUNCTIONS, "FMI 2.0 Co-Simulation":
     get_types_platform: "fmi2GetTypesPlatform" => fn() -> *const c_char;
     get_version: "fmi2GetVersion" => fn() -> *const c_char;
     set_debug_logging: "fmi2SetDebugLogging" => fn(C, c_int, usize, *const *const c_char) -> c_int;

@@ -43,6 +43,39 @@ pub struct LogSink {
     pub echo: bool,
 }
 
+impl LogSink {
+    pub fn new(echo: bool) -> Box<LogSink> {
+        Box::new(LogSink {
+            deliver: deliver_to_sink,
+            lines: Mutex::new(Vec::new()),
+            echo,
+        })
+    }
+
+    /// Keep a message (and echo it to stderr when asked).
+    pub fn push(&self, instance: &str, line: LogLine) {
+        if self.echo {
+            eprintln!(
+                "[{instance}] {} {}: {}",
+                line.status, line.category, line.message
+            );
+        }
+        if let Ok(mut lines) = self.lines.lock() {
+            lines.push(line);
+        }
+    }
+
+    pub fn all(&self) -> Vec<LogLine> {
+        self.lines.lock().map(|l| l.clone()).unwrap_or_default()
+    }
+
+    pub fn clear(&self) {
+        if let Ok(mut l) = self.lines.lock() {
+            l.clear();
+        }
+    }
+}
+
 type SinkFn = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char);
 
 extern "C" {
@@ -60,7 +93,7 @@ extern "C" {
 /// # Safety
 ///
 /// `p` is null or a NUL-terminated string.
-unsafe fn text(p: *const c_char) -> String {
+pub(super) unsafe fn text(p: *const c_char) -> String {
     if p.is_null() {
         String::new()
     } else {
@@ -94,19 +127,8 @@ unsafe extern "C" fn deliver_to_sink(
         category,
         message,
     };
-    if sink.echo {
-        eprintln!(
-            "[{}] {} {}: {}",
-            // SAFETY: as above.
-            unsafe { text(instance) },
-            status,
-            line.category,
-            line.message
-        );
-    }
-    if let Ok(mut lines) = sink.lines.lock() {
-        lines.push(line);
-    }
+    // SAFETY: as above.
+    sink.push(&unsafe { text(instance) }, line);
 }
 
 pub struct Slave {
@@ -129,11 +151,7 @@ impl Slave {
         logging_on: bool,
         echo: bool,
     ) -> Result<Slave, SlaveError> {
-        let sink = Box::new(LogSink {
-            deliver: deliver_to_sink,
-            lines: Mutex::new(Vec::new()),
-            echo,
-        });
+        let sink = LogSink::new(echo);
         let callbacks = Box::new(CallbackFunctions {
             // SAFETY: the shim has exactly the fmi2CallbackLogger prototype.
             logger: Some(limbic_master_logger),
@@ -171,17 +189,11 @@ impl Slave {
 
     /// Messages logged so far.
     pub fn log(&self) -> Vec<LogLine> {
-        self.sink
-            .lines
-            .lock()
-            .map(|l| l.clone())
-            .unwrap_or_default()
+        self.sink.all()
     }
 
     pub fn clear_log(&self) {
-        if let Ok(mut l) = self.sink.lines.lock() {
-            l.clear();
-        }
+        self.sink.clear()
     }
 
     pub fn check(&self, call: &'static str, status: c_int) -> Result<(), SlaveError> {

@@ -3,7 +3,7 @@
 #![allow(dead_code)]
 
 use limbic::task::TaskConfig;
-use limbic_harness::master::{Fmi2Library, Slave, UnpackedFmu};
+use limbic_harness::master::{Fmi2Library, Fmi3Library, FmiInstance, Slave, Slave3, UnpackedFmu};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -27,6 +27,32 @@ pub fn unpacked(task: &TaskConfig, name: &str) -> UnpackedFmu {
     limbic_harness::master::archive::read_unpacked(&unpacked).unwrap()
 }
 
+/// [`unpacked`] as an FMI 3.0 FMU.
+pub fn unpacked3(task: &TaskConfig, name: &str) -> UnpackedFmu {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    let version = limbic::fmi::Version::Fmi3;
+    let unpacked =
+        limbic_harness::master::cosim::prepare_controller_fmu_for(version, task, &dir).unwrap();
+    limbic_harness::master::archive::read_unpacked(&unpacked).unwrap()
+}
+
+pub fn library3(fmu: &UnpackedFmu) -> Arc<Fmi3Library> {
+    Arc::new(Fmi3Library::open(&fmu.library_path()).unwrap())
+}
+
+pub fn slave3(lib: &Arc<Fmi3Library>, fmu: &UnpackedFmu) -> Slave3 {
+    Slave3::instantiate(
+        lib.clone(),
+        "test",
+        &fmu.description.guid,
+        Some(&fmu.resource_path()),
+        true,
+        false,
+    )
+    .unwrap()
+}
+
 pub fn library(fmu: &UnpackedFmu) -> Arc<Fmi2Library> {
     Arc::new(Fmi2Library::open(&fmu.library_path()).unwrap())
 }
@@ -48,7 +74,7 @@ pub const HANGING: [f64; 5] = [0.0, 0.0, 0.0, -1.0, 0.0];
 /// Drive `slave` in closed loop with [`world`] for `steps` steps, ending an episode every
 /// `episode` steps; returns every output bit (actions, horizons, emotion, returns).
 pub fn drive(
-    slave: &mut Slave,
+    slave: &mut dyn FmiInstance,
     x: &mut Vec<f64>,
     t0: usize,
     steps: usize,
