@@ -1,7 +1,8 @@
 /*
  * Shared by the C hosts of limbic's controller FMU (C99 and C++17): the cart-pole they connect
- * it to (the closed-form equations of models/cartpole.json, RK4), loading the FMU's library with
- * dlopen/dlsym, and reading guid and modelIdentifier from modelDescription.xml.
+ * it to (the closed-form equations of models/cartpole.json, RK4), reading attributes from
+ * modelDescription.xml, and (unless LIMBIC_HOST_FMI3 is defined, as the FMI 3.0 host does)
+ * loading the FMI 2.0 functions with dlopen/dlsym.
  */
 #ifndef LIMBIC_HOST_COMMON_H
 #define LIMBIC_HOST_COMMON_H
@@ -73,6 +74,37 @@ static void observe(const CartPole *s, fmi2Real obs[5]) {
     obs[4] = sin(s->theta);
 }
 
+/* Copy the value of attribute `name` from the first tag containing it in `xml`. */
+static int attribute(const char *xml, const char *name, char *out, size_t size) {
+    char key[64];
+    snprintf(key, sizeof key, " %s=\"", name);
+    const char *p = strstr(xml, key);
+    if (!p) return 0;
+    p += strlen(key);
+    const char *q = strchr(p, '"');
+    if (!q || (size_t)(q - p) >= size) return 0;
+    memcpy(out, p, (size_t)(q - p));
+    out[q - p] = '\0';
+    return 1;
+}
+
+static char *read_file(const char *path) {
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *buf = (char *)malloc((size_t)n + 1);
+    if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
+        free(buf);
+        buf = NULL;
+    }
+    if (buf) buf[n] = '\0';
+    fclose(f);
+    return buf;
+}
+
+#ifndef LIMBIC_HOST_FMI3
 /* The FMI functions the hosts use, looked up with dlsym. */
 typedef struct {
     void *handle;
@@ -135,36 +167,6 @@ static int load(Api *api, const char *path) {
     return 1;
 }
 
-/* Copy the value of attribute `name` from the first tag containing it in `xml`. */
-static int attribute(const char *xml, const char *name, char *out, size_t size) {
-    char key[64];
-    snprintf(key, sizeof key, " %s=\"", name);
-    const char *p = strstr(xml, key);
-    if (!p) return 0;
-    p += strlen(key);
-    const char *q = strchr(p, '"');
-    if (!q || (size_t)(q - p) >= size) return 0;
-    memcpy(out, p, (size_t)(q - p));
-    out[q - p] = '\0';
-    return 1;
-}
-
-static char *read_file(const char *path) {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *buf = (char *)malloc((size_t)n + 1);
-    if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
-        free(buf);
-        buf = NULL;
-    }
-    if (buf) buf[n] = '\0';
-    fclose(f);
-    return buf;
-}
-
 /* The library, guid and resource URI of the unpacked FMU in `dir`; 0 (with a message) if any is
  * missing. */
 static int open_fmu(const char *dir, Api *api, char *guid, size_t guid_size, char *uri,
@@ -183,5 +185,6 @@ static int open_fmu(const char *dir, Api *api, char *guid, size_t guid_size, cha
     snprintf(uri, uri_size, "file://%s/resources", dir);
     return load(api, path);
 }
+#endif /* LIMBIC_HOST_FMI3 */
 
 #endif

@@ -240,6 +240,78 @@ fn the_c_host_compiles_strictly_and_runs_clean_under_valgrind() {
     );
 }
 
+/// The FMI 3.0 C host (examples/c_host/cartpole_host3.c) on an FMI 3.0 FMU of the same task
+/// prints the FMI 2.0 host's returns, compiles as C99 and C++17, and runs clean under valgrind.
+#[test]
+fn the_fmi3_c_host_matches_the_fmi2_host_and_runs_clean_under_valgrind() {
+    let task = small_task();
+    let (fmi2_fmu, _) = fmus(&task, "hosts_c3_fmi2");
+    let dir3 = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hosts_c3");
+    let _ = std::fs::remove_dir_all(&dir3);
+    let library = locate_library(CONTROLLER_LIBRARY).unwrap();
+    let version = limbic::fmi::Version::Fmi3;
+    let fmi3_fmu = limbic_harness::fmu_build::build_controller_fmu_for(
+        version, &task, &library, &dir3, None, None,
+    )
+    .unwrap();
+    let (unpacked2, unpacked3) = (
+        fmi2_fmu.with_extension("unpacked"),
+        fmi3_fmu.with_extension("unpacked"),
+    );
+    limbic_harness::master::unpack(&fmi2_fmu, &unpacked2).unwrap();
+    limbic_harness::master::unpack(&fmi3_fmu, &unpacked3).unwrap();
+    let include = root().join("include");
+    let compile = |source: &str, bin: &Path, cpp: bool| {
+        let mut cmd = Command::new(if cpp { "g++" } else { "gcc" });
+        if cpp {
+            cmd.args(["-std=c++17", "-x", "c++"]);
+        } else {
+            cmd.arg("-std=c99");
+        }
+        run(cmd
+            .args(["-Wall", "-Wextra", "-Werror", "-O2", "-I"])
+            .arg(&include)
+            .arg(root().join(source))
+            .arg("-o")
+            .arg(bin)
+            .args(["-ldl", "-lm"]));
+    };
+    let host2 = dir3.join("host2");
+    let host3 = dir3.join("host3");
+    let host3_cpp = dir3.join("host3_cpp");
+    compile("examples/c_host/cartpole_host.c", &host2, false);
+    compile("examples/c_host/cartpole_host3.c", &host3, false);
+    compile("examples/c_host/cartpole_host3.c", &host3_cpp, true);
+    let returns = |out: &str| -> Vec<String> {
+        out.lines()
+            .filter(|l| l.starts_with("episode "))
+            .map(str::to_string)
+            .collect()
+    };
+    let out2 = run(Command::new(&host2).arg(&unpacked2).args(["3", "30"]));
+    let out3 = run(Command::new(&host3).arg(&unpacked3).args(["3", "30"]));
+    assert_eq!(returns(&out3).len(), 3, "{out3}");
+    assert_eq!(
+        returns(&out3),
+        returns(&out2),
+        "FMI 3.0 host:\n{out3}\nFMI 2.0 host:\n{out2}"
+    );
+    assert!(
+        out3.contains("restored instance decides identically"),
+        "{out3}"
+    );
+    let out = run(Command::new("valgrind")
+        .args([
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite,indirect",
+            "--error-exitcode=9",
+        ])
+        .arg(&host3_cpp)
+        .arg(&unpacked3)
+        .args(["2", "10"]));
+    assert!(out.contains("ERROR SUMMARY: 0 errors"), "{out}");
+}
+
 /// The threaded C host (examples/c_host/threads_host.c): one instance per thread, a seeded mix
 /// of steps, FMU states, serialisation, resets, instance churn and hostile calls. Each worker's
 /// checksum of statuses and outputs is the same alone and with the others running; helgrind
