@@ -1,15 +1,5 @@
-//! Builds the C and C++ parts of the harness (never part of the FMU): the FMI logger shim of
-//! the Rust master, and the Bullet shim of the Jaco arm (against Debian's double-precision
-//! Bullet, `libbullet-dev`, installed by scripts/setup.sh).
-use std::path::Path;
-
-/// Debian's layout of `libbullet-dev` (see its `bullet-float64.pc`).
-const BULLET_INCLUDE: &str = "/usr/include/bullet";
-const BULLET_LIBS: &[&str] = &[
-    "BulletDynamics-float64",
-    "BulletCollision-float64",
-    "LinearMath-float64",
-];
+//! Builds the C part of the harness (never part of an FMU): the FMI 2.0 logger shim of the Rust
+//! master (a variadic callback). The Jaco arm's Bullet shim is built by the plants crate.
 
 fn main() {
     println!("cargo:rerun-if-changed=csrc/fmi_logger.c");
@@ -20,46 +10,9 @@ fn main() {
         .warnings_into_errors(true)
         .compile("limbic_fmi_logger");
 
-    // The Bullet shim only with the `bullet` feature (on by default; off for the plant FMU,
-    // which simulates the cart-pole and must need nothing but the C runtime).
-    if std::env::var_os("CARGO_FEATURE_BULLET").is_some() {
-        build_bullet_shim();
-    }
-
     // With the `torch` feature: tch sets no rpath; write libtorch's folder into ours.
     println!("cargo:rerun-if-env-changed=DEP_TCH_LIBTORCH_LIB");
     if let Ok(lib) = std::env::var("DEP_TCH_LIBTORCH_LIB") {
         println!("cargo:rustc-link-arg=-Wl,-rpath,{lib}");
-    }
-}
-
-fn build_bullet_shim() {
-    println!("cargo:rerun-if-changed=csrc/jaco_bullet.cpp");
-    println!("cargo:rerun-if-changed=csrc/jaco_bullet.h");
-    let include = std::env::var("LIMBIC_BULLET_INCLUDE").unwrap_or(BULLET_INCLUDE.to_string());
-    println!("cargo:rerun-if-env-changed=LIMBIC_BULLET_INCLUDE");
-    if !Path::new(&include)
-        .join("btBulletDynamicsCommon.h")
-        .exists()
-    {
-        panic!(
-            "Bullet's headers are not in {include}: install Debian's libbullet-dev \
-             (scripts/setup.sh does), or point LIMBIC_BULLET_INCLUDE at them"
-        );
-    }
-    cc::Build::new()
-        .cpp(true)
-        .std("c++17")
-        .file("csrc/jaco_bullet.cpp")
-        // Double precision everywhere: the -float64 libraries were built with it, and a
-        // mismatch changes the layout of every Bullet type (silent memory corruption).
-        .define("BT_USE_DOUBLE_PRECISION", None)
-        .flag(format!("-isystem{include}"))
-        .warnings(true)
-        .extra_warnings(true)
-        .warnings_into_errors(true)
-        .compile("limbic_jaco_bullet");
-    for lib in BULLET_LIBS {
-        println!("cargo:rustc-link-lib=dylib={lib}");
     }
 }

@@ -20,7 +20,7 @@ if ! cargo-zigbuild --version 2>/dev/null | grep -qx "cargo-zigbuild $CARGO_ZIGB
     echo "limbic setup: installing cargo-zigbuild $CARGO_ZIGBUILD_VERSION" >&2
     cargo install --quiet --locked --version "$CARGO_ZIGBUILD_VERSION" cargo-zigbuild
 fi
-# Each library alone: built on its own, the plant FMU's harness has no Bullet (its `bullet`
+# Each library alone: built on its own, the plant FMU's plants have no Bullet (their `bullet`
 # feature is off), so it needs no libstdc++ either.
 cargo zigbuild --release -p limbic-fmu --target "$GLIBC_TARGET"
 cargo zigbuild --release -p limbic-plant-fmu --target "$GLIBC_TARGET"

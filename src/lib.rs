@@ -1,7 +1,8 @@
 //! # limbic — the controller core
 //!
-//! Plain Rust: the paper's concepts as modules. The controller knows nothing of FFI or FMI; the
-//! FMI layer sits beside it and only checks and dispatches.
+//! Plain Rust: the paper's concepts as modules. The controller knows nothing of FFI or FMI (this
+//! crate has neither): the FMI layer (`limbic-fmi`, in `fmu/fmi/`) and the controller's FMU model
+//! (`limbic-controller-fmu`, in `fmu/controller/`) sit beside it, and Cargo keeps them apart.
 //!
 //! * [`dynamics`] — the probabilistic ensemble dynamics model (eqs 1–2) and its replay buffer.
 //! * [`nn`] — the networks everything is built from, with exact input derivatives.
@@ -11,9 +12,6 @@
 //! * [`persist`] — versioned, checksummed binary format and atomic file writes; [`persist::Snapshot`]
 //!   saves and restores what each part has learned.
 //! * [`agent`] — the learning controller the fronts drive.
-//! * [`fmi`] — the FMI 2.0 Co-Simulation layer (C types, state machine, generic functions,
-//!   `modelDescription.xml`) and [`fmu`] — the controller as an FMU model. Neither is used by
-//!   the controller itself; `fmu/` turns them into the shared library.
 
 pub mod actor_critic;
 pub mod agent;
@@ -22,8 +20,6 @@ pub mod control;
 pub mod dynamics;
 pub mod emotion;
 pub mod error;
-pub mod fmi;
-pub mod fmu;
 pub mod gac;
 pub mod nn;
 pub mod persist;

@@ -4,10 +4,10 @@
 //! (H = 0) with learning off, so the step's work is small and the difference shows.
 
 use crate::jobs::JobError;
-use limbic::fmi::{FmuModel, Logger};
-use limbic::fmu::variables as v;
-use limbic::fmu::ControllerFmu;
 use limbic::task::TaskConfig;
+use limbic_controller_fmu::variables as v;
+use limbic_controller_fmu::ControllerFmu;
+use limbic_fmi::{FmuModel, Logger};
 use std::time::Instant;
 
 pub struct FmiBench {
@@ -35,7 +35,7 @@ pub fn run(task: &TaskConfig, quick: bool) -> Result<FmiBench, JobError> {
         .map_err(crate::jobs::io_error(&unpacked))?;
     let mut model = ControllerFmu::new(task.clone(), &text);
     let log = Logger::new(None, "bench", false);
-    let fail = |e: limbic::fmi::FmuError| JobError::Fmu(e.message);
+    let fail = |e: limbic_fmi::FmuError| JobError::Fmu(e.message);
     model.set_integer(v::METHOD, 0).map_err(fail)?;
     model.set_boolean(v::LEARNING, false).map_err(fail)?;
     model.exit_initialization(&log).map_err(fail)?;

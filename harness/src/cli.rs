@@ -397,9 +397,9 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 },
         } => {
             let version = if fmi == 3 {
-                limbic::fmi::Version::Fmi3
+                limbic_fmi::Version::Fmi3
             } else {
-                limbic::fmi::Version::Fmi2
+                limbic_fmi::Version::Fmi2
             };
             let task = tasks::load_with(&task, &set)?;
             let given_library = library.is_some();

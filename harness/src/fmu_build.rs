@@ -4,12 +4,12 @@
 //! configuration (and optionally a starting state) in `resources/`, and an HTML page of the
 //! variables in `documentation/`.
 
-use limbic::fmi::description::{binaries_dir, check_variables, describe, xml_escape, Description};
-use limbic::fmi::description3::check_variables3;
-use limbic::fmi::{Causality, Variable, Version};
-use limbic::fmu::{ControllerFmu, INITIAL_STATE_FILE, TASK_FILE};
 use limbic::nn::interchange::WeightFile;
 use limbic::task::TaskConfig;
+use limbic_controller_fmu::{ControllerFmu, INITIAL_STATE_FILE, TASK_FILE};
+use limbic_fmi::description::{binaries_dir, check_variables, describe, xml_escape, Description};
+use limbic_fmi::description3::check_variables3;
+use limbic_fmi::{Causality, Variable, Version};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -100,10 +100,7 @@ pub fn controller_identifier(task: &TaskConfig) -> String {
     format!("limbic_{}", task.name)
 }
 
-/// The exact text the FMU's `resources/task.json` holds (its GUID is a hash of it).
-pub fn task_text(task: &TaskConfig) -> String {
-    serde_json::to_string_pretty(task).expect("a task configuration serialises")
-}
+pub use limbic_controller_fmu::task_text;
 
 /// The variable table's checks for `version` (FMI 3.0 also wants references unique across types).
 fn check_version(version: Version, variables: &[Variable]) -> Result<(), String> {
@@ -226,7 +223,7 @@ everything learned.</p>
         name = xml_escape(&task.name),
         desc = xml_escape(&task.description),
         dt = task.control_dt,
-        cats = limbic::fmi::logger::CATEGORIES
+        cats = limbic_fmi::logger::CATEGORIES
             .iter()
             .map(|(n, _)| format!("<code>{n}</code>"))
             .collect::<Vec<_>>()
@@ -266,7 +263,7 @@ pub fn build_controller_fmu_for(
     let id = controller_identifier(task);
     let text = task_text(task);
     let model = ControllerFmu::new(task.clone(), &text);
-    let variables = limbic::fmi::FmuModel::variables(&model).to_vec();
+    let variables = limbic_fmi::FmuModel::variables(&model).to_vec();
     check_version(version, &variables).map_err(|message| BuildError::Variables {
         fmu: id.clone(),
         message,
@@ -308,7 +305,7 @@ pub fn build_controller_fmu_for(
             .import_weights(w, "--weights")
             .map_err(|e| BuildError::Weights(e.to_string()))?;
         e.add(
-            &format!("resources/{}", limbic::fmu::WEIGHTS_FILE),
+            &format!("resources/{}", limbic_controller_fmu::WEIGHTS_FILE),
             w.to_json().into_bytes(),
             0o644,
         );
@@ -327,7 +324,7 @@ pub fn build_controller_fmu_for(
 /// The value references of a controller FMU's observation inputs and action outputs, by the
 /// task's variable names (what a master connects).
 pub fn controller_ports(task: &TaskConfig) -> (Vec<u32>, Vec<u32>) {
-    let vars = limbic::fmu::variables::controller_variables(task);
+    let vars = limbic_controller_fmu::variables::controller_variables(task);
     let pick = |prefix: &str, c: Causality| {
         vars.iter()
             .filter(|v| v.causality == c && v.name.starts_with(prefix))

@@ -1,5 +1,6 @@
-//! The limbic harness: plants, jobs and the `limbic` command line. Everything that must never
-//! reach the FMU (rapier, later Bullet and libtorch) lives in this crate.
+//! The limbic harness: jobs, experiments, the FMI masters and the `limbic` command line, around
+//! the plants (`limbic-plants`, re-exported as [`plant`] and [`plant_fmu`]). What must never reach
+//! an FMU (the command line, archives, dynamic loading, libtorch) lives in this crate.
 
 pub mod bench;
 pub mod bench_decisions;
@@ -9,7 +10,7 @@ pub mod episode;
 pub mod fmu_build;
 pub mod jobs;
 pub mod master;
-pub mod plant;
-pub mod plant_fmu;
 pub mod plot;
+pub use limbic_plants as plant;
+pub use limbic_plants::fmu as plant_fmu;
 pub mod tasks;

@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use limbic::fmu::variables as v;
+use limbic_controller_fmu::variables as v;
 use limbic_harness::master::{Fmi2Library, UnpackedFmu};
 use std::sync::Arc;
 

@@ -1,12 +1,16 @@
-//! The controller FMU's crate stays free of what must never reach its library: no plant (rapier,
-//! the harness and its Bullet shim), no libtorch (tch), no command line or archive handling
-//! (clap, zip), no dynamic loading (libloading). Read from `cargo tree`, so a dependency added
-//! anywhere below the FMU crate fails here before it can leak into the shipped `.so`.
+//! The crate boundaries, as Cargo sees them. The controller FMU's crate stays free of what must
+//! never reach its library: no plant (rapier, the plants crate and its Bullet shim, the
+//! harness), no libtorch (tch), no command line or archive handling (clap, zip), no dynamic
+//! loading (libloading); the plant FMU's crate has rapier but nothing else of that list and no
+//! Bullet; the FMI layer knows no model (not even the core), and the core no FMI. Read from
+//! `cargo tree`, so a dependency added anywhere below these crates fails here before it can leak
+//! into a shipped `.so`.
 
 use std::process::Command;
 
-const FORBIDDEN: [&str; 9] = [
+const FORBIDDEN: [&str; 10] = [
     "limbic-harness",
+    "limbic-plants",
     "limbic-torch",
     "rapier2d-f64",
     "parry2d-f64",
@@ -17,11 +21,13 @@ const FORBIDDEN: [&str; 9] = [
     "libloading",
 ];
 
-fn dependencies(package: &str) -> Vec<String> {
+/// Every package below `package` (itself included), one `name version` line each with the
+/// features it is built with.
+fn tree(package: &str) -> Vec<(String, String)> {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
     let out = Command::new(env!("CARGO"))
         .args(["tree", "--offline", "-p", package, "-e", "normal,build"])
-        .args(["--prefix", "none", "--format", "{p}"])
+        .args(["--prefix", "none", "--format", "{p}|{f}"])
         .current_dir(root)
         .output()
         .expect("cargo tree");
@@ -32,9 +38,15 @@ fn dependencies(package: &str) -> Vec<String> {
     );
     String::from_utf8_lossy(&out.stdout)
         .lines()
-        .filter_map(|l| l.split_whitespace().next())
-        .map(str::to_string)
+        .filter_map(|l| {
+            let (p, f) = l.split_once('|')?;
+            Some((p.split_whitespace().next()?.to_string(), f.to_string()))
+        })
         .collect()
+}
+
+fn dependencies(package: &str) -> Vec<String> {
+    tree(package).into_iter().map(|(p, _)| p).collect()
 }
 
 #[test]
@@ -54,8 +66,50 @@ fn the_controller_fmu_crate_depends_on_no_plant_backend_or_tooling() {
 }
 
 #[test]
-fn the_guard_sees_a_forbidden_crate_where_there_is_one() {
-    // The plant FMU simulates the cart-pole with rapier: the same reading finds it there.
-    let deps = dependencies("limbic-plant-fmu");
-    assert!(deps.iter().any(|d| d == "rapier2d-f64"), "{deps:?}");
+fn the_plant_fmu_crate_has_rapier_and_nothing_else_forbidden_and_no_bullet() {
+    // The plant FMU simulates the cart-pole with rapier: the same reading finds it there (so
+    // the guard sees a forbidden crate where there is one).
+    let tree = tree("limbic-plant-fmu");
+    let deps: Vec<&str> = tree.iter().map(|(p, _)| p.as_str()).collect();
+    assert!(deps.contains(&"rapier2d-f64"), "{deps:?}");
+    for name in FORBIDDEN {
+        if !matches!(name, "rapier2d-f64" | "parry2d-f64" | "limbic-plants") {
+            assert!(
+                !deps.contains(&name),
+                "limbic-plant-fmu depends on {name}: {deps:?}"
+            );
+        }
+    }
+    let plants = tree.iter().find(|(p, _)| p == "limbic-plants");
+    let (_, features) = plants.expect("the plant FMU is built from limbic-plants");
+    assert!(
+        !features.split(',').any(|f| f == "bullet"),
+        "the plant FMU's plants are built with Bullet: {features}"
+    );
+}
+
+#[test]
+fn the_fmi_layer_knows_no_model_and_the_core_no_fmi() {
+    let fmi = dependencies("limbic-fmi");
+    assert!(fmi.iter().any(|d| d == "thiserror"), "{fmi:?}");
+    for name in [
+        "limbic",
+        "limbic-controller-fmu",
+        "faer",
+        "nalgebra",
+        "clarabel",
+    ] {
+        assert!(
+            !fmi.iter().any(|d| d == name),
+            "limbic-fmi depends on {name}: {fmi:?}"
+        );
+    }
+    let core = dependencies("limbic");
+    assert!(core.iter().any(|d| d == "faer"), "{core:?}");
+    for name in ["limbic-fmi", "limbic-controller-fmu", "libloading"] {
+        assert!(
+            !core.iter().any(|d| d == name),
+            "the core depends on {name}: {core:?}"
+        );
+    }
 }

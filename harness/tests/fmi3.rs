@@ -7,8 +7,8 @@
 mod common;
 
 use common::*;
-use limbic::fmi::Version;
-use limbic::fmu::variables as v;
+use limbic_controller_fmu::variables as v;
+use limbic_fmi::Version;
 use limbic_harness::fmu_build::{build_controller_fmu_for, build_plant_fmu_for, locate_library};
 use limbic_harness::fmu_build::{CONTROLLER_LIBRARY, PLANT_LIBRARY};
 use limbic_harness::master::coupling::{run_coupled, ControllerSetup, Scheme};

@@ -6,8 +6,8 @@
 mod common;
 
 use common::*;
-use limbic::fmi::types::CallbackFunctions;
-use limbic::fmu::variables as v;
+use limbic_controller_fmu::variables as v;
+use limbic_fmi::types::CallbackFunctions;
 use limbic_harness::master::library::FMI2_FUNCTIONS;
 use limbic_harness::master::Slave;
 use std::ffi::{c_char, c_int, c_void, CString};

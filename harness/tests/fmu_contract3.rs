@@ -8,8 +8,8 @@
 mod common;
 
 use common::*;
-use limbic::fmi::types3::TIME_VALUE_REFERENCE;
-use limbic::fmu::variables as v;
+use limbic_controller_fmu::variables as v;
+use limbic_fmi::types3::TIME_VALUE_REFERENCE;
 use limbic_harness::master::library3::FMI3_FUNCTIONS;
 use limbic_harness::master::{Fmi3Library, Slave3, UnpackedFmu};
 use std::ffi::{c_int, c_void, CString};

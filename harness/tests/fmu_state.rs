@@ -5,7 +5,7 @@
 mod common;
 
 use common::*;
-use limbic::fmu::variables as v;
+use limbic_controller_fmu::variables as v;
 
 #[test]
 fn serialised_state_restores_bit_for_bit_in_a_fresh_instance() {

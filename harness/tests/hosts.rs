@@ -249,7 +249,7 @@ fn the_fmi3_c_host_matches_the_fmi2_host_and_runs_clean_under_valgrind() {
     let dir3 = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hosts_c3");
     let _ = std::fs::remove_dir_all(&dir3);
     let library = locate_library(CONTROLLER_LIBRARY).unwrap();
-    let version = limbic::fmi::Version::Fmi3;
+    let version = limbic_fmi::Version::Fmi3;
     let fmi3_fmu = limbic_harness::fmu_build::build_controller_fmu_for(
         version, &task, &library, &dir3, None, None,
     )

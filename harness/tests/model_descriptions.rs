@@ -6,8 +6,8 @@
 mod common;
 
 use common::*;
-use limbic::fmi::description::check_variables;
-use limbic::fmi::{Causality, VarType, Variability, Variable};
+use limbic_fmi::description::check_variables;
+use limbic_fmi::{Causality, VarType, Variability, Variable};
 use limbic_harness::fmu_build::{build_plant_fmu, locate_library, PLANT_LIBRARY};
 use limbic_harness::master::{archive, Fmi2Library, Slave};
 use std::path::PathBuf;
@@ -198,15 +198,21 @@ fn shared_value_references_and_names_are_caught() {
         .contains("two variables are named a"));
     // Every shipped table passes.
     let task = small_task();
-    check_variables(&limbic::fmu::variables::controller_variables(&task)).unwrap();
+    check_variables(&limbic_controller_fmu::variables::controller_variables(
+        &task,
+    ))
+    .unwrap();
     check_variables(&limbic_harness::plant_fmu::plant_variables(&task)).unwrap();
     let jaco = limbic_harness::tasks::load("jaco").unwrap();
-    check_variables(&limbic::fmu::variables::controller_variables(&jaco)).unwrap();
+    check_variables(&limbic_controller_fmu::variables::controller_variables(
+        &jaco,
+    ))
+    .unwrap();
 }
 
 #[test]
 fn value_references_follow_the_task_dimensions_and_never_collide() {
-    use limbic::fmu::variables::{controller_variables, Layout, FIXED_BASE, REWARD_OUT};
+    use limbic_controller_fmu::variables::{controller_variables, Layout, FIXED_BASE, REWARD_OUT};
     // Before the layout followed the dimensions, the 101st observation took the reward's
     // reference: a task with 300 observations and 3 actions has unique references now.
     let mut task = small_task();

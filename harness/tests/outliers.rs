@@ -12,8 +12,8 @@ mod common;
 
 use common::*;
 use limbic::agent::Method;
-use limbic::fmu::variables as v;
 use limbic::task::TaskConfig;
+use limbic_controller_fmu::variables as v;
 use limbic_harness::jobs::run::{run, Backend, RunOptions, RunReport};
 use limbic_harness::plant::{CartPole, Plant, PlantError};
 use std::cell::Cell;

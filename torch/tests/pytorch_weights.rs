@@ -4,10 +4,10 @@
 //! with them in `resources/` starts from them and drives the cart-pole.
 
 use limbic::agent::{Agent, Method};
-use limbic::fmu::variables as v;
 use limbic::nn::interchange::{NormalizerWeights, WeightFile};
 use limbic::nn::{Activation, Mlp, NativeNetwork, Network};
 use limbic::task::TaskConfig;
+use limbic_controller_fmu::variables as v;
 use limbic_harness::plant::{CartPole, Plant};
 use limbic_torch::export::network_weights;
 use std::path::PathBuf;

@@ -8,8 +8,8 @@ use super::slave::SlaveError;
 use crate::jobs::controller::{EpisodeEnd, FmuSummary, LoopController, StepDecision};
 use crate::jobs::JobError;
 use limbic::agent::Method;
-use limbic::fmu::variables as v;
 use limbic::task::TaskConfig;
+use limbic_controller_fmu::variables as v;
 use std::time::Instant;
 
 pub struct FmuController {
@@ -137,12 +137,12 @@ pub fn prepare_controller_fmu(
     task: &TaskConfig,
     dir: &std::path::Path,
 ) -> Result<std::path::PathBuf, JobError> {
-    prepare_controller_fmu_for(limbic::fmi::Version::Fmi2, task, dir)
+    prepare_controller_fmu_for(limbic_fmi::Version::Fmi2, task, dir)
 }
 
 /// [`prepare_controller_fmu`] in either standard.
 pub fn prepare_controller_fmu_for(
-    version: limbic::fmi::Version,
+    version: limbic_fmi::Version,
     task: &TaskConfig,
     dir: &std::path::Path,
 ) -> Result<std::path::PathBuf, JobError> {

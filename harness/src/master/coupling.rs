@@ -17,8 +17,8 @@ use super::instance::FmiInstance;
 use crate::jobs::solved::SolvedJudge;
 use crate::jobs::JobError;
 use crate::plant_fmu;
-use limbic::fmu::variables as v;
 use limbic::task::TaskConfig;
+use limbic_controller_fmu::variables as v;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scheme {

@@ -2,7 +2,7 @@
 //! in it ([`Fmi2Library`]), or every FMI 3.0 function ([`Fmi3Library`], in `library3.rs`).
 //! Statuses come back as plain ints: a foreign library may return anything.
 
-use limbic::fmi::types::CallbackFunctions;
+use limbic_fmi::types::CallbackFunctions;
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::path::Path;
 use thiserror::Error;

@@ -4,7 +4,7 @@
 //! for masters that bind them all). `fmi3Boolean` is one byte here (`u8`).
 
 use super::library::{fmi_library, LibraryError, C};
-use limbic::fmi::types3::{IntermediateUpdateCallback, LogMessageCallback, OpaqueCallback};
+use limbic_fmi::types3::{IntermediateUpdateCallback, LogMessageCallback, OpaqueCallback};
 use std::ffi::{c_char, c_int, c_void};
 use std::path::Path;
 

@@ -2,7 +2,7 @@
 //! (and optionally echoed), and the instance is freed on drop.
 
 use super::library::{Fmi2Library, C};
-use limbic::fmi::types::{CallbackFunctions, CO_SIMULATION};
+use limbic_fmi::types::{CallbackFunctions, CO_SIMULATION};
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::sync::{Arc, Mutex};
 use thiserror::Error;

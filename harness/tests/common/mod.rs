@@ -31,7 +31,7 @@ pub fn unpacked(task: &TaskConfig, name: &str) -> UnpackedFmu {
 pub fn unpacked3(task: &TaskConfig, name: &str) -> UnpackedFmu {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&dir);
-    let version = limbic::fmi::Version::Fmi3;
+    let version = limbic_fmi::Version::Fmi3;
     let unpacked =
         limbic_harness::master::cosim::prepare_controller_fmu_for(version, task, &dir).unwrap();
     limbic_harness::master::archive::read_unpacked(&unpacked).unwrap()
@@ -80,7 +80,7 @@ pub fn drive(
     steps: usize,
     episode: usize,
 ) -> Vec<u64> {
-    use limbic::fmu::variables as v;
+    use limbic_controller_fmu::variables as v;
     let mut bits = Vec::new();
     let obs: Vec<u32> = (0..5).collect();
     for t in t0..t0 + steps {

@@ -2,7 +2,7 @@
 //! table as the standard writes it (independently of the library's `machine.rs`), the calls the
 //! generator makes with their arguments, and what each must return.
 
-use limbic::fmu::variables as v;
+use limbic_controller_fmu::variables as v;
 use proptest::prelude::*;
 use proptest_state_machine::ReferenceStateMachine;
 use std::ffi::c_int;

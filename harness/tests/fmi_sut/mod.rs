@@ -3,7 +3,7 @@
 
 use super::common::*;
 use super::fmi_reference::*;
-use limbic::fmu::variables as v;
+use limbic_controller_fmu::variables as v;
 use limbic_harness::master::{Fmi2Library, Slave, UnpackedFmu};
 use std::ffi::{c_char, c_int, c_void, CString};
 use std::ptr::{null, null_mut};

@@ -1,9 +1,9 @@
 //! The FMI layer with a model written to misbehave: a panic inside a call is caught, logged
 //! and returned as fmi2Fatal, after which the instance refuses everything but being freed.
 
-use limbic::fmi::glue;
-use limbic::fmi::types::{CallbackFunctions, Status, CO_SIMULATION};
-use limbic::fmi::{Causality, FmuError, FmuModel, Logger, VarType, Variability, Variable};
+use limbic_fmi::glue;
+use limbic_fmi::types::{CallbackFunctions, Status, CO_SIMULATION};
+use limbic_fmi::{Causality, FmuError, FmuModel, Logger, VarType, Variability, Variable};
 use std::path::Path;
 use std::ptr::{null, null_mut};
 

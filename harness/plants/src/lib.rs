@@ -1,4 +1,8 @@
-//! Plants: the simulated systems that the harness couples a controller to.
+//! Plants: the simulated systems that the harness couples a controller to — the rapier
+//! cart-pole and the Kinova Jaco arm in Bullet (through the C++ shim of `csrc/`, feature
+//! `bullet`) — and the cart-pole as an FMU model ([`fmu`]). A crate of its own so that the
+//! plant FMU's library depends on the plants and the FMI layer only (no command line, no
+//! archives, no dynamic loading, no libtorch, and without the `bullet` feature no C++).
 //!
 //! A plant is driven through [`Plant`]: reset it with a seed, read its observation, step it
 //! with an action. Its variables, action box, reward and episode length are those of its task
@@ -7,6 +11,7 @@
 pub mod cartpole;
 pub mod cartpole_analytic;
 mod cartpole_params;
+pub mod fmu;
 pub mod jaco;
 
 pub use cartpole::CartPole;

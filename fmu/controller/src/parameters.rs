@@ -3,10 +3,10 @@
 
 use super::variables::method_code;
 use super::WEIGHTS_FILE;
-use crate::agent::{Agent, DecisionBudget, Method};
-use crate::fmi::FmuError;
-use crate::nn::interchange::WeightFile;
-use crate::task::TaskConfig;
+use limbic::agent::{Agent, DecisionBudget, Method};
+use limbic::nn::interchange::WeightFile;
+use limbic::task::TaskConfig;
+use limbic_fmi::FmuError;
 
 /// The parameters; an agent is rebuilt when the ones it was built with change.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,8 +47,8 @@ impl Parameters {
             decision_budget: c.decision_budget_us.map_or(0.0, |us| us * 1e-6),
             max_iterations: c.max_iterations_per_decision.map_or(-1, |i| i as i32),
             emotion_variant: match c.emotion.variant {
-                crate::emotion::Variant::Paper => 0,
-                crate::emotion::Variant::Limbic => 1,
+                limbic::emotion::Variant::Paper => 0,
+                limbic::emotion::Variant::Limbic => 1,
             },
             ers_gain: c.emotion.ers_gain,
             action_delay: c.action_delay as i32,
@@ -101,9 +101,9 @@ pub(super) fn build_agent(
     task.controller.emotion.h_max = params.max_horizon as usize;
     task.controller.emotion.k = params.emotion_gain;
     task.controller.emotion.variant = if params.emotion_variant == 0 {
-        crate::emotion::Variant::Paper
+        limbic::emotion::Variant::Paper
     } else {
-        crate::emotion::Variant::Limbic
+        limbic::emotion::Variant::Limbic
     };
     task.controller.emotion.ers_gain = params.ers_gain;
     task.controller.action_delay = params.action_delay as usize;

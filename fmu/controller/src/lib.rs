@@ -14,10 +14,10 @@ mod parameters;
 mod state;
 pub mod variables;
 
-use crate::agent::Agent;
-use crate::fmi::{FmuError, FmuModel, Logger, Variable};
-use crate::nn::interchange::WeightFile;
-use crate::task::TaskConfig;
+use limbic::agent::Agent;
+use limbic::nn::interchange::WeightFile;
+use limbic::task::TaskConfig;
+use limbic_fmi::{FmuError, FmuModel, Logger, Variable};
 use parameters::build_agent;
 pub use parameters::Parameters;
 use std::path::Path;
@@ -30,9 +30,14 @@ pub const INITIAL_STATE_FILE: &str = "initial_state.bin";
 /// Weights in limbic's shared format that every new agent of the FMU starts from.
 pub const WEIGHTS_FILE: &str = "weights.json";
 
+/// The exact text the FMU's `resources/task.json` holds (its GUID is a hash of it).
+pub fn task_text(task: &TaskConfig) -> String {
+    serde_json::to_string_pretty(task).expect("a task configuration serialises")
+}
+
 /// The GUID of a controller FMU for the task file `task_text`.
 pub fn guid(task_text: &str) -> String {
-    crate::fmi::description::guid("limbic controller fmu layout 2", task_text)
+    limbic_fmi::description::guid("limbic controller fmu layout 2", task_text)
 }
 
 /// What the last step produced.
@@ -75,7 +80,7 @@ pub struct ControllerFmu {
     /// The state to return to on `fmi2Reset` (from `resources/initial_state.bin`, if any).
     initial_state: Option<Vec<u8>>,
     /// Networks every new agent starts from (`resources/weights.json`, if any: e.g. trained
-    /// in PyTorch; see `crate::nn::interchange`).
+    /// in PyTorch; see `limbic::nn::interchange`).
     weights: Option<WeightFile>,
 }
 

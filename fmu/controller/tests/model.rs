@@ -2,11 +2,12 @@
 //! continues bit for bit for every method (this caught the iLQR's cross-decision warm start
 //! missing from the state), and parameters are checked.
 
-use limbic::fmi::{FmuModel, Logger};
-use limbic::fmu::variables as v;
-use limbic::fmu::ControllerFmu;
 use limbic::task::TaskConfig;
+use limbic_controller_fmu::variables as v;
+use limbic_controller_fmu::ControllerFmu;
+use limbic_fmi::{FmuModel, Logger};
 
+#[path = "../../../tests/common/mod.rs"]
 mod common;
 use common::{small_task, world};
 

@@ -4,8 +4,8 @@
 //! that a master that knows them for one task knows them for all, and no task can collide with
 //! them (the description generator checks that every reference is unique).
 
-use crate::fmi::{Causality, VarType, Variability, Variable};
-use crate::task::{TaskConfig, MAX_COMPONENTS};
+use limbic::task::{TaskConfig, MAX_COMPONENTS};
+use limbic_fmi::{Causality, VarType, Variability, Variable};
 
 /// Where the task-sized blocks lie: observation i at i, the reward input after the observations,
 /// action j after the reward.
@@ -84,7 +84,7 @@ pub const EXTERNAL_REWARD: u32 = FIXED_BASE + 801;
 pub const METHODS: [&str; 4] = ["mf", "mb", "ilqr", "emotion"];
 
 /// The `method` parameter's code for `method`.
-pub fn method_code(method: crate::agent::Method) -> i32 {
+pub fn method_code(method: limbic::agent::Method) -> i32 {
     METHODS
         .iter()
         .position(|m| *m == method.name())
@@ -93,8 +93,8 @@ pub fn method_code(method: crate::agent::Method) -> i32 {
 
 /// The Integer parameters that select `method` in the controller FMU: its code and, for mb and
 /// ilqr, its horizon.
-pub fn method_parameters(method: crate::agent::Method) -> Vec<(u32, i32)> {
-    use crate::agent::Method;
+pub fn method_parameters(method: limbic::agent::Method) -> Vec<(u32, i32)> {
+    use limbic::agent::Method;
     let mut params = vec![(METHOD, method_code(method))];
     match method {
         Method::Mb { horizon } => params.push((HORIZON, horizon as i32)),
@@ -293,8 +293,8 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
          episodes lengthen the horizon)",
         )
         .start(match c.emotion.variant {
-            crate::emotion::Variant::Paper => "0",
-            crate::emotion::Variant::Limbic => "1",
+            limbic::emotion::Variant::Paper => "0",
+            limbic::emotion::Variant::Limbic => "1",
         })
         .range(Some(0.0), Some(1.0)),
     );

@@ -3,9 +3,9 @@
 //! the GUID so that a state only restores into an FMU of the same task.
 
 use super::{build_agent, ControllerFmu, Outputs, Parameters};
-use crate::agent::Agent;
-use crate::fmi::FmuError;
-use crate::persist::{Reader, Snapshot, Writer};
+use limbic::agent::Agent;
+use limbic::persist::{Reader, Snapshot, Writer};
+use limbic_fmi::FmuError;
 
 const MAGIC: &[u8; 8] = b"LMBCFMUS";
 const VERSION: u32 = 3;
@@ -36,7 +36,7 @@ fn write_params(w: &mut Writer, p: &Parameters) {
     w.u32(p.action_delay as u32);
 }
 
-fn read_params(r: &mut Reader) -> Result<Parameters, crate::PersistError> {
+fn read_params(r: &mut Reader) -> Result<Parameters, limbic::PersistError> {
     Ok(Parameters {
         method: r.u32()? as i32,
         horizon: r.u32()? as i32,
@@ -103,7 +103,7 @@ pub(super) fn encode(m: &ControllerFmu) -> Vec<u8> {
 }
 
 pub(super) fn decode(m: &ControllerFmu, bytes: &[u8]) -> Result<Decoded, FmuError> {
-    let bad = |e: crate::PersistError| FmuError::new(format!("FMU state refused: {e}"));
+    let bad = |e: limbic::PersistError| FmuError::new(format!("FMU state refused: {e}"));
     let mut r = Reader::open(bytes, MAGIC, "controller FMU state", VERSION).map_err(bad)?;
     let guid = r.str().map_err(bad)?;
     if guid != m.guid {

@@ -28,8 +28,8 @@ pub use model::{Causality, FmuError, FmuModel, VarType, Variability, Variable};
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
-        use $crate::fmi::glue as fmi2_glue;
-        use $crate::fmi::types as fmi2_t;
+        use $crate::glue as fmi2_glue;
+        use $crate::types as fmi2_t;
 
         #[no_mangle]
         pub extern "C" fn fmi2GetTypesPlatform() -> fmi2_t::FmiString {

@@ -1,5 +1,5 @@
-//! The rapier cart-pole as an FMI 2.0 Co-Simulation model (`limbic_cartpole_plant.fmu`), so that
-//! any FMI master can connect plant and controller. It lives in the harness: rapier never
+//! The rapier cart-pole as an FMU model (`limbic_cartpole_plant.fmu`, FMI 2.0 or 3.0), so that
+//! any FMI master can connect plant and controller. It lives with the plants: rapier never
 //! reaches the controller's library.
 //!
 //! Each `fmi2DoStep(t, h)` applies the `action.*` inputs for one control period (h must be the
@@ -10,13 +10,13 @@
 //! before the first integration step keeps the state drawn at initialisation, so that masters
 //! that pulse `reset` at the start and masters that do not see the same episodes.
 
-use crate::plant::{CartPole, Plant};
-use limbic::fmi::{Causality, FmuError, FmuModel, Logger, VarType, Variability, Variable};
+use crate::{CartPole, Plant};
 use limbic::task::TaskConfig;
 use limbic::Rng;
+use limbic_fmi::{Causality, FmuError, FmuModel, Logger, VarType, Variability, Variable};
 use std::path::Path;
 
-use limbic::fmu::variables::FIXED_BASE;
+use limbic_controller_fmu::variables::FIXED_BASE;
 
 /// Observation i at reference i, action j right after the observations (as the controller lays
 /// out its task blocks); the plant's own variables at fixed references above any task's blocks.
@@ -40,7 +40,7 @@ pub fn episode_seeds(seed: u64) -> Rng {
 
 /// The GUID of the plant FMU for the task file `task_text`.
 pub fn plant_guid(task_text: &str) -> String {
-    limbic::fmi::description::guid("limbic cart-pole plant fmu layout 2", task_text)
+    limbic_fmi::description::guid("limbic cart-pole plant fmu layout 2", task_text)
 }
 
 /// The plant FMU's variables: the observation as outputs (named as the controller's inputs),
@@ -139,7 +139,7 @@ impl CartPolePlantFmu {
 impl FmuModel for CartPolePlantFmu {
     fn instantiate(resources: Option<&Path>, guid: &str, _log: &Logger) -> Result<Self, FmuError> {
         let dir = resources.ok_or_else(|| FmuError::new("no fmuResourceLocation"))?;
-        let path = dir.join(limbic::fmu::TASK_FILE);
+        let path = dir.join(limbic_controller_fmu::TASK_FILE);
         let text = std::fs::read_to_string(&path)
             .map_err(|e| FmuError::new(format!("cannot read {}: {e}", path.display())))?;
         let task = TaskConfig::from_json(&text, &path.display().to_string())
@@ -242,7 +242,7 @@ impl FmuModel for CartPolePlantFmu {
     }
 
     fn reset(&mut self) -> Result<(), FmuError> {
-        let text = crate::fmu_build::task_text(&self.task);
+        let text = limbic_controller_fmu::task_text(&self.task);
         *self = CartPolePlantFmu::new(self.task.clone(), &text)?;
         Ok(())
     }

@@ -11,7 +11,7 @@
 //! stated lengths, NUL-terminated strings.
 
 use super::*;
-use crate::fmi::types3::{self as t3, Boolean as Bool3, TIME_VALUE_REFERENCE};
+use crate::types3::{self as t3, Boolean as Bool3, TIME_VALUE_REFERENCE};
 use std::path::PathBuf;
 
 pub fn get_version() -> FmiString {

@@ -5,14 +5,14 @@
 //! exported, so that masters which bind every symbol at load time find them all; those for
 //! features the model description does not declare return `fmi3Error` (or null) and log why.
 
-/// Export every FMI 3.0 function for `$model` (an [`FmuModel`](crate::fmi::FmuModel)).
+/// Export every FMI 3.0 function for `$model` (an [`FmuModel`](crate::FmuModel)).
 #[macro_export]
 macro_rules! export_fmi3 {
     ($model:ty) => {
-        use $crate::fmi::glue as fmi3_glue2;
-        use $crate::fmi::glue::fmi3 as fmi3_glue;
-        use $crate::fmi::types as fmi3_t2;
-        use $crate::fmi::types3 as fmi3_t;
+        use $crate::glue as fmi3_glue2;
+        use $crate::glue::fmi3 as fmi3_glue;
+        use $crate::types as fmi3_t2;
+        use $crate::types3 as fmi3_t;
 
         type Fmi3Vr = fmi3_t::ValueReference;
         type Fmi3Status = fmi3_t2::Status;
