@@ -169,16 +169,29 @@ pub fn episode_seconds(task: &TaskConfig) -> f64 {
     task.episode_steps as f64 * task.control_dt
 }
 
+fn standard_name(version: Version) -> &'static str {
+    match version {
+        Version::Fmi2 => "FMI 2.0",
+        Version::Fmi3 => "FMI 3.0",
+    }
+}
+
 /// The plant FMU's `documentation/index.html`.
-fn plant_documentation(task: &TaskConfig, id: &str, guid: &str, variables: &[Variable]) -> String {
+fn plant_documentation(
+    version: Version,
+    task: &TaskConfig,
+    id: &str,
+    guid: &str,
+    variables: &[Variable],
+) -> String {
     format!(
         r#"<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>{id}</title></head><body>
 <h1>{id}: limbic's rapier cart-pole plant for the {name} task</h1>
 <p>{desc}</p>
-<p>GUID <code>{guid}</code>. FMI 2.0 Co-Simulation, one communication step per control period
+<p>GUID <code>{guid}</code>. {standard} Co-Simulation, one communication step per control period
 ({dt} s: other step sizes are refused, and each step must start where the last one ended).
-Each <code>fmi2DoStep(t, h)</code> applies the <code>action.*</code> inputs (clamped into their
+Each <code>{prefix}DoStep(t, h)</code> applies the <code>action.*</code> inputs (clamped into their
 range) over [t, t + h] and outputs the new observation. At initialisation the plant draws the
 first episode's initial state from its <code>seed</code> (the observation outputs are
 <code>calculated</code>); a step with <code>reset</code> set starts the next episode instead of
@@ -193,20 +206,28 @@ initialisation). The plant offers no FMU state (rapier's solver state is not cap
         desc = xml_escape(&task.description),
         dt = task.control_dt,
         rows = variable_rows(variables),
+        standard = standard_name(version),
+        prefix = version.prefix(),
     )
 }
 
 /// The controller FMU's `documentation/index.html`.
-fn documentation(task: &TaskConfig, id: &str, guid: &str, variables: &[Variable]) -> String {
+fn documentation(
+    version: Version,
+    task: &TaskConfig,
+    id: &str,
+    guid: &str,
+    variables: &[Variable],
+) -> String {
     let rows = variable_rows(variables);
     format!(
         r#"<!DOCTYPE html>
 <html><head><meta charset="utf-8"><title>{id}</title></head><body>
 <h1>{id}: the limbic controller for the {name} task</h1>
 <p>{desc}</p>
-<p>GUID <code>{guid}</code>. FMI 2.0 Co-Simulation, one communication step per control period
+<p>GUID <code>{guid}</code>. {standard} Co-Simulation, one communication step per control period
 ({dt} s: other step sizes are refused, and each step must start where the last one ended).
-Each <code>fmi2DoStep(t, h)</code> reads the observation set for time t, records the transition
+Each <code>{prefix}DoStep(t, h)</code> reads the observation set for time t, records the transition
 from the previous decision, and outputs the action to apply over [t, t + h]. A master that steps
 the controller before the plant and hands the plant the fresh output (Gauss-Seidel) uses
 <code>action_delay</code> = 0; one that steps every FMU from the previous values (Jacobi:
@@ -223,6 +244,8 @@ everything learned.</p>
         name = xml_escape(&task.name),
         desc = xml_escape(&task.description),
         dt = task.control_dt,
+        standard = standard_name(version),
+        prefix = version.prefix(),
         cats = limbic_fmi::logger::CATEGORIES
             .iter()
             .map(|(n, _)| format!("<code>{n}</code>"))
@@ -312,7 +335,7 @@ pub fn build_controller_fmu_for(
     }
     e.add(
         "documentation/index.html",
-        documentation(task, &id, model.guid(), &variables).into_bytes(),
+        documentation(version, task, &id, model.guid(), &variables).into_bytes(),
         0o644,
     );
     std::fs::create_dir_all(out_dir).map_err(io(out_dir))?;
@@ -387,7 +410,7 @@ pub fn build_plant_fmu_for(
     e.add(&format!("resources/{TASK_FILE}"), text.into_bytes(), 0o644);
     e.add(
         "documentation/index.html",
-        plant_documentation(task, &id, &guid, &variables).into_bytes(),
+        plant_documentation(version, task, &id, &guid, &variables).into_bytes(),
         0o644,
     );
     std::fs::create_dir_all(out_dir).map_err(io(out_dir))?;

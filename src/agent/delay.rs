@@ -22,10 +22,23 @@ impl Agent {
         pending: &[f64],
         explore: bool,
     ) -> Result<Decision, AgentError> {
+        let mut d = Decision::default();
+        self.act_after_into(x, pending, explore, &mut d)?;
+        Ok(d)
+    }
+
+    /// [`Agent::act_after`] into `d`, reusing its action's allocation.
+    pub fn act_after_into(
+        &mut self,
+        x: &[f64],
+        pending: &[f64],
+        explore: bool,
+        d: &mut Decision,
+    ) -> Result<(), AgentError> {
         check_len("pending action", pending, self.task.action_dim())?;
         check_finite("pending action", pending)?;
         if self.episodes_learned == 0 || self.replay.is_empty() {
-            return self.act(x, explore);
+            return self.act_into(x, explore, d);
         }
         self.check_state(x)?;
         let mut ahead = std::mem::take(&mut self.ahead);
@@ -35,8 +48,8 @@ impl Agent {
             // NaN stays NaN (and is refused by `act`).
             *a = a.clamp(self.obs_lower[i], self.obs_upper[i]);
         }
-        let d = self.act(&ahead, explore);
+        let r = self.act_into(&ahead, explore, d);
         self.ahead = ahead;
-        d
+        r
     }
 }

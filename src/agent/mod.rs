@@ -64,6 +64,21 @@ pub struct Decision {
     pub trials: usize,
 }
 
+impl Decision {
+    /// A fresh decision of `m` zero action components at horizon `h`, keeping the action's
+    /// allocation.
+    fn reset(&mut self, m: usize, horizon: usize) {
+        let mut action = std::mem::take(&mut self.action);
+        action.clear();
+        action.resize(m, 0.0);
+        *self = Decision {
+            action,
+            horizon,
+            ..Decision::default()
+        };
+    }
+}
+
 /// What learning did at the end of an episode.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct EpisodeLearning {
@@ -248,25 +263,35 @@ impl Agent {
     /// The action to apply while learning: uniform random during the warm-up episodes, then
     /// the decision plus N(0, exploration_std²) noise, clamped into the box.
     pub fn act(&mut self, x: &[f64], explore: bool) -> Result<Decision, AgentError> {
+        let mut d = Decision::default();
+        self.act_into(x, explore, &mut d)?;
+        Ok(d)
+    }
+
+    /// [`Agent::act`] into `d`, reusing its action's allocation.
+    pub fn act_into(
+        &mut self,
+        x: &[f64],
+        explore: bool,
+        d: &mut Decision,
+    ) -> Result<(), AgentError> {
         self.check_state(x)?;
         let m = self.task.action_dim();
         if explore && self.episodes_learned < self.config.warmup_episodes {
-            let action = (0..m)
-                .map(|j| self.rng.uniform_in(self.lower[j], self.upper[j]))
-                .collect();
-            return Ok(Decision {
-                action,
-                ..Decision::default()
-            });
+            d.reset(m, 0);
+            for j in 0..m {
+                d.action[j] = self.rng.uniform_in(self.lower[j], self.upper[j]);
+            }
+            return Ok(());
         }
-        let mut d = self.decide(x)?;
+        self.decide_into(x, d)?;
         if explore {
             for j in 0..m {
                 let noisy = d.action[j] + self.config.exploration_std * self.rng.normal();
                 d.action[j] = noisy.clamp(self.lower[j], self.upper[j]);
             }
         }
-        Ok(d)
+        Ok(())
     }
 
     /// Store a transition; the reward is the task's reward r(x, u). With emotion modulation,

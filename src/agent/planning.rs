@@ -12,6 +12,14 @@ impl Agent {
     /// The greedy decision at state x, with the method's horizon — for `Method::Emotion`, the
     /// horizon the emotion sets after one more control period of the amygdala network.
     pub fn decide(&mut self, x: &[f64]) -> Result<Decision, AgentError> {
+        let mut d = Decision::default();
+        self.decide_into(x, &mut d)?;
+        Ok(d)
+    }
+
+    /// [`Agent::decide`] into `d`, reusing its action's allocation: a caller that keeps one
+    /// `Decision` (the FMU does) allocates nothing per decision.
+    pub fn decide_into(&mut self, x: &[f64], d: &mut Decision) -> Result<(), AgentError> {
         self.check_state(x)?;
         match self.emotion.as_mut() {
             Some(em) => {
@@ -23,16 +31,28 @@ impl Agent {
                         .min(self.decision_costs.longest_fitting(b, reading.horizon)),
                     None => reading.horizon,
                 };
-                let mut d = self.decide_with_horizon(x, h)?;
+                self.decide_with_horizon_into(x, h, d)?;
                 d.emotion = Some(reading);
-                Ok(d)
+                Ok(())
             }
-            None => self.decide_with_horizon(x, self.method.horizon()),
+            None => self.decide_with_horizon_into(x, self.method.horizon(), d),
         }
     }
 
     /// The greedy decision at state x with horizon `h` (what emotion modulation will call).
     pub fn decide_with_horizon(&mut self, x: &[f64], h: usize) -> Result<Decision, AgentError> {
+        let mut d = Decision::default();
+        self.decide_with_horizon_into(x, h, &mut d)?;
+        Ok(d)
+    }
+
+    /// [`Agent::decide_with_horizon`] into `d` (its action's allocation reused).
+    pub fn decide_with_horizon_into(
+        &mut self,
+        x: &[f64],
+        h: usize,
+        d: &mut Decision,
+    ) -> Result<(), AgentError> {
         self.check_state(x)?;
         if h > self.config.max_horizon {
             return Err(AgentError::Horizon {
@@ -42,11 +62,7 @@ impl Agent {
         }
         let t = Instant::now();
         let m = self.task.action_dim();
-        let mut d = Decision {
-            action: vec![0.0; m],
-            horizon: h,
-            ..Decision::default()
-        };
+        d.reset(m, h);
         if h == 0 {
             self.guide.guide_action(
                 &mut self.actor_critic,
@@ -75,7 +91,7 @@ impl Agent {
                     d.budget_stopped = true;
                     self.plan_len = 0;
                     d.seconds = t.elapsed().as_secs_f64();
-                    return Ok(d);
+                    return Ok(());
                 }
             } else {
                 self.plan_nominal(x, h);
@@ -124,7 +140,7 @@ impl Agent {
         }
         d.seconds = t.elapsed().as_secs_f64();
         self.decision_costs.observe(h, d.seconds);
-        Ok(d)
+        Ok(())
     }
 
     /// The anytime planner's start: the warm start (its valid prefix, extended by the actor)

@@ -48,6 +48,8 @@ pub struct BoxQp {
     dir: Vec<f64>,
     trial: Vec<f64>,
     sub: Vec<f64>,
+    /// Scratch: the indices of the free set (no allocation per solve).
+    free_index: Vec<usize>,
 }
 
 const MAX_ITERATIONS: usize = 100;
@@ -80,6 +82,7 @@ impl BoxQp {
             dir: vec![0.0; n],
             trial: vec![0.0; n],
             sub: vec![0.0; n * n],
+            free_index: Vec::with_capacity(n),
         }
     }
 
@@ -109,8 +112,9 @@ impl BoxQp {
             let at_upper = x[i] >= upper[i] && self.grad[i] < 0.0;
             self.free[i] = !(at_lower || at_upper);
         }
-        let idx = |free: &[bool]| -> Vec<usize> { (0..free.len()).filter(|&i| free[i]).collect() };
-        let f = idx(&self.free);
+        let mut f = std::mem::take(&mut self.free_index);
+        f.clear();
+        f.extend((0..n).filter(|&i| self.free[i]));
         let nf = f.len();
         self.n_free = nf;
         for (b, &j) in f.iter().enumerate() {
@@ -118,6 +122,7 @@ impl BoxQp {
                 self.factor[b * nf + a] = h[j * n + i];
             }
         }
+        self.free_index = f;
         if nf > 0 && !cholesky(&mut self.factor[..nf * nf], nf) {
             return Err(QpError::NotPositiveDefinite);
         }

@@ -90,9 +90,22 @@ pub struct Drives {
     pub cem_inh: f64,
 }
 
+/// Scratch for [`Amygdala::step`]'s drives, so that a step allocates nothing. Not part of the
+/// network's state: never saved, and any two are equal.
+#[derive(Debug, Clone, Default)]
+pub struct DrivesScratch(Drives);
+
+impl PartialEq for DrivesScratch {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Amygdala {
     pub config: AmygdalaConfig,
+    #[serde(skip)]
+    scratch: DrivesScratch,
     // STM activities.
     pub la: Vec<f64>,
     pub ba: Vec<f64>,
@@ -153,52 +166,58 @@ impl Amygdala {
             w_ba_cem: init(n),
             w_itcv_cem: init(n),
             config,
+            scratch: DrivesScratch::default(),
         }
     }
 
     /// Table I's inputs S⁺, S⁻ from the current activities.
     pub fn drives(&self, e: &[f64], e_ild: f64, e_ilv: f64) -> Drives {
+        let mut d = Drives::default();
+        self.drives_into(e, e_ild, e_ilv, &mut d);
+        d
+    }
+
+    /// [`Amygdala::drives`] into `d`, reusing its vectors.
+    pub fn drives_into(&self, e: &[f64], e_ild: f64, e_ilv: f64, d: &mut Drives) {
         let cfg = &self.config;
         let n = cfg.cells;
         let dot = |w: &[f64], x: &[f64], i: usize| -> f64 {
             (0..x.len()).map(|j| w[i * x.len() + j] * relu(x[j])).sum()
         };
-        Drives {
-            la: (0..n)
-                .map(|i| {
-                    cfg.f_l
-                        * (0..e.len())
-                            .map(|j| self.w_e_la[i * e.len() + j] * e[j])
-                            .sum::<f64>()
-                })
-                .collect(),
-            ba: (0..n).map(|i| dot(&self.w_la_ba, &self.la, i)).collect(),
-            itcd: (0..n)
-                .map(|i| dot(&self.w_la_itcd, &self.la, i) + e_ild)
-                .collect(),
-            itcv_exc: (0..n)
-                .map(|i| dot(&self.w_ba_itcv, &self.ba, i) + e_ilv)
-                .collect(),
-            itcv_inh: (0..n)
-                .map(|i| cfg.itcd_to_itcv * relu(self.itcd[i]))
-                .collect(),
-            cem_exc: dot(&self.w_ba_cem, &self.ba, 0),
-            cem_inh: cfg.f_c * dot(&self.w_itcv_cem, &self.itcv, 0),
-        }
+        let fill = |v: &mut Vec<f64>, f: &dyn Fn(usize) -> f64| {
+            v.clear();
+            v.extend((0..n).map(f));
+        };
+        fill(&mut d.la, &|i| {
+            cfg.f_l
+                * (0..e.len())
+                    .map(|j| self.w_e_la[i * e.len() + j] * e[j])
+                    .sum::<f64>()
+        });
+        fill(&mut d.ba, &|i| dot(&self.w_la_ba, &self.la, i));
+        fill(&mut d.itcd, &|i| dot(&self.w_la_itcd, &self.la, i) + e_ild);
+        fill(&mut d.itcv_exc, &|i| {
+            dot(&self.w_ba_itcv, &self.ba, i) + e_ilv
+        });
+        fill(&mut d.itcv_inh, &|i| cfg.itcd_to_itcv * relu(self.itcd[i]));
+        d.cem_exc = dot(&self.w_ba_cem, &self.ba, 0);
+        d.cem_inh = cfg.f_c * dot(&self.w_itcv_cem, &self.itcv, 0);
     }
 
     /// Advance the activities by Δt under stimulus `e` and IL inputs (eq 38, Table I).
     pub fn step(&mut self, e: &[f64], e_ild: f64, e_ilv: f64, dt: f64) {
         assert_eq!(e.len(), self.config.inputs, "stimulus size");
-        let d = self.drives(e, e_ild, e_ilv);
-        let cfg = self.config.clone();
+        let mut d = std::mem::take(&mut self.scratch.0);
+        self.drives_into(e, e_ild, e_ilv, &mut d);
+        let cfg = &self.config;
         for i in 0..cfg.cells {
-            self.la[i] = shunt(self.la[i], d.la[i], 0.0, &cfg, dt);
-            self.ba[i] = shunt(self.ba[i], d.ba[i], 0.0, &cfg, dt);
-            self.itcd[i] = shunt(self.itcd[i], d.itcd[i], 0.0, &cfg, dt);
-            self.itcv[i] = shunt(self.itcv[i], d.itcv_exc[i], d.itcv_inh[i], &cfg, dt);
+            self.la[i] = shunt(self.la[i], d.la[i], 0.0, cfg, dt);
+            self.ba[i] = shunt(self.ba[i], d.ba[i], 0.0, cfg, dt);
+            self.itcd[i] = shunt(self.itcd[i], d.itcd[i], 0.0, cfg, dt);
+            self.itcv[i] = shunt(self.itcv[i], d.itcv_exc[i], d.itcv_inh[i], cfg, dt);
         }
-        self.cem = shunt(self.cem, d.cem_exc, d.cem_inh, &cfg, dt);
+        self.cem = shunt(self.cem, d.cem_exc, d.cem_inh, cfg, dt);
+        self.scratch.0 = d;
     }
 
     /// Per-step learning (eq 39) with reinforcing signals R⁺ and R⁻ over Δt (the stimulus

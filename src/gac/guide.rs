@@ -43,9 +43,6 @@ pub struct GacConfig {
 pub struct Guide {
     pub eta: f64,
     pub omega: f64,
-    /// μ̂ and Σ̂ (column-major m × m).
-    pub mean: Vec<f64>,
-    pub cov: Vec<f64>,
     pub kl: f64,
     pub entropy: f64,
     pub iterations: usize,
@@ -80,6 +77,10 @@ pub struct GuideProblem {
     chol: Vec<f64>,
     col: Vec<f64>,
     fg: Vec<f64>,
+    /// π̂'s μ̂ and Σ̂ (column-major m × m) after [`GuideProblem::solve`]: kept here, so that a
+    /// solve allocates nothing.
+    pub mean: Vec<f64>,
+    pub cov: Vec<f64>,
 }
 
 impl GuideProblem {
@@ -94,6 +95,8 @@ impl GuideProblem {
             chol: vec![0.0; m * m],
             col: vec![0.0; m],
             fg: vec![0.0; m],
+            mean: vec![0.0; m],
+            cov: vec![0.0; m * m],
         }
     }
 
@@ -165,7 +168,8 @@ impl GuideProblem {
         }
     }
 
-    /// Minimise the dual over η ≥ η_min, ω ≥ 0 by projected Newton from (η₀, ω₀), then form π̂.
+    /// Minimise the dual over η ≥ η_min, ω ≥ 0 by projected Newton from (η₀, ω₀), then form π̂
+    /// (into [`GuideProblem::mean`] and [`GuideProblem::cov`]).
     pub fn solve(&mut self, cfg: &GacConfig, start: (f64, f64)) -> Guide {
         let m = self.m;
         let (mut eta, mut omega) = (start.0.max(ETA_MIN), start.1.max(0.0));
@@ -229,13 +233,15 @@ impl GuideProblem {
         // π̂ at the optimum.
         self.factor(eta);
         let s = eta + omega;
-        let mean = (0..m).map(|i| self.mu[i] + self.fg[i]).collect();
-        let cov = self.f.iter().map(|v| s * v).collect();
+        for i in 0..m {
+            self.mean[i] = self.mu[i] + self.fg[i];
+        }
+        for (c, v) in self.cov.iter_mut().zip(&self.f) {
+            *c = s * v;
+        }
         Guide {
             eta,
             omega,
-            mean,
-            cov,
             kl: point.kl,
             entropy: point.entropy,
             iterations,
@@ -266,12 +272,71 @@ pub fn guide_entropy(sigma2: &[f64]) -> f64 {
 }
 
 /// Replace the symmetric m × m matrix by its nearest matrix with eigenvalues ≤ −δ, so that the
-/// quadratic models of eqs 52–53 and 18–19 curve the right way.
+/// quadratic models of eqs 52–53 and 18–19 curve the right way. Up to 5 × 5 (the cart-pole's
+/// state and action) it runs on nalgebra's fixed-size matrices, which allocate nothing and give
+/// the same bits as the dynamic ones (the same algorithm; nalgebra's dynamic product switches to
+/// matrixmultiply only above 5 × 5; a test compares them); larger ones (the Jaco arm's) take
+/// the dynamic path, which allocates.
 pub fn make_negative_definite(a: &mut [f64], m: usize, delta: f64) {
+    macro_rules! fixed {
+        ($n:literal) => {{
+            use nalgebra::SMatrix;
+            let mat = SMatrix::<f64, $n, $n>::from_fn(|i, j| 0.5 * (a[j * $n + i] + a[i * $n + j]));
+            let eig = mat.symmetric_eigen();
+            let clamped = eig.eigenvalues.map(|l| l.min(-delta));
+            let out = eig.eigenvectors
+                * SMatrix::<f64, $n, $n>::from_diagonal(&clamped)
+                * eig.eigenvectors.transpose();
+            a.copy_from_slice(out.as_slice());
+        }};
+    }
+    match m {
+        1 => fixed!(1),
+        2 => fixed!(2),
+        3 => fixed!(3),
+        4 => fixed!(4),
+        5 => fixed!(5),
+        _ => make_negative_definite_dynamic(a, m, delta),
+    }
+}
+
+/// [`make_negative_definite`] on nalgebra's dynamic matrices (any size).
+pub fn make_negative_definite_dynamic(a: &mut [f64], m: usize, delta: f64) {
     use nalgebra::DMatrix;
     let mat = DMatrix::from_fn(m, m, |i, j| 0.5 * (a[j * m + i] + a[i * m + j]));
     let eig = mat.symmetric_eigen();
     let clamped = eig.eigenvalues.map(|l| l.min(-delta));
     let out = &eig.eigenvectors * DMatrix::from_diagonal(&clamped) * eig.eigenvectors.transpose();
     a.copy_from_slice(out.as_slice());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fixed-size path gives the dynamic path's bits (so the cart-pole's results did not
+    /// move when it stopped allocating), on random symmetric matrices of every fixed size,
+    /// definite, indefinite and near-singular.
+    #[test]
+    fn fixed_sizes_give_the_dynamic_bits() {
+        let mut rng = crate::Rng::seed_from_u64(7);
+        for m in 1..=5 {
+            for case in 0..200 {
+                let scale = [1e-6, 1.0, 1e3][case % 3];
+                let mut a: Vec<f64> = (0..m * m).map(|_| scale * rng.normal()).collect();
+                if case % 7 == 0 {
+                    a.iter_mut().for_each(|v| *v = v.abs());
+                }
+                let mut fixed = a.clone();
+                let mut dynamic = a.clone();
+                make_negative_definite(&mut fixed, m, 1e-3);
+                make_negative_definite_dynamic(&mut dynamic, m, 1e-3);
+                let same = fixed
+                    .iter()
+                    .zip(&dynamic)
+                    .all(|(x, y)| x.to_bits() == y.to_bits());
+                assert!(same, "m = {m}, case {case}: {fixed:?} vs {dynamic:?}");
+            }
+        }
+    }
 }

@@ -66,7 +66,7 @@ impl GuideWorkspace {
             self.duals = (guide.eta, guide.omega);
         }
         for i in 0..m {
-            action[i] = guide.mean[i].clamp(lower[i], upper[i]);
+            action[i] = p.mean[i].clamp(lower[i], upper[i]);
         }
         guide
     }

@@ -77,6 +77,9 @@ pub struct ControllerFmu {
     pending: Option<(Vec<f64>, Vec<f64>)>,
     /// Scratch: the action the plant applies over the coming period.
     applied: Vec<f64>,
+    /// Scratch: the last decision (its action's allocation is reused: nothing is allocated per
+    /// step).
+    decision: limbic::agent::Decision,
     /// The state to return to on `fmi2Reset` (from `resources/initial_state.bin`, if any).
     initial_state: Option<Vec<u8>>,
     /// Networks every new agent starts from (`resources/weights.json`, if any: e.g. trained
@@ -103,6 +106,7 @@ impl ControllerFmu {
             agent: None,
             pending: None,
             applied: vec![0.0; m],
+            decision: limbic::agent::Decision::default(),
             initial_state: None,
             weights: None,
             task,
@@ -216,19 +220,20 @@ impl ControllerFmu {
         // for the state after it, and the transition is recorded with it.
         let delayed = params.action_delay == 1;
         self.applied.copy_from_slice(&self.out.action);
-        let d = if delayed {
-            agent.act_after(&self.observation, &self.applied, params.learning)
+        let d = &mut self.decision;
+        if delayed {
+            agent.act_after_into(&self.observation, &self.applied, params.learning, d)
         } else if params.learning {
-            agent.act(&self.observation, true)
+            agent.act_into(&self.observation, true, d)
         } else {
-            agent.decide(&self.observation)
+            agent.decide_into(&self.observation, d)
         }
         .map_err(|e| FmuError::new(e.to_string()))?;
         self.out.action.copy_from_slice(&d.action);
         self.out.decision_time = d.seconds;
         self.out.horizon_used = d.horizon as i32;
         self.out.iterations = d.iterations as i32;
-        if let Some(e) = d.emotion {
+        if let Some(e) = &d.emotion {
             (self.out.emotion, self.out.spe, self.out.rpe) = (e.emotion, e.spe, e.rpe);
             (self.out.spe_raw, self.out.rpe_raw) = (e.spe_raw, e.rpe_raw);
         }
