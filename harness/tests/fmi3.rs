@@ -79,6 +79,19 @@ print('simulated', len(r), 'points; last action', u[-1])
 "#;
     let out = python(&["-c", script, controller.to_str().unwrap()]);
     assert!(out.contains("simulated 61 points"), "{out}");
+    // The plant alone, pushed by nothing: the pole swings a little about its initial state.
+    let script = r#"
+import sys, numpy as np
+from fmpy import simulate_fmu
+r = simulate_fmu(sys.argv[1], stop_time=2.0, output_interval=0.05,
+                 output=['observation.cos_theta', 'observation.x'])
+c = r['observation.cos_theta']
+assert len(r) == 41 and np.all(np.isfinite(c)) and np.all(np.abs(c) <= 1.0), c
+assert np.std(c) > 0.0, 'the plant moves'
+print('plant simulated', len(r), 'points')
+"#;
+    let out = python(&["-c", script, plant.to_str().unwrap()]);
+    assert!(out.contains("plant simulated 41 points"), "{out}");
 }
 
 fn fmpy_loop(controller: &Path, plant: &Path, json: &Path) -> Vec<String> {

@@ -6,6 +6,8 @@
 mod common;
 
 use limbic_harness::fmu_build::{build_plant_fmu, locate_library, PLANT_LIBRARY};
+use limbic_harness::master::library::FMI2_FUNCTIONS;
+use limbic_harness::master::library3::FMI3_FUNCTIONS;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -45,7 +47,7 @@ fn glibc_versions(objdump: &str) -> Vec<(u32, u32)> {
 }
 
 #[test]
-fn the_libraries_need_only_the_c_runtime_of_glibc_2_17_and_export_only_fmi2() {
+fn the_libraries_need_only_the_c_runtime_of_glibc_2_17_and_export_only_fmi2_and_fmi3() {
     for so in shipped_libraries() {
         let text = run("ldd", &[], &so);
         let allowed = [
@@ -84,15 +86,19 @@ fn the_libraries_need_only_the_c_runtime_of_glibc_2_17_and_export_only_fmi2() {
             NEWEST_GLIBC.1
         );
         let symbols = run("nm", &["-D", "--defined-only"], &so);
-        let exported: Vec<&str> = symbols
+        let mut exported: Vec<&str> = symbols
             .lines()
             .filter_map(|l| l.split_whitespace().nth(2))
             .collect();
-        assert_eq!(exported.len(), 34, "{}: {exported:?}", so.display());
-        assert!(
-            exported.iter().all(|s| s.starts_with("fmi2")),
-            "{exported:?}"
-        );
+        exported.sort_unstable();
+        // Exactly the two standards' functions (34 + 75), nothing of Rust's or of any crate's.
+        let mut expected: Vec<&str> = FMI2_FUNCTIONS
+            .iter()
+            .chain(FMI3_FUNCTIONS)
+            .copied()
+            .collect();
+        expected.sort_unstable();
+        assert_eq!(exported, expected, "{}", so.display());
     }
 }
 
