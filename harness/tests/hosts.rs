@@ -165,8 +165,8 @@ fn the_fmpy_master_loop_reproduces_limbic_run_bit_for_bit() {
     assert_eq!(returns, expected);
 }
 
-/// Seed 0 on the full cart-pole task (measured: returns −581.8, −310.8, −300.1, −234.6,
-/// −318.8; episode 1 is the random warm-up).
+/// Seed 0 on the full cart-pole task (measured: returns −581.8, −260.8, −356.0, −194.0,
+/// −202.8; episode 1 is the random warm-up).
 #[test]
 fn the_fmpy_master_loop_learns_over_five_episodes() {
     let task = limbic_harness::tasks::load("cartpole").unwrap();
