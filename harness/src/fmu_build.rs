@@ -233,7 +233,7 @@ the controller before the plant and hands the plant the fresh output (Gauss-Seid
 <code>action_delay</code> = 0; one that steps every FMU from the previous values (Jacobi:
 libcosim, ecos, OMSimulator) sets <code>action_delay</code> = 1. Set <code>episode_end</code> in the step whose
 observation ends an episode: the FMU learns there (this step can take seconds) and outputs no
-action. The FMU state (<code>fmi2GetFMUstate</code>, <code>fmi2SerializeFMUstate</code>) holds
+action. The FMU state (<code>{get_state}</code>, <code>{serialize_state}</code>) holds
 everything learned.</p>
 <table border="1" cellspacing="0" cellpadding="3">
 <tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>start</th><th>unit</th><th>description</th></tr>
@@ -246,6 +246,8 @@ everything learned.</p>
         dt = task.control_dt,
         standard = standard_name(version),
         prefix = version.prefix(),
+        get_state = version.fmu_state_function("Get"),
+        serialize_state = version.fmu_state_function("Serialize"),
         cats = limbic_fmi::logger::CATEGORIES
             .iter()
             .map(|(n, _)| format!("<code>{n}</code>"))
