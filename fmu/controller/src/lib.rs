@@ -1,6 +1,6 @@
 //! limbic-controller-fmu: the controller as an FMU model (FMI 2.0 and 3.0 Co-Simulation through
-//! limbic-fmi): one communication step is one control
-//! period. In each `fmi2DoStep(t, h)` the FMU takes the observation set for time t, records the
+//! limbic-fmi): one communication step is one control period. In each `fmi2DoStep(t, h)` (or
+//! `fmi3DoStep`) the FMU takes the observation set for time t, records the
 //! transition from its previous decision to it (reward computed from the task or taken from
 //! the `reward` input), and decides the action that the master should apply over [t, t + h].
 //! In a step flagged `episode_end` it records the last transition and learns instead (when
