@@ -17,7 +17,23 @@ pub struct FmiBench {
     pub get_real_ns: f64,
 }
 
-const OBS: [f64; 5] = [0.1, -0.2, 0.3, -0.95, 0.31];
+/// The cart-pole observation the step is measured at (the one of the first measurements).
+const CARTPOLE_OBS: [f64; 5] = [0.1, -0.2, 0.3, -0.95, 0.31];
+
+/// The observation to step at: the cart-pole's above, any other task's the middle of each
+/// declared range (every observation is set, and inside its range: the FMU refuses others).
+fn observation(task: &TaskConfig) -> Vec<f64> {
+    let spec = &task.observation;
+    if spec.len() == CARTPOLE_OBS.len()
+        && spec
+            .iter()
+            .zip(CARTPOLE_OBS)
+            .all(|(s, x)| (s.min..=s.max).contains(&x))
+    {
+        return CARTPOLE_OBS.to_vec();
+    }
+    spec.iter().map(|s| 0.5 * (s.min + s.max)).collect()
+}
 
 /// Median over rounds of the mean step time, alternating the two ways round by round so that
 /// drift in the machine's speed falls on both alike.
@@ -41,7 +57,9 @@ pub fn run(task: &TaskConfig, quick: bool) -> Result<FmiBench, JobError> {
     model.exit_initialization(&log).map_err(fail)?;
 
     let layout = v::Layout::of(task);
-    let obs_vr: Vec<u32> = (0..OBS.len()).map(|i| layout.observation(i)).collect();
+    let obs = observation(task);
+    let dt = task.control_dt;
+    let obs_vr: Vec<u32> = (0..obs.len()).map(|i| layout.observation(i)).collect();
     let action_vr = layout.action(0);
     let (rounds, steps) = if quick { (15, 100) } else { (41, 400) };
     let mut t_lib = Vec::with_capacity(rounds);
@@ -53,22 +71,22 @@ pub fn run(task: &TaskConfig, quick: bool) -> Result<FmiBench, JobError> {
     for round in 0..=rounds {
         let t = Instant::now();
         for _ in 0..steps {
-            slave.set_real(&obs_vr, &OBS)?;
+            slave.set_real(&obs_vr, &obs)?;
             slave.set_boolean(&[v::EPISODE_END], &[false])?;
-            slave.do_step(slave_time, 0.05)?;
+            slave.do_step(slave_time, dt)?;
             slave.get_real(&[action_vr], &mut action)?;
-            slave_time += 0.05;
+            slave_time += dt;
         }
         let lib_us = t.elapsed().as_secs_f64() * 1e6 / steps as f64;
         let t = Instant::now();
         for _ in 0..steps {
-            for (i, &x) in OBS.iter().enumerate() {
+            for (i, &x) in obs.iter().enumerate() {
                 model.set_real(layout.observation(i), x).map_err(fail)?;
             }
             model.set_boolean(v::EPISODE_END, false).map_err(fail)?;
-            model.do_step(model_time, 0.05, &log).map_err(fail)?;
+            model.do_step(model_time, dt, &log).map_err(fail)?;
             action[0] = std::hint::black_box(model.get_real(action_vr));
-            model_time += 0.05;
+            model_time += dt;
         }
         let model_us = t.elapsed().as_secs_f64() * 1e6 / steps as f64;
         if round > 0 {
@@ -104,4 +122,25 @@ pub fn print(b: &FmiBench) {
         b.through_library_us - b.in_process_us,
         b.get_real_ns
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Found when `limbic bench --task jaco` stopped at the FMI layer: it set the cart-pole's
+    /// five values into the arm's 21 observations, outside the declared joint ranges.
+    #[test]
+    fn every_task_is_stepped_inside_its_declared_ranges() {
+        for name in ["cartpole", "jaco"] {
+            let task = crate::tasks::load(name).unwrap();
+            let obs = observation(&task);
+            assert_eq!(obs.len(), task.state_dim(), "{name}");
+            for (x, s) in obs.iter().zip(&task.observation) {
+                assert!((s.min..=s.max).contains(x), "{name}: {} = {x}", s.name);
+            }
+        }
+        let cartpole = crate::tasks::load("cartpole").unwrap();
+        assert_eq!(observation(&cartpole), CARTPOLE_OBS.to_vec());
+    }
 }
