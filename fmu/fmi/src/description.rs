@@ -104,7 +104,7 @@ pub fn xml_escape(s: &str) -> String {
     out
 }
 
-fn causality(c: Causality) -> &'static str {
+pub(crate) fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::Input => "input",
@@ -112,7 +112,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub(crate) fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Fixed => "fixed",
         Variability::Tunable => "tunable",
@@ -121,32 +121,19 @@ fn variability(v: Variability) -> &'static str {
     }
 }
 
-/// The whole file. Outputs have no direct feed-through (`dependencies=""`): what a step outputs
-/// was computed from the inputs set before it, so a master calls the controller first and the
-/// plant second in each communication step.
-pub fn model_description(d: &Description) -> String {
-    let mut x = String::new();
+/// The blocks both standards' descriptions share: the units the variables use (and `extra`),
+/// the log categories, the default experiment (one episode in control periods).
+pub(crate) fn write_units_categories_experiment(
+    x: &mut String,
+    d: &Description,
+    extra: Option<&str>,
+) {
     let e = xml_escape;
-    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        x,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" generationTool="limbic {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
-        e(d.model_name),
-        e(d.guid),
-        e(d.description),
-        env!("CARGO_PKG_VERSION")
-    );
-    let _ = writeln!(
-        x,
-        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="{}" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="{state}" canSerializeFMUstate="{state}" providesDirectionalDerivative="false"/>"#,
-        e(d.model_identifier),
-        d.variable_step,
-        state = d.has_state
-    );
     let mut units: Vec<&str> = d
         .variables
         .iter()
         .filter_map(|v| v.unit.as_deref())
+        .chain(extra)
         .collect();
     units.sort_unstable();
     units.dedup();
@@ -171,6 +158,31 @@ pub fn model_description(d: &Description) -> String {
         r#"  <DefaultExperiment startTime="0" stopTime="{:?}" stepSize="{:?}"/>"#,
         d.stop_time, d.step_size
     );
+}
+
+/// The whole file. Outputs have no direct feed-through (`dependencies=""`): what a step outputs
+/// was computed from the inputs set before it, so a master calls the controller first and the
+/// plant second in each communication step.
+pub fn model_description(d: &Description) -> String {
+    let mut x = String::new();
+    let e = xml_escape;
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" generationTool="limbic {}" variableNamingConvention="structured" numberOfEventIndicators="0">"#,
+        e(d.model_name),
+        e(d.guid),
+        e(d.description),
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="{}" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="{state}" canSerializeFMUstate="{state}" providesDirectionalDerivative="false"/>"#,
+        e(d.model_identifier),
+        d.variable_step,
+        state = d.has_state
+    );
+    write_units_categories_experiment(&mut x, d, None);
     let _ = writeln!(x, "  <ModelVariables>");
     for (i, v) in d.variables.iter().enumerate() {
         let initial = match v.causality {

@@ -4,9 +4,10 @@
 //! independent variable `time` the standard requires, and the `instantiationToken` (the FMI 2.0
 //! GUID: the same task gives the same token).
 
-use super::description::{xml_escape as e, Description};
-use super::logger::CATEGORIES;
-use super::model::{Causality, VarType, Variability, Variable};
+use super::description::{
+    causality, variability, write_units_categories_experiment, xml_escape as e, Description,
+};
+use super::model::{Causality, VarType, Variable};
 use super::types3::TIME_VALUE_REFERENCE;
 use std::fmt::Write;
 
@@ -38,23 +39,6 @@ fn element(t: VarType) -> &'static str {
         VarType::Integer => "Int32",
         VarType::Boolean => "Boolean",
         VarType::String => "String",
-    }
-}
-
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
     }
 }
 
@@ -113,33 +97,7 @@ pub fn model_description3(d: &Description) -> String {
         d.step_size,
         state = d.has_state
     );
-    let mut units: Vec<&str> = d
-        .variables
-        .iter()
-        .filter_map(|v| v.unit.as_deref())
-        .collect();
-    units.push("s");
-    units.sort_unstable();
-    units.dedup();
-    let _ = writeln!(x, "  <UnitDefinitions>");
-    for u in units {
-        let _ = writeln!(x, r#"    <Unit name="{}"/>"#, e(u));
-    }
-    let _ = writeln!(x, "  </UnitDefinitions>");
-    let _ = writeln!(x, "  <LogCategories>");
-    for (name, description) in CATEGORIES {
-        let _ = writeln!(
-            x,
-            r#"    <Category name="{name}" description="{}"/>"#,
-            e(description)
-        );
-    }
-    let _ = writeln!(x, "  </LogCategories>");
-    let _ = writeln!(
-        x,
-        r#"  <DefaultExperiment startTime="0" stopTime="{:?}" stepSize="{:?}"/>"#,
-        d.stop_time, d.step_size
-    );
+    write_units_categories_experiment(&mut x, d, Some("s"));
     let _ = writeln!(x, "  <ModelVariables>");
     let _ = writeln!(
         x,
