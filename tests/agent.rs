@@ -1,7 +1,7 @@
 //! The agent's contract: bad input is a typed error that leaves its state unchanged, and the
 //! same seed gives the same decisions.
 
-use limbic::agent::{Agent, AgentError, Method};
+use limbic::agent::{Agent, AgentError, InputPolicy, Method};
 use limbic::task::TaskConfig;
 use limbic::DataError;
 
@@ -38,8 +38,9 @@ fn non_finite_observations_are_refused_and_change_nothing() {
 }
 
 #[test]
-fn observations_outside_their_declared_range_are_refused_and_change_nothing() {
-    let task = task();
+fn observations_outside_their_declared_range_are_refused_under_refuse_and_change_nothing() {
+    let mut task = task();
+    task.controller.input_policy = InputPolicy::Refuse;
     let mut agent = Agent::new(&task, Method::Mb { horizon: 2 }, 1).unwrap();
     let x = [0.0, 0.0, 0.0, -1.0, 0.0];
     let mut bad = x;
@@ -50,6 +51,19 @@ fn observations_outside_their_declared_range_are_refused_and_change_nothing() {
     ));
     assert!(agent.record(&x, &[0.0], &bad, 0).is_err());
     assert_eq!(agent.replay.len(), 0);
+    // The default, warn: the same value is decided on clamped and its transition not stored.
+    let mut warned = Agent::new(&task, Method::Mb { horizon: 2 }, 1).unwrap();
+    warned.set_input_policy(InputPolicy::Warn);
+    let mut clamped = bad;
+    clamped[2] = task.observation[2].max;
+    let mut reference = Agent::new(&task, Method::Mb { horizon: 2 }, 1).unwrap();
+    assert_eq!(
+        warned.decide(&bad).unwrap().action,
+        reference.decide(&clamped).unwrap().action
+    );
+    warned.record(&x, &[0.0], &bad, 0).unwrap();
+    assert_eq!(warned.replay.len(), 0);
+    assert_eq!(warned.gate.out_of_range_episode, 1);
     // A task file with no range for an observation: ±1e6.
     let text = include_str!("../models/cartpole.json")
         .replace(r#""unit": "m", "min": -1.5, "max": 1.5"#, r#""unit": "m""#);

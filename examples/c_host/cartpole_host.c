@@ -29,7 +29,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 #define CHECK(call)                                                  \
     do {                                                             \
         fmi2Status s_ = (call);                                      \
-        if (s_ != fmi2OK) {                                          \
+        if (s_ > fmi2Warning) { /* warnings are logged */             \
             fprintf(stderr, "%s failed with status %d\n", #call, s_); \
             goto fail;                                               \
         }                                                            \

@@ -82,7 +82,7 @@ static int load3(Api3 *api, const char *path) {
 #define CHECK(call)                                                   \
     do {                                                              \
         fmi3Status s_ = (call);                                       \
-        if (s_ != fmi3OK) {                                           \
+        if (s_ > fmi3Warning) { /* warnings are logged */             \
             fprintf(stderr, "%s failed with status %d\n", #call, s_); \
             goto fail;                                                \
         }                                                             \

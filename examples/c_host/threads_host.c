@@ -2,7 +2,7 @@
  * A C host that drives limbic's controller FMU from several threads at once, one instance per
  * thread, with a seeded random mix of calls: steps against the cart-pole, FMU states taken,
  * restored and round-tripped through serialisation, resets, instances freed and instantiated
- * again, and hostile calls (NaN, an out-of-range observation, an unknown value reference, null
+ * again, and hostile calls (NaN, -Inf, an unknown value reference, null
  * arrays, a step that does not continue the last) that must return fmi2Error, after which the
  * host recovers as the standard's error state asks (restore the last FMU state, or reset).
  *
@@ -93,7 +93,8 @@ static void *work(void *arg) {
             fmi2Real obs[5], u = 0.0;
             const fmi2Boolean end = (k % 30 == 29) ? fmi2True : fmi2False;
             observe(&s, obs);
-            if (api->set_real(c, obs_vr, 5, obs) != fmi2OK ||
+            /* A value outside its declared range is a warning (input_policy = warn). */
+            if (api->set_real(c, obs_vr, 5, obs) > fmi2Warning ||
                 api->set_boolean(c, &end_vr, 1, &end) != fmi2OK ||
                 api->do_step(c, t, H, fmi2True) != fmi2OK ||
                 api->get_real(c, &act_vr, 1, &u) != fmi2OK)
@@ -151,7 +152,7 @@ static void *work(void *arg) {
             observe(&s, obs);
             switch (r % 5) {
             case 0: obs[2] = NAN; st = api->set_real(c, obs_vr, 5, obs); break;
-            case 1: obs[2] = 1e30; st = api->set_real(c, obs_vr, 5, obs); break;
+            case 1: obs[2] = -INFINITY; st = api->set_real(c, obs_vr, 5, obs); break;
             case 2: st = api->get_real(c, &unknown, 1, &x); break;
             case 3: st = api->set_real(c, obs_vr, 5, NULL); break;
             default: st = api->do_step(c, t, 2.0 * H, fmi2True); break;

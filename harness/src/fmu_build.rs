@@ -189,10 +189,13 @@ fn plant_documentation(
 <html><head><meta charset="utf-8"><title>{id}</title></head><body>
 <h1>{id}: limbic's rapier cart-pole plant for the {name} task</h1>
 <p>{desc}</p>
-<p>GUID <code>{guid}</code>. {standard} Co-Simulation, one communication step per control period
-({dt} s: other step sizes are refused, and each step must start where the last one ended).
-Each <code>{prefix}DoStep(t, h)</code> applies the <code>action.*</code> inputs (clamped into their
-range) over [t, t + h] and outputs the new observation. At initialisation the plant draws the
+<p>GUID <code>{guid}</code>. {standard} Co-Simulation, sampled with the control period T = {dt} s:
+a communication step h must divide it (h = T/n, n &ge; 1, sizes may vary between steps) and not
+cross a control instant; other steps are refused, and each step must start where the last one
+ended. The step that starts at a control instant samples the <code>action.*</code> inputs (clamped
+into their range) and <code>reset</code>; the step that ends the period integrates it with the
+sampled action and outputs the new observation, which holds in between (at h = T each
+<code>{prefix}DoStep(t, h)</code> applies the action over [t, t + h]). At initialisation the plant draws the
 first episode's initial state from its <code>seed</code> (the observation outputs are
 <code>calculated</code>); a step with <code>reset</code> set starts the next episode instead of
 integrating (a reset before the first integration step keeps the state drawn at
@@ -225,10 +228,14 @@ fn documentation(
 <html><head><meta charset="utf-8"><title>{id}</title></head><body>
 <h1>{id}: the limbic controller for the {name} task</h1>
 <p>{desc}</p>
-<p>GUID <code>{guid}</code>. {standard} Co-Simulation, one communication step per control period
-({dt} s: other step sizes are refused, and each step must start where the last one ended).
-Each <code>{prefix}DoStep(t, h)</code> reads the observation set for time t, records the transition
-from the previous decision, and outputs the action to apply over [t, t + h]. A master that steps
+<p>GUID <code>{guid}</code>. {standard} Co-Simulation, a sampled controller with the control
+period T = {dt} s: a communication step h must divide it (h = T/n, n &ge; 1, sizes may vary
+between steps) and not cross a control instant; other steps are refused, and each step must
+start where the last one ended. Each <code>{prefix}DoStep(t, h)</code> that starts at a control
+instant reads the observation set for time t, records the transition from the previous
+decision, and outputs the action to apply over [t, t + T]; the steps in between hold it. An
+observation outside its declared range is taken with a warning and clamped
+(<code>input_policy</code> = 0, the default) or refused (1). A master that steps
 the controller before the plant and hands the plant the fresh output (Gauss-Seidel) uses
 <code>action_delay</code> = 0; one that steps every FMU from the previous values (Jacobi:
 libcosim, ecos, OMSimulator) sets <code>action_delay</code> = 1. Set <code>episode_end</code> in the step whose
@@ -305,7 +312,7 @@ pub fn build_controller_fmu_for(
             ),
             step_size: task.control_dt,
             stop_time: episode_seconds(task),
-            variable_step: false,
+            variable_step: true,
             variables: &variables,
             has_state: true,
         },
@@ -400,7 +407,7 @@ pub fn build_plant_fmu_for(
             description: &format!("limbic's rapier plant for {}", task.description),
             step_size: task.control_dt,
             stop_time: episode_seconds(task),
-            variable_step: false,
+            variable_step: true,
             variables: &variables,
             has_state: false,
         },

@@ -35,19 +35,20 @@ fn plant(name: &str) -> (limbic_harness::master::UnpackedFmu, String) {
 }
 
 #[test]
-fn both_descriptions_state_one_step_size_and_an_episode_long_default_experiment() {
+fn both_descriptions_state_their_sample_period_and_an_episode_long_default_experiment() {
     let task = small_task();
     let ctrl = unpacked(&task, "descriptions_controller");
     let ctrl_xml = std::fs::read_to_string(ctrl.dir.join("modelDescription.xml")).unwrap();
     let (plant_fmu, plant_xml) = plant("descriptions_plant_a");
     for xml in [&ctrl_xml, &plant_xml] {
+        // Sample and hold: every divisor of the period, of varying sizes.
         assert_eq!(
             attribute(
                 xml,
                 "CoSimulation",
                 "canHandleVariableCommunicationStepSize"
             ),
-            "false"
+            "true"
         );
         assert_eq!(attribute(xml, "DefaultExperiment", "startTime"), "0");
         let stop: f64 = attribute(xml, "DefaultExperiment", "stopTime")
@@ -64,6 +65,12 @@ fn both_descriptions_state_one_step_size_and_an_episode_long_default_experiment(
         |d: &std::path::Path| std::fs::read_to_string(d.join("documentation/index.html")).unwrap();
     assert!(doc(&ctrl.dir).contains("the limbic controller"));
     assert!(doc(&plant_fmu.dir).contains("rapier cart-pole plant"));
+    for d in [&ctrl.dir, &plant_fmu.dir] {
+        assert!(
+            doc(d).contains("h = T/n"),
+            "the page says which steps are accepted"
+        );
+    }
 }
 
 #[test]
@@ -148,13 +155,32 @@ fn other_step_sizes_and_discontinuous_steps_are_refused() {
     let mut s = slave(&lib, &ctrl);
     s.initialize(0.0).unwrap();
     s.set_real(&[0, 1, 2, 3, 4], &HANGING).unwrap();
-    let e = s.do_step(0.0, 0.1).unwrap_err().to_string();
-    assert!(
-        s.log()
-            .iter()
-            .any(|l| l.message.contains("once per control period")),
-        "{e}"
-    );
+    for (bad, why) in [
+        (0.1, "does not divide the period"),
+        (0.02, "does not divide the period"),
+        (0.03, "does not divide the period"),
+    ] {
+        s.clear_log();
+        let e = s.do_step(0.0, bad).unwrap_err().to_string();
+        assert!(
+            s.log().iter().any(|l| l.message.contains(why)
+                && l.message
+                    .contains("h = 0.05/n: 0.05, 0.025, 0.0125, 0.01, 0.005")),
+            "{bad}: {e}: {:?}",
+            s.log()
+        );
+        s.reset().unwrap();
+        s.initialize(0.0).unwrap();
+        s.set_real(&[0, 1, 2, 3, 4], &HANGING).unwrap();
+    }
+    // A divisor that would cross a control instant.
+    s.do_step(0.0, 0.025).unwrap();
+    s.clear_log();
+    assert!(s.do_step(0.025, 0.05).is_err());
+    assert!(s
+        .log()
+        .iter()
+        .any(|l| l.message.contains("cross the control instant")));
     s.reset().unwrap();
     s.initialize(0.0).unwrap();
     s.set_real(&[0, 1, 2, 3, 4], &HANGING).unwrap();

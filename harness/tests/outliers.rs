@@ -121,16 +121,18 @@ fn an_observation_at_the_range_edge_is_kept_out_and_learning_goes_on() {
     );
 }
 
-/// Just outside the range (and far outside): fmi2Error with the reason logged and nothing
-/// changed (the instance's state serialises to the same bytes); the master restores its last
-/// FMU state, as the standard's error state asks, and the run goes on with nothing learned lost.
+/// Under `input_policy` = 1 (refuse), just outside the range (and far outside): fmi2Error with
+/// the reason logged and nothing changed (the instance's state serialises to the same bytes);
+/// the master restores its last FMU state, as the standard's error state asks, and the run goes
+/// on with nothing learned lost.
 #[test]
-fn an_observation_outside_its_range_is_refused_and_the_instance_continues() {
+fn an_observation_outside_its_range_is_refused_under_refuse_and_the_instance_continues() {
     let task = small_task();
     let edge = task.observation[THETA_DOT].max;
     let fmu = unpacked(&task, "outliers-refused");
     let lib = library(&fmu);
     let mut s = slave(&lib, &fmu);
+    s.set_integer(&[v::INPUT_POLICY], &[1]).unwrap();
     s.initialize(0.0).unwrap();
     let mut x = HANGING.to_vec();
     drive(&mut s, &mut x, 0, 35, 30);
@@ -166,4 +168,59 @@ fn an_observation_outside_its_range_is_refused_and_the_instance_continues() {
     let mut episodes = [0];
     s.get_integer(&[v::EPISODES], &mut episodes).unwrap();
     assert_eq!(episodes[0], 2);
+}
+
+/// The default `input_policy` (0, warn): a finite value outside its range is taken with
+/// fmi2Warning and a log line that names it; the step decides on the clamped value (the same
+/// action as for the edge itself), both transitions touching it are counted in `out_of_range`
+/// and kept out of the replay buffer, and the episode goes on. NaN is still an error.
+#[test]
+fn an_observation_outside_its_range_is_a_warning_clamped_and_kept_out_of_training() {
+    let task = small_task();
+    let edge = task.observation[THETA_DOT].max;
+    let fmu = unpacked(&task, "outliers-warned");
+    let lib = library(&fmu);
+    let obs: Vec<u32> = (0..5).collect();
+    let action = v::Layout::new(5, 1).action(0);
+    // Two instances in lockstep: one sees the wild values, the other their clamped edge.
+    let mut wild = slave(&lib, &fmu);
+    let mut edged = slave(&lib, &fmu);
+    let mut x = HANGING.to_vec();
+    for s in [&mut wild, &mut edged] {
+        s.initialize(0.0).unwrap();
+        x = HANGING.to_vec();
+        drive(s, &mut x, 0, 35, 30);
+    }
+    for (k, bad) in [edge + 1e-9 * edge, 1e6, 1e30].into_iter().enumerate() {
+        let mut glitched = x.clone();
+        glitched[THETA_DOT] = bad;
+        wild.clear_log();
+        wild.set_real(&obs, &glitched).unwrap();
+        let log = wild.log();
+        assert!(
+            log.iter().any(|l| l.status == 1
+                && l.message.contains("theta_dot")
+                && l.message.contains("outside")),
+            "no warning for {bad}: {log:?}"
+        );
+        let mut at_edge = x.clone();
+        at_edge[THETA_DOT] = edge;
+        edged.set_real(&obs, &at_edge).unwrap();
+        let t = (35 + 2 * k) as f64 * 0.05;
+        let (mut a_wild, mut a_edged) = ([0.0], [0.0]);
+        for (s, a) in [(&mut wild, &mut a_wild), (&mut edged, &mut a_edged)] {
+            s.do_step(t, 0.05).unwrap();
+            s.get_real(&[action], a).unwrap();
+            s.set_real(&obs, &x).unwrap();
+            s.do_step(t + 0.05, 0.05).unwrap();
+        }
+        assert_eq!(a_wild, a_edged, "{bad}: not decided on the clamped value");
+        let mut counted = [0];
+        wild.get_integer(&[v::OUT_OF_RANGE], &mut counted).unwrap();
+        assert_eq!(counted[0] as usize, 2 * (k + 1), "into and out of {bad}");
+    }
+    // NaN has no clamped value: an error, as before.
+    let mut nan = x.clone();
+    nan[THETA_DOT] = f64::NAN;
+    assert!(wild.set_real(&obs, &nan).is_err());
 }

@@ -8,6 +8,30 @@ use crate::error::ConfigError;
 pub use crate::nn::Precision;
 use serde::{Deserialize, Serialize};
 
+/// What a finite observation outside its declared range does (`controller.input_policy`).
+///
+/// A declared range is a plausibility bound for learning, not a physical law: a plant may move
+/// faster or farther than its task file guessed. With `Warn` (the default) the controller keeps
+/// running: it decides on the value clamped into the range, keeps every transition touching it
+/// out of training (counted: `OutlierGate::out_of_range_episode`), and the FMI layer answers
+/// the value with a warning. With `Refuse` such a value is an error, as NaN and ±Inf always are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InputPolicy {
+    #[default]
+    Warn,
+    Refuse,
+}
+
+impl InputPolicy {
+    pub fn name(&self) -> &'static str {
+        match self {
+            InputPolicy::Warn => "warn",
+            InputPolicy::Refuse => "refuse",
+        }
+    }
+}
+
 /// Which controller decides.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
@@ -81,6 +105,9 @@ pub struct ControllerConfig {
     /// of training (null: every transition is stored). See `agent::outliers`.
     #[serde(default = "default_outlier_z")]
     pub outlier_z: Option<f64>,
+    /// What an observation outside its declared range does (default: warn and clamp).
+    #[serde(default)]
+    pub input_policy: InputPolicy,
     pub ilqr: IlqrConfig,
     pub actor_critic: ActorCriticConfig,
     pub emotion: EmotionConfig,

@@ -37,10 +37,19 @@ impl Agent {
     ) -> Result<(), AgentError> {
         check_len("pending action", pending, self.task.action_dim())?;
         check_finite("pending action", pending)?;
+        self.with_admitted(x, |a, x| a.act_after_admitted(x, pending, explore, d))
+    }
+
+    fn act_after_admitted(
+        &mut self,
+        x: &[f64],
+        pending: &[f64],
+        explore: bool,
+        d: &mut Decision,
+    ) -> Result<(), AgentError> {
         if self.episodes_learned == 0 || self.replay.is_empty() {
-            return self.act_into(x, explore, d);
+            return self.act_admitted(x, explore, d);
         }
-        self.check_state(x)?;
         let mut ahead = std::mem::take(&mut self.ahead);
         planning_dynamics(&mut self.ensemble, self.config.planning_precision)
             .step(x, pending, &mut ahead);
@@ -48,7 +57,7 @@ impl Agent {
             // NaN stays NaN (and is refused by `act`).
             *a = a.clamp(self.obs_lower[i], self.obs_upper[i]);
         }
-        let r = self.act_into(&ahead, explore, d);
+        let r = self.act_admitted(&ahead, explore, d);
         self.ahead = ahead;
         r
     }

@@ -6,6 +6,7 @@ mod backend;
 mod budget;
 mod config;
 mod delay;
+mod inputs;
 pub mod outliers;
 mod planning;
 mod snapshot;
@@ -13,7 +14,7 @@ mod weights;
 
 pub use backend::{NativeTraining, TrainingBackend};
 pub use budget::{DecisionBudget, DecisionCosts};
-pub use config::{ControllerConfig, Method, Precision};
+pub use config::{ControllerConfig, InputPolicy, Method, Precision};
 use planning::planning_dynamics;
 
 use crate::actor_critic::{ActorCritic, TrainStats};
@@ -24,7 +25,7 @@ use crate::emotion::errors::state_prediction_error_against;
 use crate::emotion::modulation::state_prediction_error;
 use crate::emotion::Variant;
 use crate::emotion::{EmotionModulator, EmotionReading};
-use crate::error::{check_finite, check_len, check_range, ConfigError, DataError};
+use crate::error::{check_finite, check_len, ConfigError, DataError};
 use crate::gac::GuideWorkspace;
 use crate::rng::Rng;
 use crate::task::TaskConfig;
@@ -129,6 +130,9 @@ pub struct Agent {
     solved_plan: Vec<f64>,
     /// The state predicted through a pending action (`act_after`).
     ahead: Vec<f64>,
+    /// An observation clamped into its declared ranges (`inputs`), and a transition's two.
+    admitted: Vec<f64>,
+    admitted_next: Vec<f64>,
 }
 
 impl Agent {
@@ -190,6 +194,8 @@ impl Agent {
             candidates: vec![0.0; 2 * config.max_horizon * m],
             solved_plan: Vec::with_capacity(config.max_horizon * m),
             ahead: vec![0.0; n],
+            admitted: vec![0.0; n],
+            admitted_next: vec![0.0; n],
             task: task.clone(),
             config,
             method,
@@ -254,12 +260,6 @@ impl Agent {
         self.gate.start_episode();
     }
 
-    fn check_state(&self, x: &[f64]) -> Result<(), DataError> {
-        check_len("observation", x, self.task.state_dim())?;
-        check_finite("observation", x)?;
-        check_range("observation", x, (&self.obs_lower, &self.obs_upper))
-    }
-
     /// The action to apply while learning: uniform random during the warm-up episodes, then
     /// the decision plus N(0, exploration_std²) noise, clamped into the box.
     pub fn act(&mut self, x: &[f64], explore: bool) -> Result<Decision, AgentError> {
@@ -275,7 +275,16 @@ impl Agent {
         explore: bool,
         d: &mut Decision,
     ) -> Result<(), AgentError> {
-        self.check_state(x)?;
+        self.with_admitted(x, |a, x| a.act_admitted(x, explore, d))
+    }
+
+    /// [`Agent::act_into`] on an observation already admitted (`inputs`).
+    fn act_admitted(
+        &mut self,
+        x: &[f64],
+        explore: bool,
+        d: &mut Decision,
+    ) -> Result<(), AgentError> {
         let m = self.task.action_dim();
         if explore && self.episodes_learned < self.config.warmup_episodes {
             d.reset(m, 0);
@@ -284,7 +293,7 @@ impl Agent {
             }
             return Ok(());
         }
-        self.decide_into(x, d)?;
+        self.decide_admitted(x, d)?;
         if explore {
             for j in 0..m {
                 let noisy = d.action[j] + self.config.exploration_std * self.rng.normal();
@@ -310,7 +319,8 @@ impl Agent {
 
     /// A transition with a reward computed elsewhere (an FMU's reward input). With `store =
     /// false` (learning off) the transition only feeds the emotion's prediction errors and the
-    /// episode's return; nothing learned changes.
+    /// episode's return; nothing learned changes. A transition with an observation outside its
+    /// declared range is never stored (`inputs`).
     pub fn observe(
         &mut self,
         x: &[f64],
@@ -320,11 +330,37 @@ impl Agent {
         episode: u32,
         store: bool,
     ) -> Result<(), DataError> {
-        self.check_state(x)?;
-        self.check_state(next)?;
+        let inside = self.admit(x)? & self.admit(next)?;
         check_len("action", u, self.task.action_dim())?;
         check_finite("action", u)?;
         check_finite("reward", &[r])?;
+        if inside {
+            return self.observe_admitted(x, u, r, next, episode, store);
+        }
+        if store {
+            self.gate.count_out_of_range();
+        }
+        let (mut cx, mut cn) = (
+            std::mem::take(&mut self.admitted),
+            std::mem::take(&mut self.admitted_next),
+        );
+        self.clamp_into_ranges(x, &mut cx);
+        self.clamp_into_ranges(next, &mut cn);
+        let result = self.observe_admitted(&cx, u, r, &cn, episode, false);
+        (self.admitted, self.admitted_next) = (cx, cn);
+        result
+    }
+
+    /// [`Agent::observe`] of a checked transition inside the declared ranges.
+    fn observe_admitted(
+        &mut self,
+        x: &[f64],
+        u: &[f64],
+        r: f64,
+        next: &[f64],
+        episode: u32,
+        store: bool,
+    ) -> Result<(), DataError> {
         let z_max = self.config.outlier_z.unwrap_or(f64::INFINITY);
         let unusual = self.gate.value_z(x, r, next) > z_max;
         let residual = self.ensemble.residual_variance().is_some();

@@ -1,6 +1,6 @@
 //! Keeping single outliers out of learning (beyond the paper).
 //!
-//! A value outside a task's declared range is refused before it reaches the agent. Inside the
+//! A value outside a task's declared range never reaches training (`agent::inputs`). Inside the
 //! range one bad sensor sample can still be far from anything learning has seen: stored in the
 //! replay buffer, it moves the model's and critic's input normalisers and dominates their
 //! losses for as long as it stays there. The gate keeps such a transition out of training while
@@ -78,6 +78,10 @@ pub struct OutlierGate {
     /// Transitions kept out in the current episode and in all.
     pub kept_out_episode: u64,
     pub kept_out_total: u64,
+    /// Transitions in the current episode and in all with an observation outside its declared
+    /// range, kept out of training under `input_policy = warn` (`agent::inputs`).
+    pub out_of_range_episode: u64,
+    pub out_of_range_total: u64,
 }
 
 impl OutlierGate {
@@ -94,6 +98,8 @@ impl OutlierGate {
             floors,
             kept_out_episode: 0,
             kept_out_total: 0,
+            out_of_range_episode: 0,
+            out_of_range_total: 0,
         }
     }
 
@@ -124,11 +130,17 @@ impl OutlierGate {
 
     pub fn start_episode(&mut self) {
         self.kept_out_episode = 0;
+        self.out_of_range_episode = 0;
     }
 
     pub fn count_kept_out(&mut self) {
         self.kept_out_episode += 1;
         self.kept_out_total += 1;
+    }
+
+    pub fn count_out_of_range(&mut self) {
+        self.out_of_range_episode += 1;
+        self.out_of_range_total += 1;
     }
 }
 
@@ -153,6 +165,8 @@ impl Snapshot for OutlierGate {
         }
         w.u64(self.kept_out_episode);
         w.u64(self.kept_out_total);
+        w.u64(self.out_of_range_episode);
+        w.u64(self.out_of_range_total);
     }
 
     fn restore(&mut self, r: &mut Reader<'_>) -> Result<(), PersistError> {
@@ -169,6 +183,8 @@ impl Snapshot for OutlierGate {
         }
         self.kept_out_episode = r.u64()?;
         self.kept_out_total = r.u64()?;
+        self.out_of_range_episode = r.u64()?;
+        self.out_of_range_total = r.u64()?;
         Ok(())
     }
 }

@@ -20,7 +20,15 @@ impl Agent {
     /// [`Agent::decide`] into `d`, reusing its action's allocation: a caller that keeps one
     /// `Decision` (the FMU does) allocates nothing per decision.
     pub fn decide_into(&mut self, x: &[f64], d: &mut Decision) -> Result<(), AgentError> {
-        self.check_state(x)?;
+        self.with_admitted(x, |a, x| a.decide_admitted(x, d))
+    }
+
+    /// [`Agent::decide_into`] on an observation already admitted (`inputs`).
+    pub(super) fn decide_admitted(
+        &mut self,
+        x: &[f64],
+        d: &mut Decision,
+    ) -> Result<(), AgentError> {
         match self.emotion.as_mut() {
             Some(em) => {
                 let reading = em.step(self.task.control_dt);
@@ -31,11 +39,11 @@ impl Agent {
                         .min(self.decision_costs.longest_fitting(b, reading.horizon)),
                     None => reading.horizon,
                 };
-                self.decide_with_horizon_into(x, h, d)?;
+                self.decide_with_horizon_admitted(x, h, d)?;
                 d.emotion = Some(reading);
                 Ok(())
             }
-            None => self.decide_with_horizon_into(x, self.method.horizon(), d),
+            None => self.decide_with_horizon_admitted(x, self.method.horizon(), d),
         }
     }
 
@@ -53,7 +61,16 @@ impl Agent {
         h: usize,
         d: &mut Decision,
     ) -> Result<(), AgentError> {
-        self.check_state(x)?;
+        self.with_admitted(x, |a, x| a.decide_with_horizon_admitted(x, h, d))
+    }
+
+    /// [`Agent::decide_with_horizon_into`] on an observation already admitted (`inputs`).
+    fn decide_with_horizon_admitted(
+        &mut self,
+        x: &[f64],
+        h: usize,
+        d: &mut Decision,
+    ) -> Result<(), AgentError> {
         if h > self.config.max_horizon {
             return Err(AgentError::Horizon {
                 horizon: h,

@@ -1,8 +1,9 @@
 //! limbic-controller-fmu: the controller as an FMU model (FMI 2.0 and 3.0 Co-Simulation through
-//! limbic-fmi): one communication step is one control period. In each `fmi2DoStep(t, h)` (or
-//! `fmi3DoStep`) the FMU takes the observation set for time t, records the
-//! transition from its previous decision to it (reward computed from the task or taken from
-//! the `reward` input), and decides the action that the master should apply over [t, t + h].
+//! limbic-fmi), a sampled controller with the task's control period T. In each `fmi2DoStep(t,
+//! h)` (or `fmi3DoStep`) that starts at a control instant the FMU takes the observation set for
+//! time t, records the transition from its previous decision to it (reward computed from the
+//! task or taken from the `reward` input), and decides the action that the master should apply
+//! over [t, t + T]; steps h = T/n in between hold it (`limbic_fmi::sample_hold`).
 //! In a step flagged `episode_end` it records the last transition and learns instead (when
 //! `learning` is on), and the next step starts a new episode. This is exactly the in-process
 //! learning loop (`Agent::act`, `record`, `end_episode`), so an FMU run and an in-process run
@@ -18,7 +19,7 @@ pub mod variables;
 use limbic::agent::Agent;
 use limbic::nn::interchange::WeightFile;
 use limbic::task::TaskConfig;
-use limbic_fmi::{FmuError, FmuModel, Logger, Variable};
+use limbic_fmi::{FmuError, FmuModel, Logger, SampleHold, Variable};
 use parameters::build_agent;
 pub use parameters::Parameters;
 use std::path::Path;
@@ -60,6 +61,7 @@ pub struct Outputs {
     pub episodes: i32,
     pub steps: i32,
     pub kept_out: i32,
+    pub out_of_range: i32,
 }
 
 pub struct ControllerFmu {
@@ -86,18 +88,23 @@ pub struct ControllerFmu {
     /// Networks every new agent starts from (`resources/weights.json`, if any: e.g. trained
     /// in PyTorch; see `limbic::nn::interchange`).
     weights: Option<WeightFile>,
+    /// Where the master's communication steps lie in the control period.
+    clock: SampleHold,
 }
 
 impl ControllerFmu {
     /// A model for `task` (whose file text is `task_text`), as `fmi2Instantiate` builds it.
     pub fn new(task: TaskConfig, task_text: &str) -> Self {
-        let n = task.state_dim();
         let m = task.action_dim();
         ControllerFmu {
             guid: guid(task_text),
             variables: controller_variables(&task),
             params: Parameters::defaults(&task),
-            observation: vec![0.0; n],
+            observation: task
+                .observation
+                .iter()
+                .map(|v| observation_start(v.min, v.max))
+                .collect(),
             reward_in: 0.0,
             episode_end: false,
             out: Outputs {
@@ -110,6 +117,7 @@ impl ControllerFmu {
             decision: limbic::agent::Decision::default(),
             initial_state: None,
             weights: None,
+            clock: SampleHold::new(task.control_dt),
             task,
         }
     }
@@ -126,6 +134,7 @@ impl ControllerFmu {
         self.out = d.out;
         self.agent = d.agent;
         self.pending = d.pending;
+        self.clock = d.clock;
     }
 
     /// Build the agent if there is none or a structural parameter changed since.
@@ -160,6 +169,7 @@ impl ControllerFmu {
         let (agent, _) = self.agent.as_mut().expect("ensured above");
         agent.set_exploration_std(params.exploration_std);
         agent.set_decision_budget(params.budget());
+        agent.set_input_policy(params.input_policy());
         let previous = self.pending.take();
         if let Some((x, u)) = &previous {
             let r = if params.external_reward {
@@ -185,6 +195,7 @@ impl ControllerFmu {
         }
         // Of the episode just ended in an episode_end step (the count restarts after it).
         self.out.kept_out = agent.gate.kept_out_episode as i32;
+        self.out.out_of_range = agent.gate.out_of_range_episode as i32;
         self.out.episode_return = agent.episode_return();
         if self.episode_end {
             let ret = agent.episode_return();
@@ -334,11 +345,13 @@ impl FmuModel for ControllerFmu {
             MAX_ITERATIONS => self.params.max_iterations,
             EMOTION_VARIANT => self.params.emotion_variant,
             ACTION_DELAY => self.params.action_delay,
+            INPUT_POLICY => self.params.input_policy,
             HORIZON_USED => self.out.horizon_used,
             ITERATIONS => self.out.iterations,
             EPISODES => self.out.episodes,
             STEPS => self.out.steps,
             KEPT_OUT => self.out.kept_out,
+            OUT_OF_RANGE => self.out.out_of_range,
             _ => 0,
         }
     }
@@ -376,6 +389,7 @@ impl FmuModel for ControllerFmu {
             MAX_ITERATIONS => self.params.max_iterations = value,
             EMOTION_VARIANT => self.params.emotion_variant = value,
             ACTION_DELAY => self.params.action_delay = value,
+            INPUT_POLICY => self.params.input_policy = value,
             _ => return Err(FmuError::new(format!("Integer {vr} cannot be set"))),
         }
         Ok(())
@@ -391,15 +405,19 @@ impl FmuModel for ControllerFmu {
         Ok(())
     }
 
+    /// Observations outside their range are the input policy's to judge (`warn`: a warning).
+    fn warns_out_of_range(&self, vr: u32) -> bool {
+        vr < Layout::new(self.observation.len(), self.out.action.len()).reward()
+            && self.params.input_policy() == limbic::agent::InputPolicy::Warn
+    }
+
     fn do_step(&mut self, _time: f64, step: f64, log: &Logger) -> Result<(), FmuError> {
-        let dt = self.task.control_dt;
-        if (step - dt).abs() > 1e-6 * dt {
-            return Err(FmuError::new(format!(
-                "communicationStepSize {step}: this controller decides once per control period \
-                 of {dt} s (canHandleVariableCommunicationStepSize=\"false\")"
-            )));
+        let tick = self.clock.check(step, "this controller")?;
+        if tick.starts_period {
+            self.step(log)?;
         }
-        self.step(log)
+        self.clock.commit(tick);
+        Ok(())
     }
 
     fn reset(&mut self) -> Result<(), FmuError> {

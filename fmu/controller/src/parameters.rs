@@ -3,7 +3,7 @@
 
 use super::variables::method_code;
 use super::WEIGHTS_FILE;
-use limbic::agent::{Agent, DecisionBudget, Method};
+use limbic::agent::{Agent, DecisionBudget, InputPolicy, Method};
 use limbic::nn::interchange::WeightFile;
 use limbic::task::TaskConfig;
 use limbic_fmi::FmuError;
@@ -29,6 +29,8 @@ pub struct Parameters {
     pub ers_gain: f64,
     /// Control periods before an output is applied: 0 (Gauss-Seidel masters) or 1 (Jacobi).
     pub action_delay: i32,
+    /// 0 = warn and clamp an observation outside its range, 1 = refuse it (tunable).
+    pub input_policy: i32,
 }
 
 impl Parameters {
@@ -52,6 +54,18 @@ impl Parameters {
             },
             ers_gain: c.emotion.ers_gain,
             action_delay: c.action_delay as i32,
+            input_policy: match c.input_policy {
+                InputPolicy::Warn => 0,
+                InputPolicy::Refuse => 1,
+            },
+        }
+    }
+
+    pub(super) fn input_policy(&self) -> InputPolicy {
+        if self.input_policy == 1 {
+            InputPolicy::Refuse
+        } else {
+            InputPolicy::Warn
         }
     }
 
@@ -107,6 +121,7 @@ pub(super) fn build_agent(
     };
     task.controller.emotion.ers_gain = params.ers_gain;
     task.controller.action_delay = params.action_delay as usize;
+    task.controller.input_policy = params.input_policy();
     let method = params.method();
     let mut agent = Agent::new(&task, method, params.seed as u64)
         .map_err(|e| FmuError::new(format!("cannot build the controller: {e}")))?;

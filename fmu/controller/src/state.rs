@@ -1,5 +1,5 @@
-//! The controller FMU's state as bytes: parameters, inputs, outputs, the pending transition and
-//! the whole agent ([`Snapshot`]), sealed with a magic, a version and a CRC-32, and tagged with
+//! The controller FMU's state as bytes: parameters, inputs, outputs, the pending transition, the
+//! time since the last control instant and the whole agent ([`Snapshot`]), sealed with a magic, a version and a CRC-32, and tagged with
 //! the GUID so that a state only restores into an FMU of the same task.
 
 use super::{build_agent, ControllerFmu, Outputs, Parameters};
@@ -8,7 +8,7 @@ use limbic::persist::{Reader, Snapshot, Writer};
 use limbic_fmi::FmuError;
 
 const MAGIC: &[u8; 8] = b"LMBCFMUS";
-const VERSION: u32 = 3;
+const VERSION: u32 = 4;
 
 /// A state decoded and checked, ready to swap in.
 pub(super) struct Decoded {
@@ -19,6 +19,7 @@ pub(super) struct Decoded {
     pub(super) out: Outputs,
     pub(super) agent: Option<(Agent, Parameters)>,
     pub(super) pending: Option<(Vec<f64>, Vec<f64>)>,
+    pub(super) clock: limbic_fmi::SampleHold,
 }
 
 fn write_params(w: &mut Writer, p: &Parameters) {
@@ -34,6 +35,7 @@ fn write_params(w: &mut Writer, p: &Parameters) {
     w.u32(p.emotion_variant as u32);
     w.f64(p.ers_gain);
     w.u32(p.action_delay as u32);
+    w.u32(p.input_policy as u32);
 }
 
 fn read_params(r: &mut Reader) -> Result<Parameters, limbic::PersistError> {
@@ -52,6 +54,7 @@ fn read_params(r: &mut Reader) -> Result<Parameters, limbic::PersistError> {
         emotion_variant: r.u32()? as i32,
         ers_gain: r.f64()?,
         action_delay: r.u32()? as i32,
+        input_policy: r.u32()? as i32,
     })
 }
 
@@ -84,9 +87,11 @@ pub(super) fn encode(m: &ControllerFmu) -> Vec<u8> {
         o.episodes,
         o.steps,
         o.kept_out,
+        o.out_of_range,
     ] {
         w.u32(v as u32);
     }
+    w.f64(m.clock.elapsed);
     w.bool(m.pending.is_some());
     if let Some((x, u)) = &m.pending {
         w.f64s(x);
@@ -138,7 +143,7 @@ pub(super) fn decode(m: &ControllerFmu, bytes: &[u8]) -> Result<Decoded, FmuErro
         out.spe_raw,
         out.rpe_raw,
     ] = reals;
-    let mut ints = [0i32; 5];
+    let mut ints = [0i32; 6];
     for v in &mut ints {
         *v = r.u32().map_err(bad)? as i32;
     }
@@ -148,7 +153,12 @@ pub(super) fn decode(m: &ControllerFmu, bytes: &[u8]) -> Result<Decoded, FmuErro
         out.episodes,
         out.steps,
         out.kept_out,
+        out.out_of_range,
     ] = ints;
+    let mut clock = m.clock;
+    clock
+        .restore(r.f64().map_err(bad)?)
+        .map_err(|e| FmuError::new(format!("FMU state refused: {e}")))?;
     let pending = if r.bool().map_err(bad)? {
         let mut x = vec![0.0; m.observation.len()];
         let mut u = vec![0.0; m.out.action.len()];
@@ -175,5 +185,6 @@ pub(super) fn decode(m: &ControllerFmu, bytes: &[u8]) -> Result<Decoded, FmuErro
         out,
         agent,
         pending,
+        clock,
     })
 }

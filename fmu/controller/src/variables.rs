@@ -71,11 +71,13 @@ pub const ILQR_HORIZON: u32 = FIXED_BASE + 504;
 pub const MAX_ITERATIONS: u32 = FIXED_BASE + 505;
 pub const EMOTION_VARIANT: u32 = FIXED_BASE + 506;
 pub const ACTION_DELAY: u32 = FIXED_BASE + 507;
+pub const INPUT_POLICY: u32 = FIXED_BASE + 508;
 pub const HORIZON_USED: u32 = FIXED_BASE + 600;
 pub const ITERATIONS: u32 = FIXED_BASE + 601;
 pub const EPISODES: u32 = FIXED_BASE + 602;
 pub const STEPS: u32 = FIXED_BASE + 603;
 pub const KEPT_OUT: u32 = FIXED_BASE + 604;
+pub const OUT_OF_RANGE: u32 = FIXED_BASE + 605;
 pub const EPISODE_END: u32 = FIXED_BASE + 700;
 pub const LEARNING: u32 = FIXED_BASE + 800;
 pub const EXTERNAL_REWARD: u32 = FIXED_BASE + 801;
@@ -112,6 +114,12 @@ fn bool_start(b: bool) -> &'static str {
     }
 }
 
+/// An observation's start value: 0, or the range's nearest end when 0 lies outside it (a joint
+/// angle whose range is [0.62, 5.66] starts at 0.62).
+pub fn observation_start(min: f64, max: f64) -> f64 {
+    0.0f64.clamp(min, max)
+}
+
 /// The variable table of `task`'s controller FMU.
 pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
     use Causality::*;
@@ -128,13 +136,19 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
                 Real,
                 (Input, Continuous),
                 format!(
-                    "Observed {} (set before each fmi2DoStep; a value outside [min, max] is \
-                     refused)",
+                    "Observed {} (set before each fmi2DoStep, read at each control instant; a \
+                     finite value outside [min, max] is taken with a warning and clamped, or \
+                     refused: see input_policy)",
                     v.description
                 ),
             )
             .unit(v.unit.as_deref())
-            .range(Some(v.min), Some(v.max)),
+            .range(Some(v.min), Some(v.max))
+            // Inside the range, so that a master that sets no inputs runs the FMU as described.
+            .start(match observation_start(v.min, v.max) {
+                0.0 => "0".to_string(),
+                s => format!("{s:?}"),
+            }),
         );
     }
     b.push(Variable::new(
@@ -151,9 +165,9 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
             EPISODE_END,
             Boolean,
             (Input, Discrete),
-            "True in the step whose observation ends the episode: the FMU records the last \
-         transition, learns (when learning is on), outputs no new action, and starts the next \
-         episode at the following step",
+            "True in the step whose observation ends the episode (read at a control instant): \
+         the FMU records the last transition, learns (when learning is on), outputs no new \
+         action, and starts the next episode at the following control instant",
         )
         .start(bool_start(false)),
     );
@@ -165,8 +179,8 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
                 Real,
                 (Output, Discrete),
                 format!(
-                    "Command: {} in [{}, {}], computed from the inputs of this step; apply it \
-                 until the next step",
+                    "Command: {} in [{}, {}], decided at each control instant from that step's \
+                 inputs and held until the next one",
                     a.description, a.min, a.max
                 ),
             )
@@ -212,6 +226,13 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
             "Transitions of this episode (of the episode just ended, in an episode_end step) \
              kept out of training as outliers: far from every value seen and not predicted by \
              the model (controller.outlier_z)",
+        ),
+        (
+            "out_of_range",
+            OUT_OF_RANGE,
+            "Transitions of this episode (of the episode just ended, in an episode_end step) \
+             with an observation outside its declared range: decided on clamped values and kept \
+             out of training (input_policy = 0)",
         ),
     ];
     for (name, vr, description) in int_outputs {
@@ -311,6 +332,23 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
          really applied and decides for the state after the pending action",
         )
         .start(c.action_delay.to_string())
+        .range(Some(0.0), Some(1.0)),
+    );
+    b.push(
+        Variable::new(
+            "input_policy",
+            INPUT_POLICY,
+            Integer,
+            (Parameter, Tunable),
+            "A finite observation outside its declared [min, max]: 0 = warn (fmi2Warning and a \
+         log line; the decision uses the value clamped into the range and the transitions \
+         touching it are kept out of training, counted in out_of_range), 1 = refuse \
+         (fmi2Error). NaN and ±Inf are refused either way",
+        )
+        .start(match c.input_policy {
+            limbic::agent::InputPolicy::Warn => "0",
+            limbic::agent::InputPolicy::Refuse => "1",
+        })
         .range(Some(0.0), Some(1.0)),
     );
     b.push(

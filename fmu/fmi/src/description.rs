@@ -45,7 +45,9 @@ pub struct Description<'a> {
     /// The DefaultExperiment's stopTime: one episode.
     pub stop_time: f64,
     /// `canHandleVariableCommunicationStepSize`: whether DoStep accepts steps other than
-    /// `step_size` (limbic's FMUs step exactly one control period and say so).
+    /// `step_size`. limbic's FMUs sample and hold with the control period `step_size`
+    /// (`sample_hold`): they accept every step that divides it, of varying sizes, and say so;
+    /// FMI 3.0's `fixedInternalStepSize` is the period.
     pub variable_step: bool,
     pub variables: &'a [Variable],
     /// `canGetAndSetFMUstate` and `canSerializeFMUstate`.

@@ -18,12 +18,14 @@ pub mod logger;
 pub mod machine;
 pub mod model;
 pub mod resources;
+pub mod sample_hold;
 pub mod types;
 pub mod types3;
 
 pub use logger::{Category, Logger};
 pub use machine::{Call, State, Version};
 pub use model::{Causality, FmuError, FmuModel, VarType, Variability, Variable};
+pub use sample_hold::SampleHold;
 
 /// Export every FMI 2.0 Co-Simulation function for `$model` (an [`FmuModel`]).
 #[macro_export]

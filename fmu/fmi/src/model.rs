@@ -140,6 +140,12 @@ pub trait FmuModel: Sized + Send + 'static {
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), FmuError>;
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), FmuError>;
     fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), FmuError>;
+    /// Whether a finite value outside variable `vr`'s declared [min, max] is taken with a
+    /// warning (`fmi2Warning`/`fmi3Warning` and a log line; the model then decides what the
+    /// value means) rather than refused with an error. NaN and ±Inf are refused either way.
+    fn warns_out_of_range(&self, _vr: u32) -> bool {
+        false
+    }
     fn do_step(&mut self, time: f64, step: f64, log: &Logger) -> Result<(), FmuError>;
     /// Back to the state right after instantiation (parameters at their start values).
     fn reset(&mut self) -> Result<(), FmuError>;

@@ -2,8 +2,11 @@
 //! any FMI master can connect plant and controller. It lives with the plants: rapier never
 //! reaches the controller's library.
 //!
-//! Each `fmi2DoStep(t, h)` applies the `action.*` inputs for one control period (h must be the
-//! task's `control_dt`) and outputs the new observation. Initialisation draws the first
+//! The plant is sampled with the task's control period T (`limbic_fmi::sample_hold`): a step
+//! h = T/n that starts at a control instant samples the `action.*` and `reset` inputs, the step
+//! that ends the period integrates the whole period with the sampled action (or draws the next
+//! episode) and outputs the new observation, and the outputs hold in between — so the
+//! trajectory is the same for every n, and at h = T each step applies the action for one period. Initialisation draws the first
 //! episode's state from the task's initial-state distribution (episode k from the k-th seed of a
 //! generator seeded by `seed`, as `limbic run` draws them): the observation outputs are
 //! `calculated`. A step with `reset` set starts the next episode instead of integrating; a reset
@@ -13,7 +16,9 @@
 use crate::{CartPole, Plant};
 use limbic::task::TaskConfig;
 use limbic::Rng;
-use limbic_fmi::{Causality, FmuError, FmuModel, Logger, VarType, Variability, Variable};
+use limbic_fmi::{
+    Causality, FmuError, FmuModel, Logger, SampleHold, VarType, Variability, Variable,
+};
 use std::path::Path;
 
 use limbic_controller_fmu::variables::FIXED_BASE;
@@ -108,6 +113,11 @@ pub struct CartPolePlantFmu {
     episodes: i32,
     /// No integration step since the last draw: a reset keeps the state.
     fresh: bool,
+    /// Where the master's communication steps lie in the control period, and the inputs
+    /// sampled at its start.
+    clock: SampleHold,
+    held_action: Vec<f64>,
+    held_reset: bool,
 }
 
 impl CartPolePlantFmu {
@@ -125,6 +135,9 @@ impl CartPolePlantFmu {
             touched: false,
             episodes: 0,
             fresh: false,
+            clock: SampleHold::new(task.control_dt),
+            held_action: vec![0.0; task.action_dim()],
+            held_reset: false,
             observation,
             plant,
             task,
@@ -217,27 +230,15 @@ impl FmuModel for CartPolePlantFmu {
     }
 
     fn do_step(&mut self, _time: f64, step: f64, _log: &Logger) -> Result<(), FmuError> {
-        let dt = self.task.control_dt;
-        if (step - dt).abs() > 1e-9 * dt.max(1.0) {
-            return Err(FmuError::new(format!(
-                "communicationStepSize {step}: this plant steps one control period, {dt} s"
-            )));
+        let tick = self.clock.check(step, "this plant")?;
+        if tick.starts_period {
+            self.held_action.copy_from_slice(&self.action);
+            self.held_reset = self.reset;
         }
-        if self.reset {
-            if !self.fresh {
-                self.plant.reset(self.seeds.next_u64());
-                self.episodes += 1;
-                self.fresh = true;
-            }
-            self.touched = false;
-        } else {
-            self.plant
-                .step(&self.action)
-                .map_err(|e| FmuError::new(e.to_string()))?;
-            self.touched = self.plant.touched_limit();
-            self.fresh = false;
+        if tick.ends_period {
+            self.end_period()?;
         }
-        self.plant.observe(&mut self.observation);
+        self.clock.commit(tick);
         Ok(())
     }
 
@@ -262,5 +263,27 @@ impl FmuModel for CartPolePlantFmu {
 
     fn restore_state(&mut self, _bytes: &[u8], _log: &Logger) -> Result<(), FmuError> {
         Err(FmuError::new("no FMU state"))
+    }
+}
+
+impl CartPolePlantFmu {
+    /// One whole control period with the inputs sampled at its start.
+    fn end_period(&mut self) -> Result<(), FmuError> {
+        if self.held_reset {
+            if !self.fresh {
+                self.plant.reset(self.seeds.next_u64());
+                self.episodes += 1;
+                self.fresh = true;
+            }
+            self.touched = false;
+        } else {
+            self.plant
+                .step(&self.held_action)
+                .map_err(|e| FmuError::new(e.to_string()))?;
+            self.touched = self.plant.touched_limit();
+            self.fresh = false;
+        }
+        self.plant.observe(&mut self.observation);
+        Ok(())
     }
 }

@@ -26,6 +26,9 @@ pub struct EpisodeEnd {
     pub ers: Option<f64>,
     /// Transitions of the episode kept out of training as outliers (`agent::outliers`).
     pub kept_out: usize,
+    /// Transitions of the episode with an observation outside its declared range
+    /// (`agent::inputs`).
+    pub out_of_range: usize,
 }
 
 pub trait LoopController {
@@ -137,6 +140,7 @@ impl LoopController for InProcess {
     fn end_episode(&mut self, obs: &[f64], episode: u32) -> Result<EpisodeEnd, JobError> {
         self.record(obs, episode)?;
         let kept_out = self.agent.gate.kept_out_episode as usize;
+        let out_of_range = self.agent.gate.out_of_range_episode as usize;
         let learning = self.agent.end_episode_with(self.trainer.as_mut())?;
         self.agent.start_episode();
         Ok(EpisodeEnd {
@@ -145,6 +149,7 @@ impl LoopController for InProcess {
             critic_loss: learning.actor_critic.critic_loss,
             ers: learning.ers,
             kept_out,
+            out_of_range,
         })
     }
 

@@ -91,6 +91,10 @@ pub struct EpisodeReport {
     /// Transitions kept out of training as outliers (`controller.outlier_z`).
     #[serde(default)]
     pub kept_out: usize,
+    /// Transitions with an observation outside its declared range: decided on clamped values,
+    /// kept out of training (`controller.input_policy = "warn"`).
+    #[serde(default)]
+    pub out_of_range: usize,
 }
 
 /// p10, p50, p90 of `values` (None if empty).
@@ -252,6 +256,7 @@ pub fn run_with_traces(
             spe_percentiles: deciles(&trace.spe),
             rpe_percentiles: deciles(&trace.rpe),
             kept_out: learning.kept_out,
+            out_of_range: learning.out_of_range,
         };
         if !trace.emotion.is_empty() {
             traces.push(trace);
@@ -263,7 +268,7 @@ pub fn run_with_traces(
             };
             println!(
                 "episode {:>3}/{}  return {:>8.1}  {}  {progress}  H {:.1}  decision median {:>7.0} µs  p99 {:>7.0} µs  \
-                 iLQR iterations {:.1}  learning {:.1} s",
+                 iLQR iterations {:.1}  learning {:.1} s{}",
                 index + 1,
                 options.episodes,
                 report.total_reward,
@@ -272,7 +277,11 @@ pub fn run_with_traces(
                 report.decision_us_median,
                 report.decision_us_p99,
                 report.mean_ilqr_iterations,
-                report.learning_seconds
+                report.learning_seconds,
+                match report.out_of_range {
+                    0 => String::new(),
+                    n => format!("  {n} transitions out of range (clamped, not learned)"),
+                }
             );
         }
         let solved = report.solved;

@@ -106,14 +106,16 @@ impl LoopController for FmuController {
         self.advance(obs, true)?;
         let learning_seconds = t.elapsed().as_secs_f64();
         let r = self.reals(&[v::EPISODE_RETURN, v::CRITIC_LOSS, v::ERS])?;
-        let mut kept_out = [0i32];
-        self.slave.get_integer(&[v::KEPT_OUT], &mut kept_out)?;
+        let mut counts = [0i32; 2];
+        self.slave
+            .get_integer(&[v::KEPT_OUT, v::OUT_OF_RANGE], &mut counts)?;
         Ok(EpisodeEnd {
             total_reward: r[0],
             learning_seconds,
             critic_loss: r[1],
             ers: self.emotion.then_some(r[2]),
-            kept_out: kept_out[0].max(0) as usize,
+            kept_out: counts[0].max(0) as usize,
+            out_of_range: counts[1].max(0) as usize,
         })
     }
 

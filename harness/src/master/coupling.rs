@@ -48,13 +48,28 @@ pub fn open(fmu: &UnpackedFmu, name: &str) -> Result<Box<dyn FmiInstance>, JobEr
     super::instance::open(fmu, name, false, false)
 }
 
-/// Couple `controller` and `plant` (both unpacked FMUs of `task`) for `episodes` episodes.
+/// Couple `controller` and `plant` (both unpacked FMUs of `task`) for `episodes` episodes, one
+/// communication step per control period.
 pub fn run_coupled(
     task: &TaskConfig,
     controller: &UnpackedFmu,
     plant: &UnpackedFmu,
     setup: ControllerSetup,
     scheme: Scheme,
+    episodes: usize,
+) -> Result<Vec<CoupledEpisode>, JobError> {
+    run_coupled_with(task, (controller, plant), setup, (scheme, 1), episodes)
+}
+
+/// [`run_coupled`] with `steps_per_period` communication steps of T/n per control period, as a
+/// master that steps faster than the controller samples: it exchanges every value at every
+/// communication point, and both FMUs sample and hold (`limbic_fmi::sample_hold`), so the
+/// returns are those of one step per period.
+pub fn run_coupled_with(
+    task: &TaskConfig,
+    (controller, plant): (&UnpackedFmu, &UnpackedFmu),
+    setup: ControllerSetup,
+    (scheme, steps_per_period): (Scheme, usize),
     episodes: usize,
 ) -> Result<Vec<CoupledEpisode>, JobError> {
     let mut ctrl = open(controller, "controller")?;
@@ -70,55 +85,71 @@ pub fn run_coupled(
     let (d, m) = (task.state_dim(), task.action_dim());
     let plant_obs: Vec<u32> = (0..d).map(plant_fmu::observation_vr).collect();
     let plant_act: Vec<u32> = (0..m).map(|j| plant_fmu::action_vr(task, j)).collect();
-    let h = task.control_dt;
+    let n = steps_per_period.max(1);
+    let h = task.control_dt / n as f64;
     let mut judge = SolvedJudge::from_task(task)?;
-    let (mut t, mut obs, mut next, mut u, mut touched) =
-        (0.0, vec![0.0; d], vec![0.0; d], vec![0.0; m], [false]);
+    let (mut obs, mut sampled, mut next, mut u, mut applied, mut touched) = (
+        vec![0.0; d],
+        vec![0.0; d],
+        vec![0.0; d],
+        vec![0.0; m],
+        vec![0.0; m],
+        [false],
+    );
+    // Communication points count from 0; t = index · h, so no rounding accumulates.
+    let mut point = 0usize;
     let mut out = Vec::with_capacity(episodes);
-    // The first episode's reset step (no controller decision yet: its output is 0).
+    // The first episode's reset period (no controller decision yet: its output is 0).
     pl.set_boolean(&[plant_fmu::RESET], &[true])?;
-    pl.do_step(t, h)?;
+    for _ in 0..n {
+        pl.do_step(point as f64 * h, h)?;
+        point += 1;
+    }
     pl.set_boolean(&[plant_fmu::RESET], &[false])?;
-    t += h;
     for _ in 0..episodes {
         judge.start_episode();
         let mut total = 0.0;
-        for _ in 0..task.episode_steps {
-            pl.get_real(&plant_obs, &mut obs)?;
-            ctrl.set_real(&obs_vr, &obs)?;
-            ctrl.set_boolean(&[v::EPISODE_END], &[false])?;
-            match scheme {
-                Scheme::GaussSeidel => {
-                    ctrl.do_step(t, h)?;
-                    ctrl.get_real(&act_vr, &mut u)?;
-                    pl.set_real(&plant_act, &u)?;
-                    pl.do_step(t, h)?;
+        // The episode's control periods, then the one whose observation ends it: the
+        // controller learns while the plant is reset for the next episode.
+        for period in 0..=task.episode_steps {
+            let end = period == task.episode_steps;
+            ctrl.set_boolean(&[v::EPISODE_END], &[end])?;
+            pl.set_boolean(&[plant_fmu::RESET], &[end])?;
+            for k in 0..n {
+                let t = point as f64 * h;
+                pl.get_real(&plant_obs, &mut obs)?;
+                ctrl.set_real(&obs_vr, &obs)?;
+                match scheme {
+                    Scheme::GaussSeidel => {
+                        ctrl.do_step(t, h)?;
+                        ctrl.get_real(&act_vr, &mut u)?;
+                        pl.set_real(&plant_act, &u)?;
+                        pl.do_step(t, h)?;
+                    }
+                    Scheme::Jacobi => {
+                        // The plant gets the controller's output of this communication point,
+                        // decided in the previous step; both then advance together.
+                        ctrl.get_real(&act_vr, &mut u)?;
+                        pl.set_real(&plant_act, &u)?;
+                        ctrl.do_step(t, h)?;
+                        pl.do_step(t, h)?;
+                    }
                 }
-                Scheme::Jacobi => {
-                    // The plant gets the controller's output of this communication point,
-                    // decided in the previous step; both then advance together.
-                    ctrl.get_real(&act_vr, &mut u)?;
-                    pl.set_real(&plant_act, &u)?;
-                    ctrl.do_step(t, h)?;
-                    pl.do_step(t, h)?;
+                // What the plant sampled at the control instant.
+                if k == 0 {
+                    sampled.copy_from_slice(&obs);
+                    applied.copy_from_slice(&u);
                 }
+                point += 1;
             }
-            total += task.reward.reward(&obs, &u);
-            pl.get_real(&plant_obs, &mut next)?;
-            pl.get_boolean(&[plant_fmu::TOUCHED_LIMIT], &mut touched)?;
-            judge.observe(&next, touched[0]);
-            t += h;
+            if !end {
+                total += task.reward.reward(&sampled, &applied);
+                pl.get_real(&plant_obs, &mut next)?;
+                pl.get_boolean(&[plant_fmu::TOUCHED_LIMIT], &mut touched)?;
+                judge.observe(&next, touched[0]);
+            }
         }
-        // The episode's last observation ends it: the controller learns while the plant is
-        // reset for the next one.
-        pl.get_real(&plant_obs, &mut obs)?;
-        ctrl.set_real(&obs_vr, &obs)?;
-        ctrl.set_boolean(&[v::EPISODE_END], &[true])?;
-        pl.set_boolean(&[plant_fmu::RESET], &[true])?;
-        ctrl.do_step(t, h)?;
-        pl.do_step(t, h)?;
         pl.set_boolean(&[plant_fmu::RESET], &[false])?;
-        t += h;
         out.push(CoupledEpisode {
             total_reward: total,
             solved: judge.solved(),

@@ -31,6 +31,9 @@ pub struct LogLine {
     pub message: String,
 }
 
+/// The most log lines a sink keeps (the newest ones).
+pub const MAX_LOG_LINES: usize = 10_000;
+
 /// Where the logger callback puts messages: the instance's componentEnvironment. `deliver` comes
 /// first: the C shim reads it at
 /// `env` and calls it with the formatted message, so that no Rust function needs an exported
@@ -61,6 +64,10 @@ impl LogSink {
             );
         }
         if let Ok(mut lines) = self.lines.lock() {
+            // A long run that warns every step must not grow without bound: the older half goes.
+            if lines.len() >= MAX_LOG_LINES {
+                lines.drain(..MAX_LOG_LINES / 2);
+            }
             lines.push(line);
         }
     }
@@ -196,8 +203,9 @@ impl Slave {
         self.sink.clear()
     }
 
+    /// OK and Warning are success (the FMU has logged the warning); anything else is an error.
     pub fn check(&self, call: &'static str, status: c_int) -> Result<(), SlaveError> {
-        if status == 0 {
+        if status == 0 || status == 1 {
             return Ok(());
         }
         let log = self.log().last().map(|l| l.message.clone());

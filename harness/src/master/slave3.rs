@@ -100,8 +100,9 @@ impl Slave3 {
         self.sink.clear()
     }
 
+    /// OK and Warning are success (the FMU has logged the warning); anything else is an error.
     pub fn check(&self, call: &'static str, status: c_int) -> Result<(), SlaveError> {
-        if status == 0 {
+        if status == 0 || status == 1 {
             return Ok(());
         }
         let log = self.log().last().map(|l| l.message.clone());

@@ -8,6 +8,7 @@ use proptest_state_machine::ReferenceStateMachine;
 use std::ffi::c_int;
 
 pub const OK: c_int = 0;
+pub const WARNING: c_int = 1;
 pub const DISCARD: c_int = 2;
 pub const ERROR: c_int = 3;
 pub const DT: f64 = 0.05;
@@ -303,6 +304,10 @@ impl ReferenceStateMachine for Ref {
                 r.expected_time = Some(time + step);
             }
             T::GetStatus(k) if !status_answered(k) => r.expect = DISCARD,
+            T::SetObservation {
+                value: Value::Huge | Value::OutOfRange,
+                ..
+            } => r.expect = WARNING,
             T::GetState => r.states.push((true, Some(r.s))),
             T::SetState(i) => {
                 let i = i as usize % r.states.len();
@@ -339,7 +344,12 @@ pub fn call_of(r: &Ref, t: &T) -> (Call, bool) {
         T::Terminate => (Call::Terminate, true),
         T::Reset | T::Churn => (Call::Always, true),
         T::DebugLogging { known, .. } => (Call::Always, known),
-        T::SetObservation { value, null } => (Call::Set, matches!(value, Value::Valid) && !null),
+        // A finite observation outside its range is taken with a warning (input_policy = warn,
+        // the default); NaN and ±Inf are refused.
+        T::SetObservation { value, null } => (
+            Call::Set,
+            !matches!(value, Value::Nan | Value::Inf) && !null,
+        ),
         // The reward input has no declared range: any finite value.
         T::SetReward { value } => (Call::Set, !matches!(value, Value::Nan | Value::Inf)),
         T::SetExplorationStd { valid } => (Call::Set, valid),

@@ -83,7 +83,9 @@ pub(super) fn same_count(n: usize, n_values: usize) -> Result<(), FmuError> {
     }
 }
 
-fn check_range(v: &Variable, value: f64) -> Result<(), FmuError> {
+/// A non-finite value is an error; one outside the declared range too, unless `warn`: then it
+/// is the warning to log (None: inside the range).
+fn check_range(v: &Variable, value: f64, warn: bool) -> Result<Option<String>, FmuError> {
     if !value.is_finite() {
         return Err(FmuError::new(format!(
             "{} = {value}: not a finite number; nothing was computed from it",
@@ -91,18 +93,24 @@ fn check_range(v: &Variable, value: f64) -> Result<(), FmuError> {
         )));
     }
     if v.min.is_some_and(|lo| value < lo) || v.max.is_some_and(|hi| value > hi) {
-        return Err(FmuError::new(format!(
+        let message = format!(
             "{} = {value} is outside [{}, {}]",
             v.name,
             v.min.unwrap_or(f64::NEG_INFINITY),
             v.max.unwrap_or(f64::INFINITY)
-        )));
+        );
+        if !warn {
+            return Err(FmuError::new(message));
+        }
+        return Ok(Some(message));
     }
-    Ok(())
+    Ok(None)
 }
 
 /// Set values one by one after checking them all (variable, type, state, value), so a refused
-/// call changes nothing. `as_real` gives the value's range-checked number (None: no range).
+/// call changes nothing. `as_real` gives the value's range-checked number (None: no range). A
+/// value the model takes outside its range (`FmuModel::warns_out_of_range`) is set, logged as
+/// a warning, and the call returns Warning.
 ///
 /// # Safety
 ///
@@ -132,16 +140,23 @@ pub(super) unsafe fn set_values<M: FmuModel, T: Copy + std::fmt::Debug>(
         }
         // SAFETY: the master's arrays of `n` elements, by the caller's contract.
         let (vrs, vals) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
+        let mut warned = false;
         for (&r, &x) in vrs.iter().zip(vals) {
             let var = inst.settable(ty, r)?;
             if let Some(x) = as_real(x) {
-                check_range(var, x)?;
+                let warn = inst.model.warns_out_of_range(r);
+                if let Some(message) = check_range(var, x, warn)? {
+                    inst.log.warning(&format!(
+                        "{message}: taken with a warning (the model's out-of-range policy)"
+                    ));
+                    warned = true;
+                }
             }
         }
         for (&r, &x) in vrs.iter().zip(vals) {
             set(&mut inst.model, r, x)?;
         }
-        Ok(Status::Ok)
+        Ok(if warned { Status::Warning } else { Status::Ok })
     })
 }
 
