@@ -6,7 +6,7 @@
 set -euo pipefail
 
 LIBCOSIMPY_VERSION="0.0.6"
-if ! python3 -c "import libcosimpy" >/dev/null 2>&1; then
+if ! "$LIMBIC_PYTHON" -c "import libcosimpy" >/dev/null 2>&1; then
     echo "limbic setup: installing libcosimpy==$LIBCOSIMPY_VERSION (a third-party FMI master)" >&2
-    python3 -m pip install --quiet --disable-pip-version-check "libcosimpy==$LIBCOSIMPY_VERSION"
+    "$LIMBIC_PYTHON" -m pip install --quiet --disable-pip-version-check "libcosimpy==$LIBCOSIMPY_VERSION"
 fi

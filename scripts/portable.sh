@@ -12,14 +12,16 @@ ZIGLANG_VERSION="0.13.0"
 CARGO_ZIGBUILD_VERSION="0.25.0"
 GLIBC_TARGET="x86_64-unknown-linux-gnu.2.17"
 
-if ! python3 -m ziglang version 2>/dev/null | grep -qx "$ZIGLANG_VERSION"; then
+if ! "$LIMBIC_PYTHON" -m ziglang version 2>/dev/null | grep -qx "$ZIGLANG_VERSION"; then
     echo "limbic setup: installing ziglang==$ZIGLANG_VERSION (links the FMU libraries against glibc 2.17)" >&2
-    python3 -m pip install --quiet --disable-pip-version-check "ziglang==$ZIGLANG_VERSION"
+    "$LIMBIC_PYTHON" -m pip install --quiet --disable-pip-version-check "ziglang==$ZIGLANG_VERSION"
 fi
 if ! cargo-zigbuild --version 2>/dev/null | grep -qx "cargo-zigbuild $CARGO_ZIGBUILD_VERSION"; then
     echo "limbic setup: installing cargo-zigbuild $CARGO_ZIGBUILD_VERSION" >&2
     cargo install --quiet --locked --version "$CARGO_ZIGBUILD_VERSION" cargo-zigbuild
 fi
+# cargo-zigbuild runs zig as `python3 -m ziglang`: the project's interpreter, which has it.
+export CARGO_ZIGBUILD_PYTHON_PATH="$LIMBIC_PYTHON"
 # Each library alone: built on its own, the plant FMU's plants have no Bullet (their `bullet`
 # feature is off), so it needs no libstdc++ either.
 cargo zigbuild --release -p limbic-fmu --target "$GLIBC_TARGET"

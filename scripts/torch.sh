@@ -16,7 +16,7 @@ LIMBIC_TORCH_DIR="${LIMBIC_TORCH_DIR:-$_root/.cache/torch-$TORCH_VERSION}"
 if [ ! -f "$LIMBIC_TORCH_DIR/.limbic-complete" ]; then
     echo "limbic setup: installing libtorch $TORCH_VERSION into $LIMBIC_TORCH_DIR" >&2
     rm -rf "$LIMBIC_TORCH_DIR"
-    python3 -m pip install --quiet --disable-pip-version-check --no-deps --target "$LIMBIC_TORCH_DIR" \
+    "$LIMBIC_PYTHON" -m pip install --quiet --disable-pip-version-check --no-deps --target "$LIMBIC_TORCH_DIR" \
         "torch==$TORCH_VERSION" nvidia-cuda-runtime==13.0.96 nvidia-cuda-cupti==13.0.85
     touch "$LIMBIC_TORCH_DIR/.limbic-complete"
 fi

@@ -433,6 +433,10 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             )
             .map_err(fmu_err)?;
             println!("wrote {}", path.display());
+            println!(
+                "  {}",
+                crate::portability::portability_note(&library).map_err(fmu_err)?
+            );
             // The plant FMU wraps the rapier cart-pole; the Bullet arm runs in the harness.
             if task.plant.get("engine").and_then(|e| e.as_str()) == Some("rapier2d-f64") {
                 let plant_library = if given_library {
@@ -445,6 +449,10 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     crate::fmu_build::build_plant_fmu_for(version, &task, &plant_library, &out)
                         .map_err(fmu_err)?;
                 println!("wrote {}", path.display());
+                println!(
+                    "  {}",
+                    crate::portability::portability_note(&plant_library).map_err(fmu_err)?
+                );
             } else {
                 println!(
                     "no plant FMU for {}: its plant runs in the harness (`limbic run --task {}`)",

@@ -11,6 +11,7 @@ pub mod fmu_build;
 pub mod jobs;
 pub mod master;
 pub mod plot;
+pub mod portability;
 pub use limbic_plants as plant;
 pub use limbic_plants::fmu as plant_fmu;
 pub mod tasks;

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn python(args: &[&str]) -> String {
-    let out = Command::new("python3")
+    let out = common::python3()
         .args(args)
         .output()
         .expect("python3 with fmpy (scripts/setup.sh installs it)");

@@ -9,6 +9,7 @@ mod common;
 use common::small_task;
 use limbic::task::TaskConfig;
 use limbic_harness::fmu_build::{build_controller_fmu, build_plant_fmu, locate_library};
+use limbic_harness::fmu_build::{build_controller_fmu_for, build_plant_fmu_for};
 use limbic_harness::fmu_build::{CONTROLLER_LIBRARY, PLANT_LIBRARY};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -46,7 +47,7 @@ fn run(cmd: &mut Command) -> String {
 }
 
 fn python() -> Command {
-    let ok = Command::new("python3")
+    let ok = common::python3()
         .args(["-c", "import fmpy"])
         .status()
         .is_ok_and(|s| s.success());
@@ -54,7 +55,63 @@ fn python() -> Command {
         ok,
         "python3 with fmpy is needed: scripts/setup.sh installs it"
     );
-    Command::new("python3")
+    common::python3()
+}
+
+/// Every FMU (the cart-pole's controller and plant, the Jaco arm's controller), in both
+/// standards, runs its own DefaultExperiment in fmpy with no inputs (its start values lie inside
+/// the declared ranges: no warning, no error), and sampled at the control instants its outputs
+/// are the same at communication steps of 0.05, 0.025 and 0.01 s (sample and hold).
+#[test]
+fn every_fmu_runs_its_default_experiment_and_the_same_at_every_divisor_of_the_period() {
+    use limbic_fmi::Version;
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hosts_default_experiment");
+    let _ = std::fs::remove_dir_all(&dir);
+    let controller = locate_library(CONTROLLER_LIBRARY).unwrap();
+    let plant = locate_library(PLANT_LIBRARY).unwrap();
+    let cartpole = limbic_harness::tasks::load("cartpole").unwrap();
+    let jaco = limbic_harness::tasks::load("jaco").unwrap();
+    let mut fmus = Vec::new();
+    for (version, tag) in [(Version::Fmi2, "fmi2"), (Version::Fmi3, "fmi3")] {
+        let d = dir.join(tag);
+        for task in [&cartpole, &jaco] {
+            let fmu = build_controller_fmu_for(version, task, &controller, &d, None, None);
+            fmus.push((fmu.unwrap(), "episode_return"));
+        }
+        let fmu = build_plant_fmu_for(version, &cartpole, &plant, &d).unwrap();
+        fmus.push((fmu, "observation.theta_dot"));
+    }
+    let script = r#"
+import sys, numpy as np
+from fmpy import simulate_fmu, read_model_description
+path, signal = sys.argv[1], sys.argv[2]
+messages = []
+def logger(component, instance, status, category, message):
+    messages.append((status, message))
+md = read_model_description(path)
+d = md.defaultExperiment
+r = simulate_fmu(path, logger=logger, debug_logging=False)
+assert abs(r['time'][-1] - float(d.stopTime)) < 1e-9, r['time'][-1]
+bad = [m for m in messages if int(m[0]) > 0]
+assert not bad, bad
+runs = {}
+T = float(d.stepSize)
+for h in (T, T / 2, T / 5):
+    r = simulate_fmu(path, stop_time=1.0, output_interval=h, output=[signal])
+    t = r['time']
+    at = np.isclose(t / T, np.round(t / T), atol=1e-9)
+    runs[h] = r[signal][at]
+    assert len(runs[h]) == 21, (h, len(runs[h]))
+first = runs[T]
+assert np.all(np.isfinite(first)), first
+for h, v in runs.items():
+    assert np.array_equal(v, first), (h, v, first)
+print('default experiment', len(r), 'points; the same at', sorted(runs))
+"#;
+    for (fmu, signal) in &fmus {
+        let out = run(python().args(["-c", script, fmu.to_str().unwrap(), signal]));
+        assert!(out.contains("the same at"), "{}: {out}", fmu.display());
+    }
 }
 
 #[test]

@@ -1,12 +1,14 @@
-//! One bad sensor sample cannot poison what the controller learns (issue 16): a value outside
-//! the task's declared range is refused by the FMU and the instance continues; a value at the
-//! range's edge in the middle of episode 2 is kept out of training, and the seeded run still
-//! learns the swing-up within two episodes of the clean run.
+//! One bad sensor sample cannot poison what the controller learns (issues 16, 24): a value outside
+//! the task's declared range is a warning, decided on clamped and kept out of training (or, under
+//! `input_policy` = refuse, refused) and the instance continues; a value at the range's edge in
+//! the middle of episode 2 is kept out of training, and the seeded run still learns the swing-up
+//! within two episodes of the clean run.
 //!
 //! Measured at the range edges after episode 1 (seed 0): the cart's velocity at 20 m/s lies 12.7
-//! running deviations from its mean, the pole's angular velocity at 50 rad/s 9.0 (both far from
-//! the model's prediction); with `controller.outlier_z` = 10 the first is kept out, the second
-//! stored. A clean run's largest deviation (value and prediction both) is 4.7.
+//! running deviations from its mean, the pole's angular velocity at 50 rad/s (its edge then)
+//! 9.0 (both far from the model's prediction); with `controller.outlier_z` = 10 the first is
+//! kept out, the second stored. A clean run's largest deviation (value and prediction both) is
+//! 4.7.
 
 mod common;
 

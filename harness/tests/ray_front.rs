@@ -5,6 +5,8 @@
 //! values × 2 seeds writes its table. The binary reaches the workers through Ray's runtime
 //! environment (`--ship-binary`).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -74,7 +76,7 @@ impl Drop for Cluster {
 }
 
 fn python(args: &[&str]) -> Command {
-    let mut c = Command::new("python3");
+    let mut c = common::python3();
     c.args(["-m", "limbic_ray"])
         .args(args)
         .env("PYTHONPATH", repo().join("python"))

@@ -4,12 +4,13 @@
 //! override manipulator. The run learns, and its returns are those of the harness's own Jacobi
 //! master (`master::coupling`) with the same seed.
 
+mod common;
+
 use limbic_harness::fmu_build::{build_plant_fmu, locate_library, PLANT_LIBRARY};
 use limbic_harness::master::coupling::{run_coupled, ControllerSetup, Scheme};
 use limbic_harness::master::{archive, cosim};
 use limbic_harness::tasks;
 use std::path::PathBuf;
-use std::process::Command;
 
 #[test]
 fn libcosim_couples_the_fmus_learns_and_agrees_with_our_jacobi_master() {
@@ -24,7 +25,7 @@ fn libcosim_couples_the_fmus_learns_and_agrees_with_our_jacobi_master() {
     let plant = archive::read_unpacked(&dir.join("plant")).unwrap();
     let episodes = 4;
     let script = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../examples/libcosimpy_cosim.py");
-    let out = Command::new("python3")
+    let out = common::python3()
         .arg(&script)
         .args([ctrl_fmu.to_str().unwrap(), plant_fmu.to_str().unwrap()])
         .args([

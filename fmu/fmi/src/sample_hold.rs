@@ -140,8 +140,9 @@ mod tests {
             (true, false),
         ];
         assert_eq!(ticks, expected);
-        // 0.01 in: 0.025 would cross the instant at 0.05.
-        let e = clock.check(0.025, "this model").unwrap_err().message;
+        // 0.01 in: 0.025 still fits, a whole period would cross the instant at 0.05.
+        assert!(clock.check(0.025, "this model").is_ok());
+        let e = clock.check(0.05, "this model").unwrap_err().message;
         assert!(e.contains("cross the control instant"), "{e}");
     }
 

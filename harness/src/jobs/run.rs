@@ -95,6 +95,12 @@ pub struct EpisodeReport {
     /// kept out of training (`controller.input_policy = "warn"`).
     #[serde(default)]
     pub out_of_range: usize,
+    /// The smallest and largest value of each observation over the episode (what the declared
+    /// ranges are derived from).
+    #[serde(default)]
+    pub observation_min: Vec<f64>,
+    #[serde(default)]
+    pub observation_max: Vec<f64>,
 }
 
 /// p10, p50, p90 of `values` (None if empty).
@@ -257,6 +263,22 @@ pub fn run_with_traces(
             rpe_percentiles: deciles(&trace.rpe),
             kept_out: learning.kept_out,
             out_of_range: learning.out_of_range,
+            observation_min: (0..d)
+                .map(|i| {
+                    path.observations
+                        .iter()
+                        .map(|o| o[i])
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .collect(),
+            observation_max: (0..d)
+                .map(|i| {
+                    path.observations
+                        .iter()
+                        .map(|o| o[i])
+                        .fold(f64::NEG_INFINITY, f64::max)
+                })
+                .collect(),
         };
         if !trace.emotion.is_empty() {
             traces.push(trace);

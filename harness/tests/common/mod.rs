@@ -12,6 +12,18 @@ use std::sync::Arc;
 mod core_fixtures;
 pub use core_fixtures::world;
 
+/// The Python interpreter that `scripts/setup.sh` set up: `$LIMBIC_PYTHON`, else the project's
+/// virtual environment `.cache/venv`, else `python3` on PATH.
+pub fn python3() -> std::process::Command {
+    let venv = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.cache/venv/bin/python3");
+    let interpreter = match std::env::var_os("LIMBIC_PYTHON") {
+        Some(p) if !p.is_empty() => PathBuf::from(p),
+        _ if venv.exists() => venv,
+        _ => PathBuf::from("python3"),
+    };
+    std::process::Command::new(interpreter)
+}
+
 /// The core tests' small cart-pole task, solved after 20 upright steps (episodes are 30).
 pub fn small_task() -> TaskConfig {
     let mut t = core_fixtures::small_task();

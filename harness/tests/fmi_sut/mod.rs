@@ -29,6 +29,10 @@ pub struct Sut {
 pub static COVERAGE: std::sync::Mutex<(std::collections::BTreeSet<String>, u64)> =
     std::sync::Mutex::new((std::collections::BTreeSet::new(), 0));
 
+/// θ̇'s declared bound in the cart-pole task (`models/cartpole.json`): the fuzzer's
+/// out-of-range value lies just past it.
+const THETA_DOT_MAX: f64 = 80.0;
+
 pub fn cover(s: S, t: &T, status: c_int) {
     let name = format!("{t:?}");
     let call = name.split([' ', '(', '{']).next().unwrap_or("").to_string();
@@ -140,7 +144,7 @@ impl Sut {
                     let x: Vec<f64> = (0..5)
                         .map(|i| {
                             if i == 2 {
-                                value.real(0.5, 50.0)
+                                value.real(0.5, THETA_DOT_MAX)
                             } else {
                                 HANGING[i]
                             }
