@@ -159,6 +159,18 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[i]
 }
 
+/// Each component's smallest and largest value over `rows`.
+fn extremes(rows: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
+    let d = rows.first().map_or(0, Vec::len);
+    let (mut lo, mut hi) = (vec![f64::INFINITY; d], vec![f64::NEG_INFINITY; d]);
+    for row in rows {
+        for (i, &v) in row.iter().enumerate() {
+            (lo[i], hi[i]) = (lo[i].min(v), hi[i].max(v));
+        }
+    }
+    (lo, hi)
+}
+
 pub fn run(plant: &mut dyn Plant, options: &RunOptions, out: &Path) -> Result<RunReport, JobError> {
     Ok(run_with_traces(plant, options, out)?.0)
 }
@@ -236,6 +248,7 @@ pub fn run_with_traces(
         let learning = controller.end_episode(&obs, index as u32)?;
         let total = learning.total_reward;
         times.sort_by(f64::total_cmp);
+        let (observation_min, observation_max) = extremes(&path.observations);
         let report = EpisodeReport {
             index,
             total_reward: total,
@@ -263,22 +276,8 @@ pub fn run_with_traces(
             rpe_percentiles: deciles(&trace.rpe),
             kept_out: learning.kept_out,
             out_of_range: learning.out_of_range,
-            observation_min: (0..d)
-                .map(|i| {
-                    path.observations
-                        .iter()
-                        .map(|o| o[i])
-                        .fold(f64::INFINITY, f64::min)
-                })
-                .collect(),
-            observation_max: (0..d)
-                .map(|i| {
-                    path.observations
-                        .iter()
-                        .map(|o| o[i])
-                        .fold(f64::NEG_INFINITY, f64::max)
-                })
-                .collect(),
+            observation_min,
+            observation_max,
         };
         if !trace.emotion.is_empty() {
             traces.push(trace);
