@@ -1,6 +1,7 @@
 //! The controller FMU's state as bytes: parameters, inputs, outputs, the pending transition, the
-//! time since the last control instant and the whole agent ([`Snapshot`]), sealed with a magic, a version and a CRC-32, and tagged with
-//! the GUID so that a state only restores into an FMU of the same task.
+//! time since the last control instant and the whole agent ([`Snapshot`]), sealed with a magic,
+//! a version and a CRC-32, and tagged with the GUID so that a state only restores into an FMU of
+//! the same task.
 
 use super::{build_agent, ControllerFmu, Outputs, Parameters};
 use limbic::agent::Agent;
