@@ -33,14 +33,11 @@ impl Agent {
     pub(super) fn admit(&self, x: &[f64]) -> Result<bool, DataError> {
         check_len("observation", x, self.task.state_dim())?;
         check_finite("observation", x)?;
-        let inside = x
-            .iter()
-            .zip(self.obs_lower.iter().zip(&self.obs_upper))
-            .all(|(v, (lo, hi))| (lo..=hi).contains(&v));
-        if !inside && self.config.input_policy == InputPolicy::Refuse {
-            check_range("observation", x, (&self.obs_lower, &self.obs_upper))?;
+        match check_range("observation", x, (&self.obs_lower, &self.obs_upper)) {
+            Ok(()) => Ok(true),
+            Err(e) if self.config.input_policy == InputPolicy::Refuse => Err(e),
+            Err(_) => Ok(false),
         }
-        Ok(inside)
     }
 
     /// Clamp `x` into the declared ranges, into `out` (same length).

@@ -6,12 +6,13 @@
 //! h = T/n that starts at a control instant samples the `action.*` and `reset` inputs, the step
 //! that ends the period integrates the whole period with the sampled action (or draws the next
 //! episode) and outputs the new observation, and the outputs hold in between — so the
-//! trajectory is the same for every n, and at h = T each step applies the action for one period. Initialisation draws the first
-//! episode's state from the task's initial-state distribution (episode k from the k-th seed of a
-//! generator seeded by `seed`, as `limbic run` draws them): the observation outputs are
-//! `calculated`. A step with `reset` set starts the next episode instead of integrating; a reset
-//! before the first integration step keeps the state drawn at initialisation, so that masters
-//! that pulse `reset` at the start and masters that do not see the same episodes.
+//! trajectory is the same for every n, and at h = T each step applies the action for one period.
+//! Initialisation draws the first episode's state from the task's initial-state distribution
+//! (episode k from the k-th seed of a generator seeded by `seed`, as `limbic run` draws them):
+//! the observation outputs are `calculated`. A period with `reset` set starts the next episode
+//! instead of integrating; a reset before the first integration keeps the state drawn at
+//! initialisation, so that masters that pulse `reset` at the start and masters that do not see
+//! the same episodes.
 
 use crate::{CartPole, Plant};
 use limbic::task::TaskConfig;
