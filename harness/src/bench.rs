@@ -209,6 +209,17 @@ fn planning_rows(
     rows.push(row32("planning mean + Jacobian, 1 point (f32)", t, jac));
 }
 
+/// The f64 and f32 matrix-product rates (GFLOP/s) that `run` measured first.
+pub fn matmul_rates(rows: &[BenchRow]) -> (f64, f64) {
+    let rate = |f32: bool| {
+        rows.iter()
+            .find(|r| r.f32 == f32)
+            .map(|r| r.gflops)
+            .unwrap_or(f64::NAN)
+    };
+    (rate(false), rate(true))
+}
+
 pub fn print_table(rows: &[BenchRow]) {
     let reference = |f32: bool| {
         rows.iter()

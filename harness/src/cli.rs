@@ -173,6 +173,12 @@ pub enum Command {
         /// Episodes the agent learns from before the decision timing (0 skips it).
         #[arg(long, default_value_t = 3)]
         learn_episodes: usize,
+        /// Time one episode-end learning of these tasks (empty: none).
+        #[arg(long, value_delimiter = ',', default_value = "cartpole,jaco")]
+        learning_tasks: Vec<String>,
+        /// Episodes of random actions whose buffer the learning rows train on.
+        #[arg(long, default_value_t = 20)]
+        learning_episodes: usize,
     },
     /// Drive the controller FMU through its FMI functions for many steps against the plant and
     /// print resident memory, the FMU state's size and decision times (nothing may creep up).
@@ -563,10 +569,27 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             quick,
             horizons,
             learn_episodes,
+            learning_tasks,
+            learning_episodes,
         } => {
             let task = tasks::load_with(&task, &set)?;
-            crate::bench::print_table(&crate::bench::run(&task, quick));
+            let rows = crate::bench::run(&task, quick);
+            crate::bench::print_table(&rows);
             println!();
+            let matmul = crate::bench::matmul_rates(&rows);
+            for name in &learning_tasks {
+                let learning_task = if *name == task.name {
+                    task.clone()
+                } else {
+                    tasks::load_with(name, &[])?
+                };
+                let mut plant = plant_for(learning_task)?;
+                crate::bench_learning::print(
+                    &crate::bench_learning::learning(plant.as_mut(), learning_episodes)?,
+                    matmul,
+                );
+                println!();
+            }
             crate::bench_fmi::print(&crate::bench_fmi::run(&task, quick)?);
             let mut plant = plant_for(task.clone())?;
             println!();

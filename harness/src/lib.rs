@@ -5,6 +5,7 @@
 pub mod bench;
 pub mod bench_decisions;
 pub mod bench_fmi;
+pub mod bench_learning;
 pub mod cli;
 pub mod episode;
 pub mod fmu_build;

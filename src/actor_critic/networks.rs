@@ -1,6 +1,6 @@
 use super::ActorCriticConfig;
 use crate::dynamics::{Normalizer, ReplayBuffer};
-use crate::nn::{AdamConfig, Mlp, MlpSpec, MlpWorkspace, NativeNetwork, Network};
+use crate::nn::{AdamConfig, Mlp, MlpSpec, MlpWorkspace, NativeNetwork, Network, Precision};
 use crate::persist::Snapshot;
 use crate::rng::Rng;
 use serde::Serialize;
@@ -106,6 +106,11 @@ impl ActorCritic {
     /// half-width (its input is [(x − m)/s, (u − centre)/half]); for cross-checks.
     pub fn critic_parts(&self) -> (&NativeNetwork, &Normalizer, &[f64], &[f64]) {
         (&self.critic, &self.state_norm, &self.centre, &self.half)
+    }
+
+    /// The actor's layer sizes and activation.
+    pub fn actor_spec(&self) -> &MlpSpec {
+        self.actor.spec()
     }
 
     pub fn guide_variance(&self) -> f64 {
@@ -284,9 +289,29 @@ impl ActorCritic {
     /// `config.updates_per_episode` steps of eq (10) for the critic and eq (9) for the actor on
     /// minibatches drawn from `data`, each followed by the target critic's Polyak update.
     pub fn train(&mut self, data: &ReplayBuffer, rng: &mut Rng) -> TrainStats {
+        self.train_in(Precision::F64, data, rng)
+    }
+
+    /// [`ActorCritic::train`] with the critic's and actor's passes in `precision` (f32: on the
+    /// deterministic kernel with f64 master weights, [`crate::nn::train32`]).
+    pub fn train_in(
+        &mut self,
+        precision: Precision,
+        data: &ReplayBuffer,
+        rng: &mut Rng,
+    ) -> TrainStats {
         self.touch();
         let (parts, critic, actor) = self.split();
-        train_loop(parts, critic, actor, data, rng)
+        match precision {
+            Precision::F64 => train_loop(parts, critic, actor, data, rng),
+            Precision::F32 => train_loop(
+                parts,
+                &mut critic.f32_trainer(),
+                &mut actor.f32_trainer(),
+                data,
+                rng,
+            ),
+        }
     }
 
     /// [`ActorCritic::train`] with the critic's and actor's arithmetic done by `critic` and

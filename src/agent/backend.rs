@@ -5,6 +5,7 @@
 use crate::actor_critic::{ActorCritic, TrainStats};
 use crate::dynamics::{Ensemble, ReplayBuffer, TrainingSummary};
 use crate::error::DataError;
+use crate::nn::Precision;
 use crate::rng::Rng;
 
 pub trait TrainingBackend {
@@ -25,9 +26,11 @@ pub trait TrainingBackend {
     ) -> TrainStats;
 }
 
-/// The native networks themselves.
+/// The native networks themselves, in `precision`.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct NativeTraining;
+pub struct NativeTraining {
+    pub precision: Precision,
+}
 
 impl TrainingBackend for NativeTraining {
     fn train_ensemble(
@@ -36,7 +39,7 @@ impl TrainingBackend for NativeTraining {
         data: &ReplayBuffer,
         rng: &mut Rng,
     ) -> Result<TrainingSummary, DataError> {
-        ensemble.train(data, rng, &mut |_| {})
+        ensemble.train_in(self.precision, data, rng, &mut |_| {})
     }
 
     fn train_actor_critic(
@@ -45,6 +48,6 @@ impl TrainingBackend for NativeTraining {
         data: &ReplayBuffer,
         rng: &mut Rng,
     ) -> TrainStats {
-        actor_critic.train(data, rng)
+        actor_critic.train_in(self.precision, data, rng)
     }
 }

@@ -88,6 +88,11 @@ pub struct ControllerConfig {
     /// The planner's model arithmetic (default f32).
     #[serde(default)]
     pub planning_precision: Precision,
+    /// The learning's arithmetic: f64 (the default until the learning curves on f32 are shown
+    /// to be as good) or f32 on the deterministic kernel with f64 master weights
+    /// ([`crate::nn::train32`], about twice as fast).
+    #[serde(default = "f64_training")]
+    pub training_precision: Precision,
     /// Wall-clock budget of one decision in µs (null: none). Makes the planner anytime and caps
     /// the emotion's horizon by what fits; decisions then depend on the machine's speed.
     #[serde(default)]
@@ -111,6 +116,10 @@ pub struct ControllerConfig {
     pub ilqr: IlqrConfig,
     pub actor_critic: ActorCriticConfig,
     pub emotion: EmotionConfig,
+}
+
+fn f64_training() -> Precision {
+    Precision::F64
 }
 
 fn default_outlier_z() -> Option<f64> {

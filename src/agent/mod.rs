@@ -408,10 +408,22 @@ impl Agent {
         self.episode_return
     }
 
+    /// Epochs of the next fit: about `model_steps_per_episode` gradient steps on the buffer as
+    /// it is, at most `model_max_epochs`.
+    pub fn model_epochs(&self) -> usize {
+        let cfg = &self.task.dynamics.training;
+        let n_train = (self.replay.len() as f64 * (1.0 - cfg.holdout_fraction)).max(1.0);
+        let batches_per_epoch = (n_train / cfg.batch_size as f64).ceil().max(1.0);
+        ((self.config.model_steps_per_episode as f64 / batches_per_epoch).ceil() as usize)
+            .clamp(1, self.config.model_max_epochs)
+    }
+
     /// Learning at the end of an episode: the ensemble (about `model_steps_per_episode`
     /// gradient steps), then critic and actor (`actor_critic.updates_per_episode`).
     pub fn end_episode(&mut self) -> Result<EpisodeLearning, AgentError> {
-        self.end_episode_with(&mut NativeTraining)
+        self.end_episode_with(&mut NativeTraining {
+            precision: self.config.training_precision,
+        })
     }
 
     /// [`Agent::end_episode`] with the networks trained by `backend`.
@@ -430,13 +442,7 @@ impl Agent {
         if self.replay.len() < 2 {
             return Ok(out);
         }
-        let cfg = &self.task.dynamics.training;
-        let n_train = (self.replay.len() as f64 * (1.0 - cfg.holdout_fraction)).max(1.0);
-        let batches_per_epoch = (n_train / cfg.batch_size as f64).ceil().max(1.0);
-        let epochs = ((self.config.model_steps_per_episode as f64 / batches_per_epoch).ceil()
-            as usize)
-            .clamp(1, self.config.model_max_epochs);
-        self.ensemble.set_epochs(epochs);
+        self.ensemble.set_epochs(self.model_epochs());
         let summary = backend.train_ensemble(&mut self.ensemble, &self.replay, &mut self.rng)?;
         out.model_epochs = summary.epochs;
         // Build the planner's copy now rather than in the next episode's first decision.

@@ -12,7 +12,7 @@ use super::normalizer::Normalizer;
 use super::replay::ReplayBuffer;
 use super::Sampling;
 use crate::error::{check_finite, DataError};
-use crate::nn::Network;
+use crate::nn::{Network, Precision, Trainer32};
 use crate::rng::Rng;
 use serde::Serialize;
 
@@ -88,11 +88,33 @@ impl Ensemble {
         rng: &mut Rng,
         progress: &mut dyn FnMut(&EpochStats),
     ) -> Result<TrainingSummary, DataError> {
+        self.train_in(Precision::F64, data, rng, progress)
+    }
+
+    /// [`Ensemble::train`] with the members' passes in `precision`: f64 through faer, or f32
+    /// on the deterministic kernel with f64 master weights ([`crate::nn::train32`]).
+    pub fn train_in(
+        &mut self,
+        precision: Precision,
+        data: &ReplayBuffer,
+        rng: &mut Rng,
+        progress: &mut dyn FnMut(&EpochStats),
+    ) -> Result<TrainingSummary, DataError> {
         let mut members = std::mem::take(&mut self.members);
-        let mut nets: Vec<&mut dyn Network> =
-            members.iter_mut().map(|m| m as &mut dyn Network).collect();
-        let summary = self.train_on(&mut nets, data, rng, progress);
-        drop(nets);
+        let summary = match precision {
+            Precision::F64 => {
+                let mut nets: Vec<&mut dyn Network> =
+                    members.iter_mut().map(|m| m as &mut dyn Network).collect();
+                self.train_on(&mut nets, data, rng, progress)
+            }
+            Precision::F32 => {
+                let mut trainers: Vec<Trainer32<'_>> =
+                    members.iter_mut().map(|m| m.f32_trainer()).collect();
+                let mut nets: Vec<&mut dyn Network> =
+                    trainers.iter_mut().map(|m| m as &mut dyn Network).collect();
+                self.train_on(&mut nets, data, rng, progress)
+            }
+        };
         self.members = members;
         summary
     }

@@ -112,7 +112,7 @@ enum Op<'a> {
 fn dispatch(act: Activation, z: &[f32], a: &mut [f32], op: Op) {
     assert_eq!(z.len(), a.len(), "activation buffers");
     #[cfg(target_arch = "x86_64")]
-    {
+    if super::kernel::vector_paths() {
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU supports AVX-512F, checked just above.
             return unsafe { map_avx512(act, z, a, op) };

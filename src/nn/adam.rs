@@ -89,13 +89,36 @@ impl Adam {
             bc2,
             decay,
         } = c.step_scalars(self.step);
-        for i in 0..params.len() {
-            let g = grad[i];
-            self.m[i] = c.beta1 * self.m[i] + (1.0 - c.beta1) * g;
-            self.v[i] = c.beta2 * self.v[i] + (1.0 - c.beta2) * g * g;
-            let denom = (self.v[i] / bc2).sqrt() + c.eps;
-            params[i] = params[i] * decay - step_size * self.m[i] / denom;
+        let scalars = (c.beta1, c.beta2, c.eps, step_size, bc2, decay);
+        let (m, v) = (&mut self.m, &mut self.v);
+        #[cfg(target_arch = "x86_64")]
+        if super::kernel::vector_paths() && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { update_avx2(params, grad, m, v, scalars) };
         }
+        update_elements(params, grad, m, v, scalars)
+    }
+}
+
+type Scalars = (f64, f64, f64, f64, f64, f64);
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn update_avx2(p: &mut [f64], g: &[f64], m: &mut [f64], v: &mut [f64], s: Scalars) {
+    update_elements(p, g, m, v, s)
+}
+
+/// One Adam step per element. Iterators rather than indices so that the loop vectorises; each
+/// element sees the same IEEE operations in any vector width (no fused multiply-add), so every
+/// path gives the same bits.
+#[inline(always)]
+fn update_elements(p: &mut [f64], g: &[f64], m: &mut [f64], v: &mut [f64], s: Scalars) {
+    let (b1, b2, eps, step_size, bc2, decay) = s;
+    for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
+        *m = b1 * *m + (1.0 - b1) * g;
+        *v = b2 * *v + (1.0 - b2) * g * g;
+        let denom = (*v / bc2).sqrt() + eps;
+        *p = *p * decay - step_size * *m / denom;
     }
 }
 

@@ -15,6 +15,23 @@
 //! Blocking: RB rows (one or two vector registers) × CB columns of accumulators stay in
 //! registers while W's column k is loaded once and multiplied by CB broadcast inputs.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
+static PORTABLE_ONLY: AtomicBool = AtomicBool::new(false);
+
+/// Make the kernel, the f32 activations and Adam take their portable code paths, process-wide:
+/// how a test shows that the vector paths give the same bits (they are chosen per call, so
+/// this takes effect at once).
+pub fn use_portable_code(on: bool) {
+    PORTABLE_ONLY.store(on, Ordering::Relaxed);
+}
+
+/// Whether the vector paths may be used (they are unless [`use_portable_code`] says not).
+#[inline]
+pub fn vector_paths() -> bool {
+    !PORTABLE_ONLY.load(Ordering::Relaxed)
+}
+
 /// A column-major matrix inside a slice: element (i, j) at `data[i + j * ld]`.
 #[derive(Debug, Clone, Copy)]
 pub struct View<'a> {
@@ -57,7 +74,7 @@ pub fn gemm_acc(out: &mut [f32], ldo: usize, w: View, x: View) {
         return;
     }
     #[cfg(target_arch = "x86_64")]
-    {
+    if vector_paths() {
         if std::arch::is_x86_feature_detected!("avx512f") {
             // SAFETY: the CPU supports AVX-512F (checked above); bounds were checked above.
             return unsafe { gemm_avx512(out, ldo, w, x) };

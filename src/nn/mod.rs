@@ -12,6 +12,7 @@ pub mod mlp;
 pub mod mlp32;
 pub mod network;
 mod precision;
+pub mod train32;
 
 pub use activation::Activation;
 pub use adam::{Adam, AdamConfig};
@@ -19,3 +20,4 @@ pub use mlp::{Mlp, MlpSpec, MlpWorkspace};
 pub use mlp32::Mlp32;
 pub use network::{NativeNetwork, Network};
 pub use precision::Precision;
+pub use train32::Trainer32;

@@ -4,6 +4,7 @@
 
 use super::adam::{Adam, AdamConfig};
 use super::mlp::{Mlp, MlpSpec, MlpWorkspace};
+use super::train32::Workspace32;
 use crate::rng::Rng;
 
 pub trait Network {
@@ -52,6 +53,8 @@ pub struct NativeNetwork {
     ws: MlpWorkspace,
     grad: Vec<f64>,
     d_out: Vec<f64>,
+    /// The f32 copy and buffers of [`super::train32::Trainer32`] (not part of the saved state).
+    ws32: Workspace32,
 }
 
 impl NativeNetwork {
@@ -67,6 +70,7 @@ impl NativeNetwork {
             adam: Adam::new(adam, n),
             grad: vec![0.0; n],
             d_out: Vec::new(),
+            ws32: Workspace32::default(),
             ws,
             mlp,
         }
@@ -74,6 +78,20 @@ impl NativeNetwork {
 
     pub fn workspace(&mut self) -> &mut MlpWorkspace {
         &mut self.ws
+    }
+
+    pub(super) fn f32_workspace(&mut self) -> &mut Workspace32 {
+        &mut self.ws32
+    }
+
+    /// The shape and parameters beside the f32 buffers (disjoint borrows).
+    pub(super) fn f32_parts(&mut self) -> (&MlpSpec, &[f64], &mut Workspace32) {
+        (self.mlp.spec(), self.mlp.params(), &mut self.ws32)
+    }
+
+    /// This network trained in f32 ([`super::train32`]) while the borrow lasts.
+    pub fn f32_trainer(&mut self) -> super::train32::Trainer32<'_> {
+        super::train32::Trainer32::new(self)
     }
 }
 

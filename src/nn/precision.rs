@@ -1,4 +1,5 @@
-//! The arithmetic the planner evaluates its networks in. Training is always f64.
+//! The arithmetic the planner evaluates its networks in (`controller.planning_precision`),
+//! and the one learning trains them in (`controller.training_precision`).
 
 use serde::{Deserialize, Serialize};
 

@@ -91,7 +91,15 @@ pub struct InProcess {
 
 impl InProcess {
     pub fn new(task: &TaskConfig, method: Method, seed: u64) -> Result<Self, JobError> {
-        Self::with_trainer(task, method, seed, Box::new(NativeTraining), false)
+        Self::with_trainer(
+            task,
+            method,
+            seed,
+            Box::new(NativeTraining {
+                precision: task.controller.training_precision,
+            }),
+            false,
+        )
     }
 
     pub fn with_trainer(

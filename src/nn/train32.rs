@@ -1,0 +1,404 @@
+//! Training in f32 on the planner's deterministic kernel, with f64 master weights.
+//!
+//! Learning used to cost seconds per episode because every product of the forward and backward
+//! passes ran in f64 through a general GEMM. Here the three products of a layer — the forward
+//! z = W a + b, the backward δ_in = Wᵀ δ and the weight gradient ∂W = δ aᵀ — all run through
+//! [`super::kernel::gemm_acc`], whose result per element is one fused multiply-add per inner
+//! index in ascending order, so the gradients have the same bits on AVX-512, AVX2 and portable
+//! code. The transposes the kernel needs (Wᵀ, and aᵀ for ∂W) are copies kept beside the weights.
+//!
+//! Mixed precision: the parameters and Adam's moments stay the f64 ones of the
+//! [`NativeNetwork`] (what the planner copies from, what a checkpoint saves); each step rounds
+//! the fresh parameters to f32 for the next pass. The loss and its gradient with respect to the
+//! outputs stay f64 in the caller.
+//!
+//! [`Trainer32`] borrows a network for one training call and implements [`Network`], so the
+//! training loops of the ensemble (eq 1) and of the actor-critic (eqs 9–10) run unchanged on it.
+
+use super::activation32::apply_with_first;
+use super::kernel::{gemm_acc, View};
+use super::mlp::MlpSpec;
+use super::network::{NativeNetwork, Network};
+use super::Activation;
+
+/// The f32 buffers of one network shape; grows to the largest batch, then allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct Workspace32 {
+    activation: Option<Activation>,
+    layers: Vec<Layer32>,
+    input: Vec<f32>,
+    /// Pre-activations (the last one is the output), activations and σ'(z) per layer.
+    z: Vec<Vec<f32>>,
+    a: Vec<Vec<f32>>,
+    d1: Vec<Vec<f32>>,
+    /// A layer's input transposed (batch × n_in) for the weight gradient.
+    transposed: Vec<f32>,
+    delta: [Vec<f32>; 2],
+    grad32: Vec<f32>,
+    grad: Vec<f64>,
+    out: Vec<f64>,
+    d_out: Vec<f64>,
+    batch: usize,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Layer32 {
+    /// Offsets of W (n_out × n_in, column-major) and b in the parameter vector.
+    w_at: usize,
+    b_at: usize,
+    n_in: usize,
+    n_out: usize,
+    w: Vec<f32>,
+    wt: Vec<f32>,
+    b: Vec<f32>,
+}
+
+impl Workspace32 {
+    /// Round `params` (laid out as [`super::Mlp::params`] for `spec`) into the f32 weights.
+    pub fn load(&mut self, spec: &MlpSpec, params: &[f64]) {
+        let n_layers = spec.sizes.len() - 1;
+        self.activation = Some(spec.activation);
+        if self.layers.len() != n_layers {
+            self.layers = vec![Layer32::default(); n_layers];
+            self.z = vec![Vec::new(); n_layers];
+            self.a = vec![Vec::new(); n_layers];
+            self.d1 = vec![Vec::new(); n_layers];
+            self.batch = 0;
+        }
+        let mut off = 0;
+        for (layer, w) in self.layers.iter_mut().zip(spec.sizes.windows(2)) {
+            let (n_in, n_out) = (w[0], w[1]);
+            if (layer.n_in, layer.n_out) != (n_in, n_out) {
+                self.batch = 0;
+            }
+            layer.w_at = off;
+            layer.b_at = off + n_in * n_out;
+            layer.n_in = n_in;
+            layer.n_out = n_out;
+            off = layer.b_at + n_out;
+            layer.w.clear();
+            layer
+                .w
+                .extend(params[layer.w_at..layer.b_at].iter().map(|&v| v as f32));
+            layer.wt.resize(n_in * n_out, 0.0);
+            transpose(&layer.w, n_out, n_in, &mut layer.wt);
+            layer.b.clear();
+            layer
+                .b
+                .extend(params[layer.b_at..off].iter().map(|&v| v as f32));
+        }
+        assert_eq!(off, params.len(), "parameters of another shape");
+        self.grad32.resize(off, 0.0);
+        self.grad.resize(off, 0.0);
+    }
+
+    fn reserve(&mut self, batch: usize) {
+        if batch <= self.batch {
+            return;
+        }
+        let widest = self
+            .layers
+            .iter()
+            .map(|l| l.n_in.max(l.n_out))
+            .max()
+            .unwrap_or(0);
+        for (l, layer) in self.layers.iter().enumerate() {
+            self.z[l].resize(layer.n_out * batch, 0.0);
+            self.a[l].resize(layer.n_out * batch, 0.0);
+            self.d1[l].resize(layer.n_out * batch, 0.0);
+        }
+        self.input.resize(self.layers[0].n_in * batch, 0.0);
+        self.transposed.resize(widest * batch, 0.0);
+        for d in &mut self.delta {
+            d.resize(widest * batch, 0.0);
+        }
+        self.batch = batch;
+    }
+
+    fn n_outputs(&self) -> usize {
+        self.layers.last().map_or(0, |l| l.n_out)
+    }
+
+    /// The forward pass of `batch` inputs; the outputs (f32) stay in the last `z`.
+    fn forward(&mut self, x: &[f64], batch: usize) {
+        let act = self
+            .activation
+            .expect("Workspace32 used before it was loaded");
+        assert_eq!(x.len(), self.layers[0].n_in * batch, "input batch size");
+        self.reserve(batch);
+        for (dst, &v) in self.input.iter_mut().zip(x) {
+            *dst = v as f32;
+        }
+        let last = self.layers.len() - 1;
+        for l in 0..=last {
+            let layer = &self.layers[l];
+            let (n_in, n_out) = (layer.n_in, layer.n_out);
+            let z = &mut self.z[l][..n_out * batch];
+            for col in z.chunks_exact_mut(n_out) {
+                col.copy_from_slice(&layer.b);
+            }
+            let input: &[f32] = if l == 0 {
+                &self.input[..n_in * batch]
+            } else {
+                &self.a[l - 1][..n_in * batch]
+            };
+            gemm_acc(
+                z,
+                n_out,
+                View::dense(&layer.w, n_out, n_in),
+                View::dense(input, n_in, batch),
+            );
+            if l < last {
+                apply_with_first(
+                    act,
+                    &self.z[l][..n_out * batch],
+                    &mut self.a[l][..n_out * batch],
+                    &mut self.d1[l][..n_out * batch],
+                );
+            }
+        }
+    }
+
+    /// The reverse pass after [`Workspace32::forward`], from ∂L/∂outputs in `delta[0]`.
+    /// With `weights` it writes ∂L/∂params into `grad32`; with `to_input` it leaves ∂L/∂x
+    /// (n_in × batch) in `delta[0]`.
+    fn backward(&mut self, batch: usize, weights: bool, to_input: bool) {
+        let last = self.layers.len() - 1;
+        if weights {
+            self.grad32.fill(0.0);
+        }
+        for l in (0..=last).rev() {
+            let layer = &self.layers[l];
+            let (n_in, n_out) = (layer.n_in, layer.n_out);
+            let [cur, next] = &mut self.delta;
+            if weights {
+                let input: &[f32] = if l == 0 {
+                    &self.input[..n_in * batch]
+                } else {
+                    &self.a[l - 1][..n_in * batch]
+                };
+                let t = &mut self.transposed[..n_in * batch];
+                transpose(input, n_in, batch, t);
+                // ∂W = δ · aᵀ: (n_out × batch) · (batch × n_in), summed over the batch in order.
+                gemm_acc(
+                    &mut self.grad32[layer.w_at..layer.b_at],
+                    n_out,
+                    View::dense(&cur[..n_out * batch], n_out, batch),
+                    View::dense(t, batch, n_in),
+                );
+                let gb = &mut self.grad32[layer.b_at..layer.b_at + n_out];
+                for col in cur[..n_out * batch].chunks_exact(n_out) {
+                    gb.iter_mut().zip(col).for_each(|(g, &d)| *g += d);
+                }
+            }
+            if l == 0 && !to_input {
+                break;
+            }
+            // δ_in = Wᵀ δ, then ⊙ σ'(z) of the layer below.
+            let dn = &mut next[..n_in * batch];
+            dn.fill(0.0);
+            gemm_acc(
+                dn,
+                n_in,
+                View::dense(&layer.wt, n_in, n_out),
+                View::dense(&cur[..n_out * batch], n_out, batch),
+            );
+            if l > 0 {
+                dn.iter_mut()
+                    .zip(&self.d1[l - 1][..n_in * batch])
+                    .for_each(|(d, &s)| *d *= s);
+            }
+            std::mem::swap(cur, next);
+        }
+    }
+}
+
+/// `dst` (cols × rows, column-major) = `src` (rows × cols, column-major)ᵀ, in tiles that stay
+/// in cache.
+fn transpose(src: &[f32], rows: usize, cols: usize, dst: &mut [f32]) {
+    const TILE: usize = 16;
+    for j0 in (0..cols).step_by(TILE) {
+        for i0 in (0..rows).step_by(TILE) {
+            for j in j0..(j0 + TILE).min(cols) {
+                for i in i0..(i0 + TILE).min(rows) {
+                    dst[i * cols + j] = src[j * rows + i];
+                }
+            }
+        }
+    }
+}
+
+/// A [`NativeNetwork`] trained in f32 for the length of one borrow.
+pub struct Trainer32<'a> {
+    net: &'a mut NativeNetwork,
+}
+
+impl<'a> Trainer32<'a> {
+    pub fn new(net: &'a mut NativeNetwork) -> Self {
+        let (spec, params, ws) = net.f32_parts();
+        ws.load(spec, params);
+        Trainer32 { net }
+    }
+}
+
+impl Network for Trainer32<'_> {
+    fn spec(&self) -> &MlpSpec {
+        self.net.spec()
+    }
+
+    /// The f32 forward pass, widened to f64.
+    fn forward(&mut self, x: &[f64], batch: usize, y: &mut [f64]) {
+        let ws = self.net.f32_workspace();
+        ws.forward(x, batch);
+        let n_out = ws.n_outputs();
+        let last = ws.layers.len() - 1;
+        for (dst, &v) in y.iter_mut().zip(&ws.z[last][..n_out * batch]) {
+            *dst = v as f64;
+        }
+    }
+
+    fn train_step(
+        &mut self,
+        x: &[f64],
+        batch: usize,
+        loss: &mut dyn FnMut(&[f64], &mut [f64]) -> f64,
+    ) -> f64 {
+        let ws = self.net.f32_workspace();
+        ws.forward(x, batch);
+        let n = ws.n_outputs() * batch;
+        let last = ws.layers.len() - 1;
+        ws.out.clear();
+        ws.out.extend(ws.z[last][..n].iter().map(|&v| v as f64));
+        ws.d_out.resize(n, 0.0);
+        let value = loss(&ws.out, &mut ws.d_out[..n]);
+        for (d, &g) in ws.delta[0].iter_mut().zip(&ws.d_out[..n]) {
+            *d = g as f32;
+        }
+        ws.backward(batch, true, false);
+        for (g, &v) in ws.grad.iter_mut().zip(&ws.grad32) {
+            *g = v as f64;
+        }
+        let grad = std::mem::take(&mut ws.grad);
+        self.net.adam.update(self.net.mlp.params_mut(), &grad);
+        let (spec, params, ws) = self.net.f32_parts();
+        ws.grad = grad;
+        ws.load(spec, params);
+        value
+    }
+
+    /// Reverse mode, one pass per output (the critic has one): the layout of
+    /// [`super::Mlp::input_jacobian`].
+    fn input_jacobian(&mut self, x: &[f64], batch: usize, y: &mut [f64], jac: &mut [f64]) {
+        let ws = self.net.f32_workspace();
+        ws.forward(x, batch);
+        let (n_in, n_out) = (ws.layers[0].n_in, ws.n_outputs());
+        let last = ws.layers.len() - 1;
+        for (dst, &v) in y.iter_mut().zip(&ws.z[last][..n_out * batch]) {
+            *dst = v as f64;
+        }
+        for o in 0..n_out {
+            let d = &mut ws.delta[0][..n_out * batch];
+            d.fill(0.0);
+            d.iter_mut().skip(o).step_by(n_out).for_each(|v| *v = 1.0);
+            ws.backward(batch, false, true);
+            for s in 0..batch {
+                for j in 0..n_in {
+                    jac[s * n_out * n_in + j * n_out + o] = ws.delta[0][s * n_in + j] as f64;
+                }
+            }
+        }
+    }
+
+    fn input_gradient_hessian(&mut self, x: &[f64], grad: &mut [f64], hess: &mut [f64]) -> f64 {
+        self.net.input_gradient_hessian(x, grad, hess)
+    }
+
+    fn parameters(&self) -> &[f64] {
+        self.net.parameters()
+    }
+
+    fn set_parameters(&mut self, params: &[f64]) {
+        self.net.set_parameters(params);
+        let (spec, params, ws) = self.net.f32_parts();
+        ws.load(spec, params);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::nn::{AdamConfig, Mlp};
+    use crate::rng::Rng;
+
+    fn network(sizes: Vec<usize>) -> NativeNetwork {
+        let mut rng = Rng::seed_from_u64(4);
+        let spec = MlpSpec::new(sizes, Activation::Silu);
+        NativeNetwork::from_mlp(
+            Mlp::new(spec, &mut rng),
+            AdamConfig::with_learning_rate(1e-3),
+        )
+    }
+
+    #[test]
+    fn gradients_match_the_f64_backward_pass() {
+        let mut net = network(vec![6, 37, 29, 4]);
+        let batch = 19;
+        let mut rng = Rng::seed_from_u64(9);
+        let x: Vec<f64> = (0..6 * batch).map(|_| rng.normal()).collect();
+        let d_out: Vec<f64> = (0..4 * batch).map(|_| rng.normal()).collect();
+        let mut ws = net.mlp.workspace();
+        net.mlp.forward(&mut ws, &x, batch);
+        let mut reference = vec![0.0; net.mlp.params().len()];
+        net.mlp.backward(&mut ws, &x, batch, &d_out, &mut reference);
+        let (spec, params, w32) = net.f32_parts();
+        w32.load(spec, params);
+        w32.forward(&x, batch);
+        for (d, &g) in w32.delta[0].iter_mut().zip(&d_out) {
+            *d = g as f32;
+        }
+        w32.backward(batch, true, false);
+        let scale = reference.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+        for (i, (&a, &b)) in w32.grad32.iter().zip(&reference).enumerate() {
+            assert!(
+                (a as f64 - b).abs() < 1e-5 * scale,
+                "parameter {i}: {a} vs {b}"
+            );
+        }
+    }
+
+    #[test]
+    fn input_jacobian_matches_the_f64_forward_mode() {
+        for n_out in [1, 3] {
+            let mut net = network(vec![5, 33, 21, n_out]);
+            let batch = 7;
+            let mut rng = Rng::seed_from_u64(2);
+            let x: Vec<f64> = (0..5 * batch).map(|_| rng.normal()).collect();
+            let (mut y, mut jac) = (vec![0.0; n_out * batch], vec![0.0; n_out * 5 * batch]);
+            let (mut y64, mut jac64) = (y.clone(), jac.clone());
+            net.input_jacobian(&x, batch, &mut y64, &mut jac64);
+            net.f32_trainer()
+                .input_jacobian(&x, batch, &mut y, &mut jac);
+            for (a, b) in y.iter().zip(&y64).chain(jac.iter().zip(&jac64)) {
+                assert!((a - b).abs() < 1e-5 * (1.0 + b.abs()), "{a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_training_step_moves_the_f64_parameters_and_refreshes_the_copy() {
+        let mut net = network(vec![3, 8, 1]);
+        let before = net.mlp.params().to_vec();
+        let x = [0.1, -0.4, 0.7, 0.2, 0.5, -0.3];
+        let mut t = net.f32_trainer();
+        let l0 = t.train_step(&x, 2, &mut |out, d| {
+            d.iter_mut().zip(out).for_each(|(d, &o)| *d = o - 1.0);
+            out.iter().map(|o| 0.5 * (o - 1.0) * (o - 1.0)).sum()
+        });
+        let mut y = [0.0; 2];
+        t.forward(&x, 2, &mut y);
+        let l1: f64 = y.iter().map(|o| 0.5 * (o - 1.0) * (o - 1.0)).sum();
+        assert!(l1 < l0, "one step towards the target: {l0} -> {l1}");
+        assert_ne!(before, net.mlp.params());
+        assert_eq!(net.adam.step, 1);
+    }
+}
