@@ -24,6 +24,13 @@ pub trait TrainingBackend {
         data: &ReplayBuffer,
         rng: &mut Rng,
     ) -> TrainStats;
+
+    /// The precision of the native networks when this backend is them (so that their training
+    /// can move to a worker thread, `controller.learning = "background"`); `None` for a second
+    /// backend, whose training stays in the calling thread.
+    fn native_precision(&self) -> Option<Precision> {
+        None
+    }
 }
 
 /// The native networks themselves, in `precision`.
@@ -49,5 +56,9 @@ impl TrainingBackend for NativeTraining {
         rng: &mut Rng,
     ) -> TrainStats {
         actor_critic.train_in(self.precision, data, rng)
+    }
+
+    fn native_precision(&self) -> Option<Precision> {
+        Some(self.precision)
     }
 }

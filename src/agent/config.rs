@@ -1,5 +1,6 @@
 //! The `controller` section of a task file.
 
+use super::background::LearningMode;
 use crate::actor_critic::ActorCriticConfig;
 use crate::config::Check;
 use crate::control::IlqrConfig;
@@ -93,6 +94,18 @@ pub struct ControllerConfig {
     /// ([`crate::nn::train32`], about twice as fast).
     #[serde(default = "f64_training")]
     pub training_precision: Precision,
+    /// Where learning runs: in the call that ends the episode, or in a worker thread
+    /// (`agent::background`).
+    #[serde(default)]
+    pub learning: LearningMode,
+    /// Background learning: the decisions after a learning starts at which its networks take
+    /// over (null: at the next learning's start, e.g. the next episode's end).
+    #[serde(default)]
+    pub takeover_steps: Option<usize>,
+    /// Learn every this many stored transitions as well as at episode ends (null: at episode
+    /// ends only): for tasks that never end an episode.
+    #[serde(default)]
+    pub learn_every_steps: Option<usize>,
     /// Wall-clock budget of one decision in µs (null: none). Makes the planner anytime and caps
     /// the emotion's horizon by what fits; decisions then depend on the machine's speed.
     #[serde(default)]
@@ -148,6 +161,12 @@ impl ControllerConfig {
             c.in_range("decision_budget_us", b, 1.0, 1e9)?;
         }
         c.count("action_delay", self.action_delay, 0, 1)?;
+        if let Some(n) = self.takeover_steps {
+            c.count("takeover_steps", n, 0, 1 << 40)?;
+        }
+        if let Some(n) = self.learn_every_steps {
+            c.count("learn_every_steps", n, 1, 1 << 40)?;
+        }
         if let Some(z) = self.outlier_z {
             c.in_range("outlier_z", z, 1.0, 1e12)?;
         }

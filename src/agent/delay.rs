@@ -37,6 +37,7 @@ impl Agent {
     ) -> Result<(), AgentError> {
         check_len("pending action", pending, self.task.action_dim())?;
         check_finite("pending action", pending)?;
+        self.tick_learning()?;
         self.with_admitted(x, |a, x| a.act_after_admitted(x, pending, explore, d))
     }
 

@@ -2,6 +2,7 @@
 //! learning. It owns the model, the actor-critic, the planner and the replay buffer, and it is
 //! what every front (the harness, the FMU) drives.
 
+mod background;
 mod backend;
 mod budget;
 mod config;
@@ -13,6 +14,8 @@ mod snapshot;
 mod weights;
 
 pub use backend::{NativeTraining, TrainingBackend};
+pub use background::LearningMode;
+use background::{Job, Pending};
 pub use budget::{DecisionBudget, DecisionCosts};
 pub use config::{ControllerConfig, InputPolicy, Method, Precision};
 use planning::planning_dynamics;
@@ -87,7 +90,12 @@ pub struct EpisodeLearning {
     pub actor_critic: TrainStats,
     /// The episodic reinforcing signal tanh((R − R̄)/scale) (`Method::Emotion` only).
     pub ers: Option<f64>,
+    /// Wall time of the learning (background: of the worker's training, reported when the
+    /// networks take over), seconds.
     pub seconds: f64,
+    /// The training runs in the background: the statistics above come with the takeover
+    /// ([`Agent::last_learning`]).
+    pub background: bool,
 }
 
 pub struct Agent {
@@ -133,6 +141,12 @@ pub struct Agent {
     /// An observation clamped into its declared ranges (`inputs`), and a transition's two.
     admitted: Vec<f64>,
     admitted_next: Vec<f64>,
+    /// A background learning not yet taken over (`background`).
+    pending: Option<Pending>,
+    /// Transitions stored since the last learning started (`learn_every_steps`).
+    steps_since_learning: usize,
+    /// What the last learning to take over did.
+    last_learning: Option<EpisodeLearning>,
 }
 
 impl Agent {
@@ -196,6 +210,9 @@ impl Agent {
             ahead: vec![0.0; n],
             admitted: vec![0.0; n],
             admitted_next: vec![0.0; n],
+            pending: None,
+            steps_since_learning: 0,
+            last_learning: None,
             task: task.clone(),
             config,
             method,
@@ -275,6 +292,7 @@ impl Agent {
         explore: bool,
         d: &mut Decision,
     ) -> Result<(), AgentError> {
+        self.tick_learning()?;
         self.with_admitted(x, |a, x| a.act_admitted(x, explore, d))
     }
 
@@ -382,6 +400,7 @@ impl Agent {
             } else {
                 self.replay.push(x, u, r, next, episode)?;
             }
+            self.steps_since_learning += 1;
         }
         self.episode_return += r;
         if let Some(em) = self.emotion.as_mut() {
@@ -426,34 +445,139 @@ impl Agent {
         })
     }
 
-    /// [`Agent::end_episode`] with the networks trained by `backend`.
+    /// [`Agent::end_episode`] with the networks trained by `backend`. In the background mode a
+    /// native backend's training runs in a worker thread and this returns at once (a second
+    /// backend, which may not leave this thread, always blocks).
     pub fn end_episode_with(
         &mut self,
         backend: &mut dyn TrainingBackend,
     ) -> Result<EpisodeLearning, AgentError> {
         let t = Instant::now();
-        let mut out = EpisodeLearning::default();
-        self.episodes_learned += 1;
         self.plan_len = 0;
-        if let Some(em) = self.emotion.as_mut() {
-            out.ers = Some(em.end_episode(self.episode_return, self.task.control_dt));
-        }
+        let ers = match self.emotion.as_mut() {
+            Some(em) => Some(em.end_episode(self.episode_return, self.task.control_dt)),
+            None => None,
+        };
         self.episode_return = 0.0;
+        let mut out = self.learn_with(backend)?;
+        out.ers = ers;
+        out.seconds = t.elapsed().as_secs_f64();
+        Ok(out)
+    }
+
+    /// Learning without an episode's end (`learn_every_steps`): when that many transitions
+    /// have been stored since the last learning started, learn as at an episode's end (the
+    /// emotion's episodic signal excepted: it belongs to episodes). Returns whether it did.
+    pub fn learn_if_due(
+        &mut self,
+        backend: &mut dyn TrainingBackend,
+    ) -> Result<Option<EpisodeLearning>, AgentError> {
+        match self.config.learn_every_steps {
+            Some(n) if self.steps_since_learning >= n => {
+                self.plan_len = 0;
+                Ok(Some(self.learn_with(backend)?))
+            }
+            _ => Ok(None),
+        }
+    }
+
+    /// [`Agent::learn_if_due`] with the native networks.
+    pub fn learn_if_due_natively(&mut self) -> Result<Option<EpisodeLearning>, AgentError> {
+        self.learn_if_due(&mut NativeTraining {
+            precision: self.config.training_precision,
+        })
+    }
+
+    /// The ensemble's fit and the actor-critic's updates, here or in the background; a pending
+    /// background learning takes over first, so every learning starts from the last one.
+    fn learn_with(
+        &mut self,
+        backend: &mut dyn TrainingBackend,
+    ) -> Result<EpisodeLearning, AgentError> {
+        self.take_over()?;
+        self.episodes_learned += 1;
+        self.steps_since_learning = 0;
+        let mut out = EpisodeLearning::default();
         if self.replay.len() < 2 {
             return Ok(out);
         }
-        self.ensemble.set_epochs(self.model_epochs());
+        let epochs = self.model_epochs();
+        let train_actor_critic = !matches!(self.method, Method::Ilqr { .. });
+        let planning_copy = self.config.planning_precision == Precision::F32;
+        if let (LearningMode::Background, Some(precision)) =
+            (self.config.learning, backend.native_precision())
+        {
+            let job = Job {
+                ensemble: self.ensemble.clone(),
+                actor_critic: self.actor_critic.clone(),
+                replay: self.replay.clone(),
+                rng: self.rng.fork(),
+                epochs,
+                train_actor_critic,
+                precision,
+                planning_copy,
+            };
+            let countdown = self.config.takeover_steps.unwrap_or(usize::MAX);
+            self.pending = Some(Pending::spawn(job, countdown)?);
+            out.background = true;
+            return Ok(out);
+        }
+        let t = Instant::now();
+        self.ensemble.set_epochs(epochs);
         let summary = backend.train_ensemble(&mut self.ensemble, &self.replay, &mut self.rng)?;
         out.model_epochs = summary.epochs;
         // Build the planner's copy now rather than in the next episode's first decision.
-        if self.config.planning_precision == Precision::F32 {
+        if planning_copy {
             self.ensemble.planning_model();
         }
-        if !matches!(self.method, Method::Ilqr { .. }) {
+        if train_actor_critic {
             out.actor_critic =
                 backend.train_actor_critic(&mut self.actor_critic, &self.replay, &mut self.rng);
         }
         out.seconds = t.elapsed().as_secs_f64();
+        self.last_learning = Some(out.clone());
         Ok(out)
+    }
+
+    /// At every decision: a background learning whose count of decisions has run out takes
+    /// over now (waiting for the worker if it is not finished).
+    fn tick_learning(&mut self) -> Result<(), AgentError> {
+        match self.pending.as_mut() {
+            Some(p) if p.countdown == 0 => self.take_over(),
+            Some(p) => {
+                p.countdown -= 1;
+                Ok(())
+            }
+            None => Ok(()),
+        }
+    }
+
+    /// Install a pending background learning's networks (waiting for it if need be).
+    fn take_over(&mut self) -> Result<(), AgentError> {
+        let Some(p) = self.pending.take() else {
+            return Ok(());
+        };
+        let learned = p.finish()?;
+        self.ensemble = learned.ensemble;
+        self.actor_critic = learned.actor_critic;
+        self.plan_len = 0;
+        self.last_learning = Some(learned.stats);
+        Ok(())
+    }
+
+    /// Wait for a background learning and install it now, whatever its count of decisions
+    /// (e.g. before evaluating what was learned).
+    pub fn finish_learning(&mut self) -> Result<(), AgentError> {
+        self.take_over()
+    }
+
+    /// Whether a background learning has started and not yet taken over.
+    pub fn learning_pending(&self) -> bool {
+        self.pending.is_some()
+    }
+
+    /// What the last learning that took over did (its statistics; `None` before the first).
+    pub fn last_learning(&self) -> Option<&EpisodeLearning> {
+        self.last_learning.as_ref()
     }
 }

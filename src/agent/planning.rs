@@ -20,6 +20,7 @@ impl Agent {
     /// [`Agent::decide`] into `d`, reusing its action's allocation: a caller that keeps one
     /// `Decision` (the FMU does) allocates nothing per decision.
     pub fn decide_into(&mut self, x: &[f64], d: &mut Decision) -> Result<(), AgentError> {
+        self.tick_learning()?;
         self.with_admitted(x, |a, x| a.decide_admitted(x, d))
     }
 
@@ -61,6 +62,7 @@ impl Agent {
         h: usize,
         d: &mut Decision,
     ) -> Result<(), AgentError> {
+        self.tick_learning()?;
         self.with_admitted(x, |a, x| a.decide_with_horizon_admitted(x, h, d))
     }
 

@@ -5,7 +5,8 @@ use crate::error::PersistError;
 use crate::persist::{Reader, Snapshot, Writer};
 
 /// Everything an agent has learned or will draw next — weights, optimiser moments, the replay
-/// buffer, the generators, the emotion network, the warm starts and counters — so that a
+/// buffer, the generators, the emotion network, the warm starts and counters, and a background
+/// learning not yet taken over (waited for) — so that a
 /// restored agent continues bit for bit. It restores into an agent built from the same task
 /// and method; a different method or size is refused.
 impl Snapshot for Agent {
@@ -28,6 +29,8 @@ impl Snapshot for Agent {
         w.u64(self.plan_len as u64);
         w.u64(self.episodes_learned as u64);
         self.gate.save(w);
+        w.u64(self.steps_since_learning as u64);
+        super::background::save(&self.pending, w);
     }
 
     fn restore(&mut self, r: &mut Reader<'_>) -> Result<(), PersistError> {
@@ -60,6 +63,10 @@ impl Snapshot for Agent {
         }
         self.episodes_learned = r.usize()?;
         self.gate.restore(r)?;
+        self.steps_since_learning = r.usize()?;
+        // A learning under way is waited for (dropped) before its successor is installed.
+        self.pending = None;
+        self.pending = super::background::restore(r, &self.ensemble, &self.actor_critic)?;
         Ok(())
     }
 }

@@ -182,6 +182,18 @@ impl ControllerFmu {
                 .observe(x, u, r, &self.observation, episode, params.learning)
                 .map_err(|e| FmuError::new(e.to_string()))?;
             self.out.reward_last = r;
+            if params.learning
+                && agent
+                    .learn_if_due_natively()
+                    .map_err(|e| FmuError::new(format!("learning failed: {e}")))?
+                    .is_some()
+            {
+                log.event(&format!(
+                    "learning after {} steps of episode {}",
+                    self.out.steps,
+                    episode + 1
+                ));
+            }
             if agent.gate.kept_out_total > before {
                 log.warning(&format!(
                     "episode {}, step {}: the transition into observation {:?} (reward {r}) is \
@@ -203,13 +215,19 @@ impl ControllerFmu {
                 let l = agent
                     .end_episode()
                     .map_err(|e| FmuError::new(format!("learning failed: {e}")))?;
-                self.out.critic_loss = l.actor_critic.critic_loss;
                 self.out.ers = l.ers.unwrap_or(0.0);
+                if let Some(last) = agent.last_learning() {
+                    self.out.critic_loss = last.actor_critic.critic_loss;
+                }
+                let how = if l.background {
+                    "learning in the background".to_string()
+                } else {
+                    format!("learned in {:.2} s", l.seconds)
+                };
                 log.event(&format!(
-                    "episode {} ended: return {ret:.3}, {} steps; learned in {:.2} s",
+                    "episode {} ended: return {ret:.3}, {} steps; {how}",
                     episode + 1,
                     self.out.steps,
-                    l.seconds
                 ));
             } else {
                 log.event(&format!(
@@ -242,6 +260,10 @@ impl ControllerFmu {
         }
         .map_err(|e| FmuError::new(e.to_string()))?;
         self.out.action.copy_from_slice(&d.action);
+        // A background learning may have taken over at this decision.
+        if let Some(last) = agent.last_learning() {
+            self.out.critic_loss = last.actor_critic.critic_loss;
+        }
         self.out.decision_time = d.seconds;
         self.out.horizon_used = d.horizon as i32;
         self.out.iterations = d.iterations as i32;
@@ -346,6 +368,9 @@ impl FmuModel for ControllerFmu {
             EMOTION_VARIANT => self.params.emotion_variant,
             ACTION_DELAY => self.params.action_delay,
             INPUT_POLICY => self.params.input_policy,
+            LEARNING_MODE => self.params.learning_mode,
+            TAKEOVER_STEPS => self.params.takeover_steps,
+            LEARN_EVERY_STEPS => self.params.learn_every_steps,
             HORIZON_USED => self.out.horizon_used,
             ITERATIONS => self.out.iterations,
             EPISODES => self.out.episodes,
@@ -390,6 +415,9 @@ impl FmuModel for ControllerFmu {
             EMOTION_VARIANT => self.params.emotion_variant = value,
             ACTION_DELAY => self.params.action_delay = value,
             INPUT_POLICY => self.params.input_policy = value,
+            LEARNING_MODE => self.params.learning_mode = value,
+            TAKEOVER_STEPS => self.params.takeover_steps = value,
+            LEARN_EVERY_STEPS => self.params.learn_every_steps = value,
             _ => return Err(FmuError::new(format!("Integer {vr} cannot be set"))),
         }
         Ok(())

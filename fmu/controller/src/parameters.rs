@@ -3,7 +3,7 @@
 
 use super::variables::method_code;
 use super::WEIGHTS_FILE;
-use limbic::agent::{Agent, DecisionBudget, InputPolicy, Method};
+use limbic::agent::{Agent, DecisionBudget, InputPolicy, LearningMode, Method};
 use limbic::nn::interchange::WeightFile;
 use limbic::task::TaskConfig;
 use limbic_fmi::FmuError;
@@ -31,6 +31,12 @@ pub struct Parameters {
     pub action_delay: i32,
     /// 0 = warn and clamp an observation outside its range, 1 = refuse it (tunable).
     pub input_policy: i32,
+    /// 0 = blocking learning, 1 = background.
+    pub learning_mode: i32,
+    /// Background: steps before the takeover, -1 = at the next learning.
+    pub takeover_steps: i32,
+    /// Learn every this many transitions, 0 = at episode ends only.
+    pub learn_every_steps: i32,
 }
 
 impl Parameters {
@@ -58,6 +64,16 @@ impl Parameters {
                 InputPolicy::Warn => 0,
                 InputPolicy::Refuse => 1,
             },
+            learning_mode: match c.learning {
+                LearningMode::Blocking => 0,
+                LearningMode::Background => 1,
+            },
+            takeover_steps: c
+                .takeover_steps
+                .map_or(-1, |n| i32::try_from(n).unwrap_or(i32::MAX)),
+            learn_every_steps: c
+                .learn_every_steps
+                .map_or(0, |n| i32::try_from(n).unwrap_or(i32::MAX)),
         }
     }
 
@@ -77,17 +93,19 @@ impl Parameters {
     }
 
     /// The ones that shape the agent (the tunable ones take effect at any step).
-    pub(super) fn structural(&self) -> (i32, i32, i32, i32, u64, i32, i32, u64, i32) {
+    pub(super) fn structural(&self) -> ([i32; 4], u64, i32, i32, u64, [i32; 4]) {
         (
-            self.method,
-            self.horizon,
-            self.ilqr_horizon,
-            self.max_horizon,
+            [self.method, self.horizon, self.ilqr_horizon, self.max_horizon],
             self.emotion_gain.to_bits(),
             self.seed,
             self.emotion_variant,
             self.ers_gain.to_bits(),
-            self.action_delay,
+            [
+                self.action_delay,
+                self.learning_mode,
+                self.takeover_steps,
+                self.learn_every_steps,
+            ],
         )
     }
 
@@ -122,6 +140,14 @@ pub(super) fn build_agent(
     task.controller.emotion.ers_gain = params.ers_gain;
     task.controller.action_delay = params.action_delay as usize;
     task.controller.input_policy = params.input_policy();
+    task.controller.learning = if params.learning_mode == 1 {
+        LearningMode::Background
+    } else {
+        LearningMode::Blocking
+    };
+    task.controller.takeover_steps = usize::try_from(params.takeover_steps).ok();
+    task.controller.learn_every_steps =
+        usize::try_from(params.learn_every_steps).ok().filter(|&n| n > 0);
     let method = params.method();
     let mut agent = Agent::new(&task, method, params.seed as u64)
         .map_err(|e| FmuError::new(format!("cannot build the controller: {e}")))?;

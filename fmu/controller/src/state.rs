@@ -9,7 +9,7 @@ use limbic::persist::{Reader, Snapshot, Writer};
 use limbic_fmi::FmuError;
 
 const MAGIC: &[u8; 8] = b"LMBCFMUS";
-const VERSION: u32 = 4;
+const VERSION: u32 = 5;
 
 /// A state decoded and checked, ready to swap in.
 pub(super) struct Decoded {
@@ -37,6 +37,9 @@ fn write_params(w: &mut Writer, p: &Parameters) {
     w.f64(p.ers_gain);
     w.u32(p.action_delay as u32);
     w.u32(p.input_policy as u32);
+    w.u32(p.learning_mode as u32);
+    w.u32(p.takeover_steps as u32);
+    w.u32(p.learn_every_steps as u32);
 }
 
 fn read_params(r: &mut Reader) -> Result<Parameters, limbic::PersistError> {
@@ -56,6 +59,9 @@ fn read_params(r: &mut Reader) -> Result<Parameters, limbic::PersistError> {
         ers_gain: r.f64()?,
         action_delay: r.u32()? as i32,
         input_policy: r.u32()? as i32,
+        learning_mode: r.u32()? as i32,
+        takeover_steps: r.u32()? as i32,
+        learn_every_steps: r.u32()? as i32,
     })
 }
 

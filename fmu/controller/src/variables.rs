@@ -72,6 +72,9 @@ pub const MAX_ITERATIONS: u32 = FIXED_BASE + 505;
 pub const EMOTION_VARIANT: u32 = FIXED_BASE + 506;
 pub const ACTION_DELAY: u32 = FIXED_BASE + 507;
 pub const INPUT_POLICY: u32 = FIXED_BASE + 508;
+pub const LEARNING_MODE: u32 = FIXED_BASE + 509;
+pub const TAKEOVER_STEPS: u32 = FIXED_BASE + 510;
+pub const LEARN_EVERY_STEPS: u32 = FIXED_BASE + 511;
 pub const HORIZON_USED: u32 = FIXED_BASE + 600;
 pub const ITERATIONS: u32 = FIXED_BASE + 601;
 pub const EPISODES: u32 = FIXED_BASE + 602;
@@ -350,6 +353,48 @@ pub fn controller_variables(task: &TaskConfig) -> Vec<Variable> {
             limbic::agent::InputPolicy::Refuse => "1",
         })
         .range(Some(0.0), Some(1.0)),
+    );
+    b.push(
+        Variable::new(
+            "learning_mode",
+            LEARNING_MODE,
+            Integer,
+            (Parameter, Fixed),
+            "Where learning runs: 0 = blocking (the episode-ending fmi2DoStep returns when \
+         learning is done), 1 = background (it returns at once; a worker thread trains copies \
+         on a snapshot of the data while the controller acts with the networks it has, and the \
+         new ones take over at the takeover_steps-th step, waiting there only if the worker is \
+         not finished: the run does not depend on the machine's speed)",
+        )
+        .start(match c.learning {
+            limbic::agent::LearningMode::Blocking => "0",
+            limbic::agent::LearningMode::Background => "1",
+        })
+        .range(Some(0.0), Some(1.0)),
+    );
+    b.push(
+        Variable::new(
+            "takeover_steps",
+            TAKEOVER_STEPS,
+            Integer,
+            (Parameter, Fixed),
+            "learning_mode 1: the control steps after a learning starts at which its networks \
+         take over; -1 = at the next learning's start (the next episode_end)",
+        )
+        .start(c.takeover_steps.map_or(-1, |n| n as i64).to_string())
+        .range(Some(-1.0), Some(i32::MAX as f64)),
+    );
+    b.push(
+        Variable::new(
+            "learn_every_steps",
+            LEARN_EVERY_STEPS,
+            Integer,
+            (Parameter, Fixed),
+            "Learn every this many recorded transitions as well as at each episode_end (a \
+         running process that never ends an episode); 0 = at episode ends only",
+        )
+        .start(c.learn_every_steps.unwrap_or(0).to_string())
+        .range(Some(0.0), Some(i32::MAX as f64)),
     );
     b.push(
         Variable::new(

@@ -126,6 +126,8 @@ impl InProcess {
                 .agent
                 .record(&x, &u, obs, episode)
                 .map_err(limbic::agent::AgentError::from)?;
+            // As the FMU does after each transition (`controller.learn_every_steps`).
+            self.agent.learn_if_due(self.trainer.as_mut())?;
         }
         Ok(())
     }
@@ -154,7 +156,11 @@ impl LoopController for InProcess {
         Ok(EpisodeEnd {
             total_reward: std::mem::take(&mut self.total),
             learning_seconds: learning.seconds,
-            critic_loss: learning.actor_critic.critic_loss,
+            // Background: of the last learning to have taken over.
+            critic_loss: self
+                .agent
+                .last_learning()
+                .map_or(0.0, |l| l.actor_critic.critic_loss),
             ers: learning.ers,
             kept_out,
             out_of_range,
@@ -163,6 +169,8 @@ impl LoopController for InProcess {
 
     fn finish(&mut self, out: &std::path::Path) -> Result<Option<FmuSummary>, JobError> {
         if self.export_weights {
+            // The last episode's learning is part of what the run learned.
+            self.agent.finish_learning()?;
             let path = out.join("weights.json");
             limbic::persist::write_atomic(&path, self.agent.export_weights().to_json().as_bytes())?;
         }
