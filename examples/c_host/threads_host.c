@@ -11,7 +11,10 @@
  * depend on what other threads do. Meant to run under valgrind's memcheck and helgrind.
  *
  *   cc -std=c99 -Wall -Wextra -Werror -Iinclude examples/c_host/threads_host.c -ldl -lm -lpthread
- *   ./a.out DIR [THREADS [OPERATIONS]]      (DIR: an unpacked limbic_cartpole.fmu)
+ *   ./a.out DIR [THREADS [OPERATIONS [background]]]      (DIR: an unpacked limbic_cartpole.fmu)
+ *
+ * With `background` every instance learns in a worker thread of its own (learning_mode = 1,
+ * takeover 3 steps later), so the calls above also meet learnings under way.
  */
 #define _XOPEN_SOURCE 700 /* realpath */
 #include "host_common.h"
@@ -20,6 +23,7 @@
 #include <stdint.h>
 
 static const double H = 0.05;
+static int background = 0;
 
 typedef struct {
     const Api *api;
@@ -61,6 +65,12 @@ static fmi2Component start(Worker *w, const fmi2CallbackFunctions *cb) {
     if (!c) return NULL;
     const fmi2ValueReference seed_vr = LIMBIC_VR_SEED;
     const fmi2Integer seed = w->index + 1;
+    const fmi2ValueReference learning_vr[2] = {LIMBIC_VR_LEARNING_MODE, LIMBIC_VR_TAKEOVER_STEPS};
+    const fmi2Integer learning[2] = {1, 3};
+    if (background && api->set_integer(c, learning_vr, 2, learning) != fmi2OK) {
+        api->free_instance(c);
+        return NULL;
+    }
     if (api->set_integer(c, &seed_vr, 1, &seed) != fmi2OK ||
         api->setup_experiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) != fmi2OK ||
         api->enter_init(c) != fmi2OK || api->exit_init(c) != fmi2OK) {
@@ -196,7 +206,8 @@ fail:
 
 int main(int argc, char **argv) {
     if (argc < 2) {
-        fprintf(stderr, "usage: %s UNPACKED_FMU_DIR [THREADS [OPERATIONS]]\n", argv[0]);
+        fprintf(stderr, "usage: %s UNPACKED_FMU_DIR [THREADS [OPERATIONS [background]]]\n",
+                argv[0]);
         return 2;
     }
     char *dir = realpath(argv[1], NULL);
@@ -206,6 +217,7 @@ int main(int argc, char **argv) {
     }
     int threads = argc > 2 ? atoi(argv[2]) : 4;
     const int operations = argc > 3 ? atoi(argv[3]) : 200;
+    background = argc > 4 && strcmp(argv[4], "background") == 0;
     if (threads < 1) threads = 1;
     if (threads > 64) threads = 64;
     char guid[128], uri[4200];

@@ -412,6 +412,21 @@ fn the_threaded_c_host_agrees_with_itself_and_is_race_free_under_helgrind() {
         .args(["4", "100"]));
     assert!(out.contains("ERROR SUMMARY: 0 errors"), "{out}");
     assert!(out.contains("all 4 workers agree"), "{out}");
+    // Every instance learning in a worker thread of its own, under the same mix of calls.
+    let out = run(Command::new(&c_bin)
+        .arg(&dir)
+        .args(["4", "400", "background"]));
+    assert!(
+        out.contains("all 4 workers agree with their single-threaded runs"),
+        "{out}"
+    );
+    let out = run(Command::new("valgrind")
+        .args(["--tool=helgrind", "--error-exitcode=9"])
+        .arg(&cpp_bin)
+        .arg(&dir)
+        .args(["3", "100", "background"]));
+    assert!(out.contains("ERROR SUMMARY: 0 errors"), "{out}");
+    assert!(out.contains("all 3 workers agree"), "{out}");
     let out = run(Command::new("valgrind")
         .args([
             "--leak-check=full",
