@@ -11,6 +11,10 @@ action for the coming period) and the plant second. An episode starts with a pla
 `episode_end` set (the controller records the last transition and learns). With the same seed
 the returns are those of `limbic run --in-process --seed S` on the same task.
 
+`--param NAME=VALUE` sets a controller parameter before initialisation (repeatable), e.g.
+`--param learning_mode=1 --param takeover_steps=200` to learn in the background. Each episode's
+line gives the longest controller doStep: how long the master was blocked.
+
 FMI 2.0 and FMI 3.0 FMUs (`limbic fmu build --fmi 3`) both work: the script reads the model
 description's fmiVersion and drives an FMU2Slave or an FMU3Slave; the returns are the same to the
 last bit.
@@ -19,6 +23,7 @@ import argparse
 import json
 import shutil
 import sys
+import time
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
@@ -67,6 +72,21 @@ class Fmu:
         else:
             self.slave.setReal(refs, values)
 
+    def set_parameter(self, name, text):
+        var = next(v for v in self.md.modelVariables if v.name == name)
+        ref = [var.valueReference]
+        if var.type in ("Real", "Float64"):
+            self.set_real(ref, [float(text)])
+        elif var.type in ("Integer", "Int32"):
+            if self.fmi3:
+                self.slave.setInt32(ref, [int(text)])
+            else:
+                self.slave.setInteger(ref, [int(text)])
+        elif var.type == "Boolean":
+            self.slave.setBoolean(ref, [text.lower() in ("1", "true")])
+        else:
+            raise ValueError(f"{name}: cannot set a {var.type}")
+
     def get_integer(self, refs):
         return self.slave.getInt32(refs) if self.fmi3 else self.slave.getInteger(refs)
 
@@ -97,6 +117,8 @@ def main():
     p.add_argument("--episodes", type=int, default=5)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", help="write the returns here")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="a controller parameter, set before initialisation (repeatable)")
     args = p.parse_args()
 
     ctrl = Fmu(args.controller, "controller")
@@ -112,37 +134,56 @@ def main():
     c_act, p_act = ctrl.refs(act), plant.refs(act)
     end, ret, horizon = ctrl.vr["episode_end"], ctrl.vr["episode_return"], ctrl.vr["horizon_used"]
 
+    for assignment in args.param:
+        name, _, value = assignment.partition("=")
+        ctrl.set_parameter(name, value)
     for fmu in (ctrl, plant):
         fmu.initialize(args.seed)
 
-    returns = []
+    def timed_step():
+        t = time.perf_counter()
+        ctrl.step(h)
+        return time.perf_counter() - t
+
+    returns, longest = [], []
+    started = time.perf_counter()
     for episode in range(args.episodes):
         plant.slave.setBoolean([plant.vr["reset"]], [True])
         plant.step(h)
         plant.slave.setBoolean([plant.vr["reset"]], [False])
-        horizons = 0
+        horizons, slowest = 0, 0.0
         for _ in range(steps):
             ctrl.set_real(c_obs, plant.get_real(p_obs))
             ctrl.slave.setBoolean([end], [False])
-            ctrl.step(h)
+            slowest = max(slowest, timed_step())
             horizons += ctrl.get_integer([horizon])[0]
             plant.set_real(p_act, ctrl.get_real(c_act))
             plant.step(h)
         ctrl.set_real(c_obs, plant.get_real(p_obs))
         ctrl.slave.setBoolean([end], [True])
-        ctrl.step(h)  # the controller learns here
+        slowest = max(slowest, timed_step())  # the controller learns here
         returns.append(ctrl.get_real([ret])[0])
+        longest.append(slowest)
         print(
             f"episode {episode + 1:>3}/{args.episodes}  return {returns[-1]:>9.2f}  "
-            f"mean horizon {horizons / steps:.2f}",
+            f"mean horizon {horizons / steps:.2f}  longest doStep {slowest * 1e3:8.2f} ms",
             flush=True,
         )
+    wall = time.perf_counter() - started
 
     ctrl.close()
     plant.close()
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"seed": args.seed, "returns": [repr(r) for r in returns]}, f)
+            json.dump(
+                {
+                    "seed": args.seed,
+                    "returns": [repr(r) for r in returns],
+                    "longest_do_step_s": longest,
+                    "wall_s": wall,
+                },
+                f,
+            )
     return 0
 
 

@@ -60,7 +60,11 @@ fn background_runs_repeat_bit_for_bit_whatever_the_workers_speed() {
         drive(&mut agent, &mut x, 130, 0, pause)
     };
     let quick = run(false);
-    assert_eq!(quick, run(true), "the takeover depended on the worker's speed");
+    assert_eq!(
+        quick,
+        run(true),
+        "the takeover depended on the worker's speed"
+    );
     // And it is not the blocking run: the networks arrive 5 decisions late.
     let mut blocking = Agent::new(&small_task(), Method::Emotion, 4).unwrap();
     blocking.start_episode();

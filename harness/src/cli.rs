@@ -103,6 +103,11 @@ pub enum Command {
         /// packages into OUT/fmu/ and drives through the FMI 2.0 functions by default).
         #[arg(long)]
         in_process: bool,
+        /// A task without episodes: reset the plant once, run `--episodes` windows of
+        /// `episode_steps` steps without ever ending an episode, and learn every
+        /// `controller.learn_every_steps` transitions (one window's worth unless set).
+        #[arg(long)]
+        continuing: bool,
         /// Who trains the networks: `native`, or `torch` (libtorch, in this process; needs a
         /// build with `--features limbic-harness/torch`; writes OUT/weights.json, which
         /// `limbic fmu build --weights` packages).
@@ -325,11 +330,19 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             out,
             quiet,
             in_process,
+            continuing,
             backend,
             device,
             plant_change,
         } => {
-            let task = tasks::load_with(&task, &set)?;
+            let mut task = tasks::load_with(&task, &set)?;
+            if continuing && task.controller.learn_every_steps.is_none() {
+                task.controller.learn_every_steps = Some(task.episode_steps);
+                println!(
+                    "continuing: learning every {} transitions (controller.learn_every_steps)",
+                    task.episode_steps
+                );
+            }
             let method = method_for(&task, method, horizon)?;
             let plant_change: Option<run_job::PlantChange> = match plant_change {
                 None => None,
@@ -364,7 +377,11 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 plant_change,
                 backend,
             };
-            let r = run_job::run(plant.as_mut(), &options, &out)?;
+            let r = if continuing {
+                run_job::run_continuing(plant.as_mut(), &options, &out)?
+            } else {
+                run_job::run(plant.as_mut(), &options, &out)?
+            };
             if let Some(f) = &r.fmu {
                 let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
                 println!(

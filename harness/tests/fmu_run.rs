@@ -4,8 +4,10 @@
 mod common;
 
 use common::small_task;
+use limbic::agent::LearningMode;
 use limbic::agent::Method;
-use limbic_harness::jobs::run::{run, Backend, RunOptions};
+use limbic::nn::Precision;
+use limbic_harness::jobs::run::{run, run_continuing, Backend, RunOptions};
 use limbic_harness::plant::CartPole;
 use std::path::PathBuf;
 
@@ -59,5 +61,53 @@ fn the_fmu_run_equals_the_in_process_run() {
             );
         }
         assert_eq!(a.episodes.len(), 3);
+    }
+}
+
+/// Learning in a worker thread (f32 training, takeover 5 steps after each episode end) and a
+/// continuing run (no episode ends, learning every 30 transitions): through the FMU as in
+/// process, to the last bit, and a repeat of the background run is the same run.
+#[test]
+fn background_and_continuing_runs_through_the_fmu_equal_the_in_process_ones() {
+    let mut task = small_task();
+    task.controller.learning = LearningMode::Background;
+    task.controller.takeover_steps = Some(5);
+    task.controller.training_precision = Precision::F32;
+    task.controller.learn_every_steps = Some(30);
+    let base = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fmu_run_background");
+    let fmu =
+        limbic_harness::master::cosim::prepare_controller_fmu(&task, &base.join("fmu")).unwrap();
+    for continuing in [false, true] {
+        let go = |backend: Backend, dir: &str| {
+            let mut plant = CartPole::new(task.clone()).unwrap();
+            let options = RunOptions {
+                method: Method::Mb { horizon: 2 },
+                episodes: 4,
+                seed: 6,
+                quiet: true,
+                stop_when_solved: false,
+                plant_change: None,
+                backend,
+            };
+            let out = base.join(format!("{dir}_{continuing}"));
+            if continuing {
+                run_continuing(&mut plant, &options, &out).unwrap()
+            } else {
+                run(&mut plant, &options, &out).unwrap()
+            }
+        };
+        let bits = |r: &limbic_harness::jobs::run::RunReport| -> Vec<u64> {
+            r.episodes
+                .iter()
+                .flat_map(|e| [e.total_reward.to_bits(), e.critic_loss.to_bits()])
+                .collect()
+        };
+        let a = go(Backend::InProcess, "in_process");
+        let b = go(Backend::Fmu(fmu.clone()), "through_fmu");
+        assert_eq!(bits(&a), bits(&b), "continuing {continuing}");
+        assert_eq!(bits(&a), bits(&go(Backend::InProcess, "again")));
+        assert_eq!(a.episodes.len(), 4);
+        // Learning happened: the critic was trained by the second window or episode.
+        assert!(a.episodes[1].critic_loss > 0.0, "continuing {continuing}");
     }
 }

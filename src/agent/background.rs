@@ -109,7 +109,9 @@ impl Pending {
             .spawn(move || {
                 let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| job.run()))
                     .unwrap_or_else(|_| {
-                        Err(DataError::Insufficient("the learning thread panicked".into()))
+                        Err(DataError::Insufficient(
+                            "the learning thread panicked".into(),
+                        ))
                     });
                 let (lock, ready) = &*theirs;
                 *lock.lock().unwrap_or_else(|p| p.into_inner()) = Some(result);
@@ -141,7 +143,6 @@ impl Pending {
         }
         guard
     }
-
 
     /// Wait for the result and take it.
     pub fn finish(mut self) -> Result<Learned, DataError> {

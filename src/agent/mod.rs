@@ -2,8 +2,8 @@
 //! learning. It owns the model, the actor-critic, the planner and the replay buffer, and it is
 //! what every front (the harness, the FMU) drives.
 
-mod background;
 mod backend;
+mod background;
 mod budget;
 mod config;
 mod delay;

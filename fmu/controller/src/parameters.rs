@@ -95,7 +95,12 @@ impl Parameters {
     /// The ones that shape the agent (the tunable ones take effect at any step).
     pub(super) fn structural(&self) -> ([i32; 4], u64, i32, i32, u64, [i32; 4]) {
         (
-            [self.method, self.horizon, self.ilqr_horizon, self.max_horizon],
+            [
+                self.method,
+                self.horizon,
+                self.ilqr_horizon,
+                self.max_horizon,
+            ],
             self.emotion_gain.to_bits(),
             self.seed,
             self.emotion_variant,
@@ -146,8 +151,9 @@ pub(super) fn build_agent(
         LearningMode::Blocking
     };
     task.controller.takeover_steps = usize::try_from(params.takeover_steps).ok();
-    task.controller.learn_every_steps =
-        usize::try_from(params.learn_every_steps).ok().filter(|&n| n > 0);
+    task.controller.learn_every_steps = usize::try_from(params.learn_every_steps)
+        .ok()
+        .filter(|&n| n > 0);
     let method = params.method();
     let mut agent = Agent::new(&task, method, params.seed as u64)
         .map_err(|e| FmuError::new(format!("cannot build the controller: {e}")))?;

@@ -36,6 +36,10 @@ pub trait LoopController {
     fn step(&mut self, obs: &[f64], episode: u32) -> Result<StepDecision, JobError>;
     /// The episode ended at `obs`: record the last transition and learn.
     fn end_episode(&mut self, obs: &[f64], episode: u32) -> Result<EpisodeEnd, JobError>;
+    /// A continuing run's window ended (no episode end, no learning but what
+    /// `learn_every_steps` does): the window's return and counts, as an episode's end reports
+    /// them.
+    fn end_window(&mut self) -> Result<EpisodeEnd, JobError>;
     /// After the run: save what the controller learned into `out` (the FMU's serialised state)
     /// and say how large it is.
     fn finish(&mut self, _out: &std::path::Path) -> Result<Option<FmuSummary>, JobError> {
@@ -87,6 +91,11 @@ pub struct InProcess {
     trainer: Box<dyn TrainingBackend>,
     /// Write the learned networks to `weights.json` after the run.
     export_weights: bool,
+    /// A continuing run: the agent's return and the gate's (kept out, out of range) counts
+    /// when the window started (differences, as the FMU front takes them, so that both give the
+    /// same bits), and the seconds `learn_every_steps` learning took in it.
+    window_start: (f64, u64, u64),
+    window_learning: f64,
 }
 
 impl InProcess {
@@ -117,6 +126,8 @@ impl InProcess {
             total: 0.0,
             trainer,
             export_weights,
+            window_start: (0.0, 0, 0),
+            window_learning: 0.0,
         })
     }
 
@@ -127,7 +138,9 @@ impl InProcess {
                 .record(&x, &u, obs, episode)
                 .map_err(limbic::agent::AgentError::from)?;
             // As the FMU does after each transition (`controller.learn_every_steps`).
-            self.agent.learn_if_due(self.trainer.as_mut())?;
+            if let Some(l) = self.agent.learn_if_due(self.trainer.as_mut())? {
+                self.window_learning += l.seconds;
+            }
         }
         Ok(())
     }
@@ -149,6 +162,8 @@ impl LoopController for InProcess {
 
     fn end_episode(&mut self, obs: &[f64], episode: u32) -> Result<EpisodeEnd, JobError> {
         self.record(obs, episode)?;
+        self.window_start = (0.0, 0, 0);
+        self.window_learning = 0.0;
         let kept_out = self.agent.gate.kept_out_episode as usize;
         let out_of_range = self.agent.gate.out_of_range_episode as usize;
         let learning = self.agent.end_episode_with(self.trainer.as_mut())?;
@@ -164,6 +179,27 @@ impl LoopController for InProcess {
             ers: learning.ers,
             kept_out,
             out_of_range,
+        })
+    }
+
+    fn end_window(&mut self) -> Result<EpisodeEnd, JobError> {
+        let gate = &self.agent.gate;
+        let now = (
+            self.agent.episode_return(),
+            gate.kept_out_episode,
+            gate.out_of_range_episode,
+        );
+        let (ret, kept, out) = std::mem::replace(&mut self.window_start, now);
+        Ok(EpisodeEnd {
+            total_reward: now.0 - ret,
+            learning_seconds: std::mem::take(&mut self.window_learning),
+            critic_loss: self
+                .agent
+                .last_learning()
+                .map_or(0.0, |l| l.actor_critic.critic_loss),
+            ers: None,
+            kept_out: (now.1 - kept) as usize,
+            out_of_range: (now.2 - out) as usize,
         })
     }
 

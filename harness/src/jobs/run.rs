@@ -181,6 +181,33 @@ pub fn run_with_traces(
     options: &RunOptions,
     out: &Path,
 ) -> Result<(RunReport, Vec<EmotionTrace>), JobError> {
+    run_windows(plant, options, out, false)
+}
+
+/// A task without episodes: the plant is reset once and runs on for `options.episodes`
+/// windows of `episode_steps` steps; the controller never sees an episode's end and learns
+/// every `controller.learn_every_steps` transitions. Each window is reported as an episode
+/// (its return, whether it meets the solved criterion, decision times), so the report and the
+/// learning curve read as those of an episodic run.
+pub fn run_continuing(
+    plant: &mut dyn Plant,
+    options: &RunOptions,
+    out: &Path,
+) -> Result<RunReport, JobError> {
+    if plant.task().controller.learn_every_steps.is_none() {
+        return Err(JobError::Usage(
+            "a continuing run learns only with controller.learn_every_steps set".into(),
+        ));
+    }
+    Ok(run_windows(plant, options, out, true)?.0)
+}
+
+fn run_windows(
+    plant: &mut dyn Plant,
+    options: &RunOptions,
+    out: &Path,
+    continuing: bool,
+) -> Result<(RunReport, Vec<EmotionTrace>), JobError> {
     let task = plant.task().clone();
     let mut judge = SolvedJudge::from_task(&task)?;
     std::fs::create_dir_all(out).map_err(io_error(out))?;
@@ -217,8 +244,10 @@ pub fn run_with_traces(
                 plant.reconfigure(&change.plant)?;
             }
         }
-        plant.reset(seeds.next_u64());
-        plant.observe(&mut obs);
+        if !continuing || index == 0 {
+            plant.reset(seeds.next_u64());
+            plant.observe(&mut obs);
+        }
         path.episode = index;
         path.observations[0].copy_from_slice(&obs);
         judge.start_episode();
@@ -245,7 +274,11 @@ pub fn run_with_traces(
             iterations += decision.iterations as f64;
             obs.copy_from_slice(&next);
         }
-        let learning = controller.end_episode(&obs, index as u32)?;
+        let learning = if continuing {
+            controller.end_window()?
+        } else {
+            controller.end_episode(&obs, index as u32)?
+        };
         let total = learning.total_reward;
         times.sort_by(f64::total_cmp);
         let (observation_min, observation_max) = extremes(&path.observations);
@@ -325,6 +358,7 @@ pub fn run_with_traces(
             "method": options.method,
             "episodes": options.episodes,
             "plant_change": options.plant_change,
+            "continuing": continuing,
         }),
         first_solved_episode: episodes.iter().find(|e| e.solved).map(|e| e.index),
         episodes,

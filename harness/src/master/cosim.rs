@@ -23,6 +23,9 @@ pub struct FmuController {
     time: f64,
     dt: f64,
     buf: Vec<f64>,
+    /// A continuing run: the FMU's episode_return, kept_out and out_of_range (which count since
+    /// the episode began) when the window started.
+    window_start: (f64, i32, i32),
 }
 
 impl From<SlaveError> for JobError {
@@ -60,6 +63,7 @@ impl FmuController {
             time: 0.0,
             dt: task.control_dt,
             buf: Vec::new(),
+            window_start: (0.0, 0, 0),
         })
     }
 
@@ -116,6 +120,23 @@ impl LoopController for FmuController {
             ers: self.emotion.then_some(r[2]),
             kept_out: counts[0].max(0) as usize,
             out_of_range: counts[1].max(0) as usize,
+        })
+    }
+
+    fn end_window(&mut self) -> Result<EpisodeEnd, JobError> {
+        let r = self.reals(&[v::EPISODE_RETURN, v::CRITIC_LOSS])?;
+        let mut counts = [0i32; 2];
+        self.slave
+            .get_integer(&[v::KEPT_OUT, v::OUT_OF_RANGE], &mut counts)?;
+        let (ret, kept, out) =
+            std::mem::replace(&mut self.window_start, (r[0], counts[0], counts[1]));
+        Ok(EpisodeEnd {
+            total_reward: r[0] - ret,
+            learning_seconds: 0.0,
+            critic_loss: r[1],
+            ers: None,
+            kept_out: (counts[0] - kept).max(0) as usize,
+            out_of_range: (counts[1] - out).max(0) as usize,
         })
     }
 
