@@ -13,7 +13,9 @@ the returns are those of `limbic run --in-process --seed S` on the same task.
 
 `--param NAME=VALUE` sets a controller parameter before initialisation (repeatable), e.g.
 `--param learning_mode=1 --param takeover_steps=200` to learn in the background. Each episode's
-line gives the longest controller doStep: how long the master was blocked.
+line gives the longest controller doStep: how long the master was blocked. `--real-time`
+paces the loop to the wall clock (one control period per `control_dt` seconds, as a
+hardware-in-the-loop master would) and counts the periods that started late.
 
 FMI 2.0 and FMI 3.0 FMUs (`limbic fmu build --fmi 3`) both work: the script reads the model
 description's fmiVersion and drives an FMU2Slave or an FMU3Slave; the returns are the same to the
@@ -117,6 +119,8 @@ def main():
     p.add_argument("--episodes", type=int, default=5)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", help="write the returns here")
+    p.add_argument("--real-time", action="store_true",
+                   help="pace each control period to control_dt seconds of wall time")
     p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
                    help="a controller parameter, set before initialisation (repeatable)")
     args = p.parse_args()
@@ -140,7 +144,18 @@ def main():
     for fmu in (ctrl, plant):
         fmu.initialize(args.seed)
 
+    periods, late = 0, 0
+
     def timed_step():
+        nonlocal periods, late
+        if args.real_time:
+            due = started + periods * h
+            now = time.perf_counter()
+            if now > due + h:
+                late += 1
+            else:
+                time.sleep(max(0.0, due - now))
+        periods += 1
         t = time.perf_counter()
         ctrl.step(h)
         return time.perf_counter() - t
@@ -170,6 +185,8 @@ def main():
             flush=True,
         )
     wall = time.perf_counter() - started
+    if args.real_time:
+        print(f"real time: {late} of {periods} control periods started more than one period late")
 
     ctrl.close()
     plant.close()
@@ -181,6 +198,7 @@ def main():
                     "returns": [repr(r) for r in returns],
                     "longest_do_step_s": longest,
                     "wall_s": wall,
+                    "late_periods": late if args.real_time else None,
                 },
                 f,
             )
