@@ -79,13 +79,7 @@ pub fn learning(plant: &mut dyn Plant, episodes: usize) -> Result<LearningTable,
         let mut r = Rng::seed_from_u64(11);
         ens.set_epochs(epochs);
         let t = Instant::now();
-        let summary = ens.train_in(precision, &agent.replay, &mut r, &mut |_| {})?;
-        if std::env::var_os("LIMBIC_BENCH_EPOCHS").is_some() {
-            eprintln!("best epochs {:?}", summary.best_epoch);
-            for e in &summary.epochs {
-                eprintln!("epoch {} train {:.3} holdout {:.3}", e.epoch, e.train_nll, e.holdout_nll);
-            }
-        }
+        ens.train_in(precision, &agent.replay, &mut r, &mut |_| {})?;
         let t_ens = t.elapsed().as_secs_f64();
         let t = Instant::now();
         ac.train_in(precision, &agent.replay, &mut r);

@@ -42,10 +42,6 @@ pub struct TrainingConfig {
     /// NLL (the weights of that epoch are kept).
     pub holdout_fraction: f64,
     pub sampling: Sampling,
-    /// Early stopping: a member stops training once this many epochs in a row have not
-    /// lowered its held-out NLL (null: every epoch runs). Needs a held-out split.
-    #[serde(default)]
-    pub patience: Option<usize>,
 }
 
 impl EnsembleConfig {
@@ -68,9 +64,6 @@ impl EnsembleConfig {
         t.count("batch_size", self.training.batch_size, 1, 1 << 20)?;
         t.count("epochs", self.training.epochs, 1, 1_000_000)?;
         t.in_range("holdout_fraction", self.training.holdout_fraction, 0.0, 0.9)?;
-        if let Some(p) = self.training.patience {
-            t.count("patience", p, 1, 1_000_000)?;
-        }
         Ok(())
     }
 }

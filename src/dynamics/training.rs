@@ -35,8 +35,6 @@ pub struct TrainingSummary {
     pub epochs: Vec<EpochStats>,
     /// Per member, the epoch whose weights were kept (1-based; 0 = none held out, last kept).
     pub best_epoch: Vec<usize>,
-    /// Per member, the epochs it trained (fewer than configured when early stopping ended it).
-    pub epochs_trained: Vec<usize>,
 }
 
 /// Eq (1) for one member's batch; writes ∂L/∂outputs into `grad` and returns L.
@@ -209,14 +207,7 @@ impl Ensemble {
             .map(|m| (f64::INFINITY, 0, m.parameters().to_vec()))
             .collect();
         let mut epochs = Vec::with_capacity(cfg.epochs);
-        // Early stopping (`patience`): members whose held-out NLL stopped falling sit out.
-        let mut active = vec![true; n_members];
-        let mut epochs_trained = vec![0; n_members];
-        let patience = cfg.patience.filter(|_| n_holdout > 0);
         for epoch in 1..=cfg.epochs {
-            if !active.iter().any(|&a| a) {
-                break;
-            }
             for (order, r) in member_order.iter_mut().zip(&mut member_rng) {
                 match cfg.sampling {
                     Sampling::Shuffle => r.shuffle(order),
@@ -234,12 +225,7 @@ impl Ensemble {
                 if end - start < batch && start > 0 {
                     break; // drop the ragged last batch so every step sees `batch` samples
                 }
-                for ((member, order), _) in nets
-                    .iter_mut()
-                    .zip(&member_order)
-                    .zip(&active)
-                    .filter(|(_, &a)| a)
-                {
+                for (member, order) in nets.iter_mut().zip(&member_order) {
                     gather(&order[start..end], &inputs, n_in, &mut bx);
                     gather(&order[start..end], &targets, d, &mut by);
                     train_loss += member.train_step(&bx, end - start, &mut |out, grad| {
@@ -248,17 +234,10 @@ impl Ensemble {
                 }
                 n_batches += 1;
             }
-            let n_active = active.iter().filter(|&&a| a).count();
-            for (trained, _) in epochs_trained.iter_mut().zip(&active).filter(|(_, &a)| a) {
-                *trained += 1;
-            }
             let (mut h_nll, mut h_mse) = (f64::NAN, f64::NAN);
             if n_holdout > 0 {
                 (h_nll, h_mse) = (0.0, 0.0);
-                for ((member, best), on) in nets.iter_mut().zip(&mut best).zip(&mut active) {
-                    if !*on {
-                        continue;
-                    }
+                for (member, best) in nets.iter_mut().zip(&mut best) {
                     // In chunks of a training batch, so that the workspaces never grow to the
                     // held-out set's size (the outputs are the same bits: each column of the
                     // products is computed alike whatever the number of columns).
@@ -271,20 +250,16 @@ impl Ensemble {
                         );
                     }
                     let (nll, mse) = nll_and_mse(&hout, &hy, d, bounds);
-                    h_nll += nll / n_active as f64;
-                    h_mse += mse / n_active as f64;
+                    h_nll += nll / n_members as f64;
+                    h_mse += mse / n_members as f64;
                     if nll < best.0 {
-                        best.0 = nll;
-                        best.1 = epoch;
-                        best.2.copy_from_slice(member.parameters());
-                    } else if patience.is_some_and(|p| epoch - best.1 >= p) {
-                        *on = false;
+                        *best = (nll, epoch, member.parameters().to_vec());
                     }
                 }
             }
             let stats = EpochStats {
                 epoch,
-                train_nll: train_loss / (n_batches * n_active).max(1) as f64,
+                train_nll: train_loss / (n_batches * n_members).max(1) as f64,
                 holdout_nll: h_nll,
                 holdout_mse: h_mse,
             };
@@ -305,7 +280,6 @@ impl Ensemble {
             n_holdout,
             epochs,
             best_epoch,
-            epochs_trained,
         })
     }
 }
