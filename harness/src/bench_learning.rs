@@ -32,6 +32,33 @@ pub struct LearningTable {
     pub task: String,
     pub transitions: usize,
     pub rows: Vec<LearningRow>,
+    /// GFLOP/s of the f32 kernel alone on the ensemble's widest layer at its training batch:
+    /// the rate the f32 rows would reach if the products were all they did.
+    pub kernel_gflops: f64,
+}
+
+/// The kernel's rate on one hidden layer's forward product at the training batch (the
+/// backward products have the same sizes).
+fn kernel_rate(width: usize, batch: usize) -> f64 {
+    use limbic::nn::kernel::{gemm_acc, View};
+    let w: Vec<f32> = (0..width * width).map(|i| (i % 7) as f32 * 0.01).collect();
+    let x: Vec<f32> = (0..width * batch).map(|i| (i % 5) as f32 * 0.01).collect();
+    let mut out = vec![0.0f32; width * batch];
+    let reps = 200;
+    let mut best = f64::INFINITY;
+    for _ in 0..5 {
+        let t = Instant::now();
+        for _ in 0..reps {
+            gemm_acc(
+                &mut out,
+                width,
+                View::dense(&w, width, width),
+                View::dense(&x, width, batch),
+            );
+        }
+        best = best.min(t.elapsed().as_secs_f64() / reps as f64);
+    }
+    2.0 * (width * width * batch) as f64 / best * 1e-9
 }
 
 /// Fill a buffer from `episodes` random episodes, then time one episode-end learning in each
@@ -111,10 +138,12 @@ pub fn learning(plant: &mut dyn Plant, episodes: usize) -> Result<LearningTable,
             gflop: (ens_flop + ac_flop) * 1e-9,
         });
     }
+    let width = ens_spec.sizes.iter().copied().max().unwrap_or(1);
     Ok(LearningTable {
         task: task.name.clone(),
         transitions: n,
         rows,
+        kernel_gflops: kernel_rate(width, batch),
     })
 }
 
@@ -153,19 +182,28 @@ pub fn print(table: &LearningTable, matmul_gflops: (f64, f64)) {
         } else {
             matmul_gflops.0
         };
-        let note = match (
+        let mut note = match (
             r.label.starts_with("learning per episode"),
             target(&table.task),
         ) {
             (true, Some(t)) if r.precision == Precision::F32 => {
                 if r.seconds <= t {
-                    format!("≤ {t} s: met")
+                    format!("≤ {t} s: met; ")
                 } else {
-                    format!("≤ {t} s: missed by {:.2} s", r.seconds - t)
+                    format!("≤ {t} s: missed by {:.2} s; ", r.seconds - t)
                 }
             }
             _ => String::new(),
         };
+        if r.precision == Precision::F32 {
+            // What limits it: the products alone at the kernel's rate, against the rest.
+            let floor = r.gflop / table.kernel_gflops;
+            note += &format!(
+                "products alone {floor:.2} s at the kernel's {:.0} GFLOP/s ({:.0}% of the time)",
+                table.kernel_gflops,
+                100.0 * floor / r.seconds
+            );
+        }
         println!(
             "{:<44} {:>8.3} s {:>8.1} {:>10.2} {:>9.0}% | {note}",
             r.label,

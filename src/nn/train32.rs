@@ -216,7 +216,10 @@ impl Workspace32 {
 /// `dst` (cols × rows, column-major) = `src` (rows × cols, column-major)ᵀ. Only moves values,
 /// so every path gives the same bits; 8 × 8 blocks in AVX2 registers where the CPU has it.
 fn transpose(src: &[f32], rows: usize, cols: usize, dst: &mut [f32]) {
-    assert!(src.len() >= rows * cols && dst.len() >= rows * cols, "transpose buffers");
+    assert!(
+        src.len() >= rows * cols && dst.len() >= rows * cols,
+        "transpose buffers"
+    );
     #[cfg(target_arch = "x86_64")]
     if super::kernel::vector_paths() && std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU supports AVX2 (checked above); both buffers hold rows × cols values.
@@ -414,7 +417,11 @@ mod tests {
             transpose(&src, rows, cols, &mut fast);
             for j in 0..cols {
                 for i in 0..rows {
-                    assert_eq!(fast[i * cols + j], src[j * rows + i], "{rows}x{cols} ({i}, {j})");
+                    assert_eq!(
+                        fast[i * cols + j],
+                        src[j * rows + i],
+                        "{rows}x{cols} ({i}, {j})"
+                    );
                 }
             }
         }
