@@ -160,7 +160,7 @@ def main():
         ctrl.step(h)
         return time.perf_counter() - t
 
-    returns, longest = [], []
+    returns, longest, ends = [], [], []
     started = time.perf_counter()
     for episode in range(args.episodes):
         plant.slave.setBoolean([plant.vr["reset"]], [True])
@@ -176,12 +176,14 @@ def main():
             plant.step(h)
         ctrl.set_real(c_obs, plant.get_real(p_obs))
         ctrl.slave.setBoolean([end], [True])
-        slowest = max(slowest, timed_step())  # the controller learns here
+        ending = timed_step()  # the controller learns here
         returns.append(ctrl.get_real([ret])[0])
-        longest.append(slowest)
+        longest.append(max(slowest, ending))
+        ends.append(ending)
         print(
             f"episode {episode + 1:>3}/{args.episodes}  return {returns[-1]:>9.2f}  "
-            f"mean horizon {horizons / steps:.2f}  longest doStep {slowest * 1e3:8.2f} ms",
+            f"mean horizon {horizons / steps:.2f}  longest doStep {longest[-1] * 1e3:8.2f} ms "
+            f"(episode end {ending * 1e3:.2f} ms)",
             flush=True,
         )
     wall = time.perf_counter() - started
@@ -197,6 +199,7 @@ def main():
                     "seed": args.seed,
                     "returns": [repr(r) for r in returns],
                     "longest_do_step_s": longest,
+                    "episode_end_do_step_s": ends,
                     "wall_s": wall,
                     "late_periods": late if args.real_time else None,
                 },

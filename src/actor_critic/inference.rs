@@ -15,6 +15,11 @@ pub(super) struct Inference {
 }
 
 impl Inference {
+    /// Forget what the copies were built from (their buffers stay).
+    pub(super) fn invalidate(&mut self) {
+        self.built_from = None;
+    }
+
     pub(super) fn with_precision(precision: Precision) -> Self {
         Inference {
             precision,

@@ -108,6 +108,44 @@ impl ActorCritic {
         (&self.critic, &self.state_norm, &self.centre, &self.half)
     }
 
+    /// The networks, target and normaliser without buffers or inference copies (a background
+    /// learning's copy, made in the caller's thread).
+    pub fn training_copy(&self) -> Self {
+        let target = self.target.clone();
+        ActorCritic {
+            config: self.config.clone(),
+            n: self.n,
+            m: self.m,
+            centre: self.centre.clone(),
+            half: self.half.clone(),
+            critic: self.critic.without_buffers(),
+            target_ws: target.workspace(),
+            target,
+            actor: self.actor.without_buffers(),
+            state_norm: self.state_norm.clone(),
+            scratch: Scratch::default(),
+            version: self.version,
+            inference: super::inference::Inference::with_precision(self.inference.precision),
+        }
+    }
+
+    /// [`ActorCritic::training_copy`] into this one's allocations.
+    pub fn copy_training_state_from(&mut self, other: &ActorCritic) {
+        if (self.n, self.m) != (other.n, other.m) || self.target.spec() != other.target.spec() {
+            *self = other.training_copy();
+            return;
+        }
+        self.config.clone_from(&other.config);
+        self.centre.clone_from(&other.centre);
+        self.half.clone_from(&other.half);
+        self.critic.copy_state_from(&other.critic);
+        self.actor.copy_state_from(&other.actor);
+        self.target.params_mut().copy_from_slice(other.target.params());
+        self.state_norm.clone_from(&other.state_norm);
+        self.version = other.version;
+        self.inference.invalidate();
+    }
+
     /// The actor's layer sizes and activation.
     pub fn actor_spec(&self) -> &MlpSpec {
         self.actor.spec()

@@ -62,6 +62,8 @@ pub(super) struct Learned {
     pub ensemble: Ensemble,
     pub actor_critic: ActorCritic,
     pub stats: EpisodeLearning,
+    /// The data snapshot, handed back so that the next learning can copy into it.
+    pub replay: ReplayBuffer,
 }
 
 impl Job {
@@ -87,6 +89,7 @@ impl Job {
             ensemble: self.ensemble,
             actor_critic: self.actor_critic,
             stats,
+            replay: self.replay,
         })
     }
 }
@@ -197,9 +200,10 @@ pub(super) fn restore(
     }
     let countdown = r.usize()?;
     let mut learned = Learned {
-        ensemble: ensemble.clone(),
-        actor_critic: actor_critic.clone(),
+        ensemble: ensemble.training_copy(),
+        actor_critic: actor_critic.training_copy(),
         stats: EpisodeLearning::default(),
+        replay: ReplayBuffer::new(1, 1, 1),
     };
     learned.ensemble.restore(r)?;
     learned.actor_critic.restore(r)?;

@@ -147,6 +147,9 @@ pub struct Agent {
     steps_since_learning: usize,
     /// What the last learning to take over did.
     last_learning: Option<EpisodeLearning>,
+    /// The networks and data snapshot a takeover replaced, kept as the next background
+    /// learning's copies (copying into them costs the caller no fresh allocation).
+    spare: Option<Box<(Ensemble, ActorCritic, ReplayBuffer)>>,
 }
 
 impl Agent {
@@ -185,6 +188,15 @@ impl Agent {
         actor_critic.set_inference_precision(config.planning_precision);
         let emotion = matches!(method, Method::Emotion)
             .then(|| EmotionModulator::new(config.emotion.clone(), &mut rng));
+        // Background learning copies into these, so that not even the first episode's end
+        // allocates the copies in the caller's thread.
+        let spare = (config.learning == LearningMode::Background).then(|| {
+            Box::new((
+                ensemble.training_copy(),
+                actor_critic.training_copy(),
+                ReplayBuffer::new(n, m, config.replay_capacity),
+            ))
+        });
         Ok(Agent {
             emotion,
             episode_return: 0.0,
@@ -213,6 +225,7 @@ impl Agent {
             pending: None,
             steps_since_learning: 0,
             last_learning: None,
+            spare,
             task: task.clone(),
             config,
             method,
@@ -507,10 +520,24 @@ impl Agent {
         if let (LearningMode::Background, Some(precision)) =
             (self.config.learning, backend.native_precision())
         {
+            let (ensemble, actor_critic, replay) = match self.spare.take() {
+                Some(spare) => {
+                    let (mut ens, mut ac, mut data) = *spare;
+                    ens.copy_training_state_from(&self.ensemble);
+                    ac.copy_training_state_from(&self.actor_critic);
+                    data.copy_from(&self.replay);
+                    (ens, ac, data)
+                }
+                None => (
+                    self.ensemble.training_copy(),
+                    self.actor_critic.training_copy(),
+                    self.replay.clone(),
+                ),
+            };
             let job = Job {
-                ensemble: self.ensemble.clone(),
-                actor_critic: self.actor_critic.clone(),
-                replay: self.replay.clone(),
+                ensemble,
+                actor_critic,
+                replay,
                 rng: self.rng.fork(),
                 epochs,
                 train_actor_critic,
@@ -558,8 +585,9 @@ impl Agent {
             return Ok(());
         };
         let learned = p.finish()?;
-        self.ensemble = learned.ensemble;
-        self.actor_critic = learned.actor_critic;
+        let old_ensemble = std::mem::replace(&mut self.ensemble, learned.ensemble);
+        let old_actor_critic = std::mem::replace(&mut self.actor_critic, learned.actor_critic);
+        self.spare = Some(Box::new((old_ensemble, old_actor_critic, learned.replay)));
         self.plan_len = 0;
         self.last_learning = Some(learned.stats);
         Ok(())

@@ -85,6 +85,44 @@ impl Ensemble {
         }
     }
 
+    /// What training needs of this ensemble — parameters, optimiser state, normalisers, residual
+    /// — without its buffers and planning copy (a background learning's copy, made in the
+    /// caller's thread).
+    pub fn training_copy(&self) -> Self {
+        Ensemble {
+            config: self.config.clone(),
+            state_dim: self.state_dim,
+            action_dim: self.action_dim,
+            members: self.members.iter().map(NativeNetwork::without_buffers).collect(),
+            input_norm: self.input_norm.clone(),
+            output_norm: self.output_norm.clone(),
+            scratch: Scratch::default(),
+            version: self.version,
+            planning: PlanningEnsemble::default(),
+            residual_var: self.residual_var.clone(),
+        }
+    }
+
+    /// [`Ensemble::training_copy`] into this ensemble's allocations (a background learning's
+    /// reused copy: no page faults in the caller's thread).
+    pub fn copy_training_state_from(&mut self, other: &Ensemble) {
+        if self.members.len() != other.members.len()
+            || (self.state_dim, self.action_dim) != (other.state_dim, other.action_dim)
+        {
+            *self = other.training_copy();
+            return;
+        }
+        self.config.clone_from(&other.config);
+        for (mine, theirs) in self.members.iter_mut().zip(&other.members) {
+            mine.copy_state_from(theirs);
+        }
+        self.input_norm.clone_from(&other.input_norm);
+        self.output_norm.clone_from(&other.output_norm);
+        self.residual_var.clone_from(&other.residual_var);
+        self.version = other.version;
+        self.planning.invalidate();
+    }
+
     /// The held-out residual variance of μ̄ per dimension after the last fit (None before one).
     pub fn residual_variance(&self) -> Option<&[f64]> {
         self.residual_var.as_deref()

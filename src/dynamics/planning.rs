@@ -81,6 +81,11 @@ fn layer_offsets(sizes: &[usize]) -> Vec<(usize, usize, usize, usize)> {
 
 impl PlanningEnsemble {
     /// Whether this copy reflects `ensemble`'s current parameters.
+    /// Forget what this copy was built from (its buffers stay for the next rebuild).
+    pub(super) fn invalidate(&mut self) {
+        self.built_from = None;
+    }
+
     pub fn is_current(&self, ensemble: &Ensemble) -> bool {
         self.built_from == Some(ensemble.version())
     }

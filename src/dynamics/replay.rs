@@ -51,6 +51,20 @@ impl ReplayBuffer {
         }
     }
 
+    /// Become a copy of `other`, reusing this buffer's allocations.
+    pub fn copy_from(&mut self, other: &ReplayBuffer) {
+        self.state_dim = other.state_dim;
+        self.action_dim = other.action_dim;
+        self.capacity = other.capacity;
+        self.start = other.start;
+        self.len = other.len;
+        self.states.clone_from(&other.states);
+        self.actions.clone_from(&other.actions);
+        self.rewards.clone_from(&other.rewards);
+        self.next_states.clone_from(&other.next_states);
+        self.episodes.clone_from(&other.episodes);
+    }
+
     pub fn len(&self) -> usize {
         self.len
     }

@@ -71,11 +71,19 @@ pub struct Adam {
 
 impl Adam {
     pub fn new(config: AdamConfig, n_params: usize) -> Self {
+        // Zeros written rather than mapped lazily (`vec![0.0; n]` would take zeroed pages from
+        // the system that fault on first write): the moments are written at the first step
+        // anyway, and a background learning's copy into them must not fault in the caller.
+        let zeros = |n: usize| {
+            let mut v = Vec::with_capacity(n);
+            v.resize(n, 0.0);
+            v
+        };
         Adam {
             config,
             step: 0,
-            m: vec![0.0; n_params],
-            v: vec![0.0; n_params],
+            m: zeros(n_params),
+            v: zeros(n_params),
         }
     }
 

@@ -76,6 +76,28 @@ impl NativeNetwork {
         }
     }
 
+    /// Parameters and optimiser state without the buffers (what a background learning needs:
+    /// copying grown workspaces would cost the caller milliseconds of page faults).
+    pub fn without_buffers(&self) -> Self {
+        let mut net = Self::from_mlp(self.mlp.clone(), self.adam.config);
+        net.adam = self.adam.clone();
+        net
+    }
+
+    /// Take `other`'s parameters and optimiser state into this network's allocations (the
+    /// same shape; otherwise a copy without buffers replaces it).
+    pub fn copy_state_from(&mut self, other: &NativeNetwork) {
+        if self.mlp.spec() != other.mlp.spec() {
+            *self = other.without_buffers();
+            return;
+        }
+        self.mlp.params_mut().copy_from_slice(other.mlp.params());
+        self.adam.config = other.adam.config;
+        self.adam.step = other.adam.step;
+        self.adam.m.copy_from_slice(&other.adam.m);
+        self.adam.v.copy_from_slice(&other.adam.v);
+    }
+
     pub fn workspace(&mut self) -> &mut MlpWorkspace {
         &mut self.ws
     }

@@ -436,18 +436,29 @@ fn learning_curve(r: &RunReport) -> Figure {
         .iter()
         .map(|e| log_ms(e.decision_us_p99))
         .collect();
+    let continuing = r.configuration["continuing"] == true;
+    let (unit, kind) = if continuing {
+        ("window", ", continuing (no episode ends)")
+    } else {
+        ("episode", "")
+    };
     let title = match r.method.as_str() {
-        "emotion" => format!("{} — emotion-modulated, seed {}", r.task, r.seed),
-        m => format!("{} — {} (H = {}), seed {}", r.task, m, r.horizon, r.seed),
+        "emotion" => format!("{} — emotion-modulated, seed {}{kind}", r.task, r.seed),
+        m => format!("{} — {} (H = {}), seed {}{kind}", r.task, m, r.horizon, r.seed),
+    };
+    let solved_label = if continuing {
+        "solved windows"
+    } else {
+        "solved episodes"
     };
     let mut fig = Figure::new(&title, 2)
         .panel(
-            Panel::new("learning curve", "episode", "return")
+            Panel::new("learning curve", unit, "return")
                 .line("return", e.clone(), returns, BLUE, false)
-                .line("solved episodes", e.clone(), solved, ORANGE, false),
+                .line(solved_label, e.clone(), solved, ORANGE, false),
         )
         .panel(
-            Panel::new("decision time", "episode", "log10 ms")
+            Panel::new("decision time", unit, "log10 ms")
                 .line("median", e.clone(), median, BLUE, false)
                 .line("p99", e.clone(), p99, GREY, true),
         );
@@ -460,7 +471,7 @@ fn learning_curve(r: &RunReport) -> Figure {
             .map(|ep| ep.mean_emotion.unwrap_or(f64::NAN))
             .collect();
         fig = fig
-            .panel(Panel::new("mean planning horizon", "episode", "H").line(
+            .panel(Panel::new("mean planning horizon", unit, "H").line(
                 "mean H",
                 e.clone(),
                 horizon,
@@ -468,7 +479,7 @@ fn learning_curve(r: &RunReport) -> Figure {
                 false,
             ))
             .panel(
-                Panel::new("mean emotion", "episode", "e = x_CeM")
+                Panel::new("mean emotion", unit, "e = x_CeM")
                     .line("mean e", e, emotion, RED, false),
             );
     }
