@@ -140,7 +140,9 @@ impl ActorCritic {
         self.half.clone_from(&other.half);
         self.critic.copy_state_from(&other.critic);
         self.actor.copy_state_from(&other.actor);
-        self.target.params_mut().copy_from_slice(other.target.params());
+        self.target
+            .params_mut()
+            .copy_from_slice(other.target.params());
         self.state_norm.clone_from(&other.state_norm);
         self.version = other.version;
         self.inference.invalidate();

@@ -93,7 +93,11 @@ impl Ensemble {
             config: self.config.clone(),
             state_dim: self.state_dim,
             action_dim: self.action_dim,
-            members: self.members.iter().map(NativeNetwork::without_buffers).collect(),
+            members: self
+                .members
+                .iter()
+                .map(NativeNetwork::without_buffers)
+                .collect(),
             input_norm: self.input_norm.clone(),
             output_norm: self.output_norm.clone(),
             scratch: Scratch::default(),

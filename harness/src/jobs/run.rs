@@ -444,7 +444,10 @@ fn learning_curve(r: &RunReport) -> Figure {
     };
     let title = match r.method.as_str() {
         "emotion" => format!("{} — emotion-modulated, seed {}{kind}", r.task, r.seed),
-        m => format!("{} — {} (H = {}), seed {}{kind}", r.task, m, r.horizon, r.seed),
+        m => format!(
+            "{} — {} (H = {}), seed {}{kind}",
+            r.task, m, r.horizon, r.seed
+        ),
     };
     let solved_label = if continuing {
         "solved windows"
