@@ -51,6 +51,10 @@ pub enum DataError {
     },
     #[error("{0}")]
     Insufficient(String),
+    /// A background learning could not run (no thread, or its training panicked): nothing it
+    /// would have learned is installed.
+    #[error("background learning: {0}")]
+    Background(String),
 }
 
 /// Saved bytes (checkpoints, replay buffers) that cannot be restored.

@@ -112,15 +112,13 @@ impl Pending {
             .spawn(move || {
                 let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| job.run()))
                     .unwrap_or_else(|_| {
-                        Err(DataError::Insufficient(
-                            "the learning thread panicked".into(),
-                        ))
+                        Err(DataError::Background("the learning thread panicked".into()))
                     });
                 let (lock, ready) = &*theirs;
                 *lock.lock().unwrap_or_else(|p| p.into_inner()) = Some(result);
                 ready.notify_all();
             })
-            .map_err(|e| DataError::Insufficient(format!("cannot start a learning thread: {e}")))?;
+            .map_err(|e| DataError::Background(format!("cannot start a learning thread: {e}")))?;
         Ok(Pending {
             slot,
             worker: Some(worker),
@@ -189,7 +187,8 @@ pub(super) fn save(pending: &Option<Pending>, w: &mut Writer) {
     }
 }
 
-/// The counterpart of [`save`]: `template` gives the shapes the saved networks restore into.
+/// The counterpart of [`save`]: `ensemble` and `actor_critic` give the shapes the saved
+/// networks restore into.
 pub(super) fn restore(
     r: &mut Reader<'_>,
     ensemble: &Ensemble,
