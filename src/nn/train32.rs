@@ -119,6 +119,12 @@ impl Workspace32 {
         self.layers.last().map_or(0, |l| l.n_out)
     }
 
+    /// The last forward pass's outputs (`n_outputs · batch`, f32).
+    fn outputs(&self, batch: usize) -> &[f32] {
+        let last = self.z.len() - 1;
+        &self.z[last][..self.n_outputs() * batch]
+    }
+
     /// The forward pass of `batch` inputs; the outputs (f32) stay in the last `z`.
     fn forward(&mut self, x: &[f64], batch: usize) {
         let act = self
@@ -320,9 +326,7 @@ impl Network for Trainer32<'_> {
     fn forward(&mut self, x: &[f64], batch: usize, y: &mut [f64]) {
         let ws = self.net.f32_workspace();
         ws.forward(x, batch);
-        let n_out = ws.n_outputs();
-        let last = ws.layers.len() - 1;
-        for (dst, &v) in y.iter_mut().zip(&ws.z[last][..n_out * batch]) {
+        for (dst, &v) in y.iter_mut().zip(ws.outputs(batch)) {
             *dst = v as f64;
         }
     }
@@ -336,9 +340,10 @@ impl Network for Trainer32<'_> {
         let ws = self.net.f32_workspace();
         ws.forward(x, batch);
         let n = ws.n_outputs() * batch;
-        let last = ws.layers.len() - 1;
-        ws.out.clear();
-        ws.out.extend(ws.z[last][..n].iter().map(|&v| v as f64));
+        let mut out = std::mem::take(&mut ws.out);
+        out.clear();
+        out.extend(ws.outputs(batch).iter().map(|&v| v as f64));
+        ws.out = out;
         ws.d_out.resize(n, 0.0);
         let value = loss(&ws.out, &mut ws.d_out[..n]);
         for (d, &g) in ws.delta[0].iter_mut().zip(&ws.d_out[..n]) {
@@ -362,8 +367,7 @@ impl Network for Trainer32<'_> {
         let ws = self.net.f32_workspace();
         ws.forward(x, batch);
         let (n_in, n_out) = (ws.layers[0].n_in, ws.n_outputs());
-        let last = ws.layers.len() - 1;
-        for (dst, &v) in y.iter_mut().zip(&ws.z[last][..n_out * batch]) {
+        for (dst, &v) in y.iter_mut().zip(ws.outputs(batch)) {
             *dst = v as f64;
         }
         for o in 0..n_out {
