@@ -89,7 +89,34 @@ impl Adam {
 
     pub fn update(&mut self, params: &mut [f64], grad: &[f64]) {
         assert_eq!(params.len(), grad.len());
-        assert_eq!(params.len(), self.m.len());
+        let (m, v, s) = self.next_step(params.len());
+        #[cfg(target_arch = "x86_64")]
+        if super::kernel::vector_paths() && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { update_avx2(params, grad, m, v, s) };
+        }
+        update_elements(params, grad, m, v, s)
+    }
+
+    /// [`Adam::update`] from an f32 gradient (widened exactly, so the parameters get the bits
+    /// of the update from a widened copy), also writing the new parameters rounded to f32
+    /// (`rounded`): one pass over the parameters where f32 training would otherwise make
+    /// three. The step stays in f64: the master weights' precision.
+    pub fn update_rounding(&mut self, params: &mut [f64], grad: &[f32], rounded: &mut [f32]) {
+        assert_eq!(params.len(), grad.len());
+        assert_eq!(params.len(), rounded.len());
+        let (m, v, s) = self.next_step(params.len());
+        #[cfg(target_arch = "x86_64")]
+        if super::kernel::vector_paths() && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just above.
+            return unsafe { update_rounding_avx2(params, grad, m, v, rounded, s) };
+        }
+        update_rounding_elements(params, grad, m, v, rounded, s)
+    }
+
+    /// Counts the step; the moments and this step's scalars.
+    fn next_step(&mut self, n: usize) -> (&mut [f64], &mut [f64], Scalars) {
+        assert_eq!(n, self.m.len());
         let c = self.config;
         self.step += 1;
         let StepScalars {
@@ -98,13 +125,7 @@ impl Adam {
             decay,
         } = c.step_scalars(self.step);
         let scalars = (c.beta1, c.beta2, c.eps, step_size, bc2, decay);
-        let (m, v) = (&mut self.m, &mut self.v);
-        #[cfg(target_arch = "x86_64")]
-        if super::kernel::vector_paths() && std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { update_avx2(params, grad, m, v, scalars) };
-        }
-        update_elements(params, grad, m, v, scalars)
+        (&mut self.m, &mut self.v, scalars)
     }
 }
 
@@ -116,17 +137,51 @@ unsafe fn update_avx2(p: &mut [f64], g: &[f64], m: &mut [f64], v: &mut [f64], s:
     update_elements(p, g, m, v, s)
 }
 
-/// One Adam step per element. Iterators rather than indices so that the loop vectorises; each
-/// element sees the same IEEE operations in any vector width (no fused multiply-add), so every
-/// path gives the same bits.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn update_rounding_avx2(
+    p: &mut [f64],
+    g: &[f32],
+    m: &mut [f64],
+    v: &mut [f64],
+    r: &mut [f32],
+    s: Scalars,
+) {
+    update_rounding_elements(p, g, m, v, r, s)
+}
+
+/// One Adam step of one element. Each element sees the same IEEE operations in any vector
+/// width (no fused multiply-add), so every path gives the same bits.
+#[inline(always)]
+fn step_element(p: &mut f64, g: f64, m: &mut f64, v: &mut f64, s: Scalars) {
+    let (b1, b2, eps, step_size, bc2, decay) = s;
+    *m = b1 * *m + (1.0 - b1) * g;
+    *v = b2 * *v + (1.0 - b2) * g * g;
+    let denom = (*v / bc2).sqrt() + eps;
+    *p = *p * decay - step_size * *m / denom;
+}
+
+/// Iterators rather than indices so that the loop vectorises.
 #[inline(always)]
 fn update_elements(p: &mut [f64], g: &[f64], m: &mut [f64], v: &mut [f64], s: Scalars) {
-    let (b1, b2, eps, step_size, bc2, decay) = s;
     for (((p, &g), m), v) in p.iter_mut().zip(g).zip(m.iter_mut()).zip(v.iter_mut()) {
-        *m = b1 * *m + (1.0 - b1) * g;
-        *v = b2 * *v + (1.0 - b2) * g * g;
-        let denom = (*v / bc2).sqrt() + eps;
-        *p = *p * decay - step_size * *m / denom;
+        step_element(p, g, m, v, s);
+    }
+}
+
+#[inline(always)]
+fn update_rounding_elements(
+    p: &mut [f64],
+    g: &[f32],
+    m: &mut [f64],
+    v: &mut [f64],
+    r: &mut [f32],
+    s: Scalars,
+) {
+    let moments = m.iter_mut().zip(v.iter_mut());
+    for (((p, &g), (m, v)), r) in p.iter_mut().zip(g).zip(moments).zip(r.iter_mut()) {
+        step_element(p, g as f64, m, v, s);
+        *r = *p as f32;
     }
 }
 
@@ -159,6 +214,28 @@ mod tests {
         for (pi, e) in p.iter().zip([0.9, 1.1, 0.9]) {
             assert!((pi - e).abs() < 1e-6, "{p:?}");
         }
+    }
+
+    #[test]
+    fn the_step_from_an_f32_gradient_has_the_bits_of_the_step_from_its_widened_copy() {
+        let n = 37; // a vector remainder too
+        let config = AdamConfig {
+            weight_decay: 0.01,
+            ..AdamConfig::with_learning_rate(1e-3)
+        };
+        let (mut a, mut b) = (Adam::new(config, n), Adam::new(config, n));
+        let mut p: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut q = p.clone();
+        let mut rounded = vec![0.0f32; n];
+        for step in 0..3 {
+            let g32: Vec<f32> = (0..n).map(|i| ((i + step) as f32 * 0.71).cos()).collect();
+            let g64: Vec<f64> = g32.iter().map(|&g| g as f64).collect();
+            a.update(&mut p, &g64);
+            b.update_rounding(&mut q, &g32, &mut rounded);
+        }
+        assert_eq!(p, q);
+        assert_eq!((&a.m, &a.v), (&b.m, &b.v));
+        assert!(rounded.iter().zip(&q).all(|(&r, &x)| r == x as f32));
     }
 
     #[test]

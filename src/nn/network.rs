@@ -111,6 +111,11 @@ impl NativeNetwork {
         (self.mlp.spec(), self.mlp.params(), &mut self.ws32)
     }
 
+    /// The master weights, their optimiser and the f32 buffers (disjoint borrows).
+    pub(super) fn f32_training_parts(&mut self) -> (&mut Mlp, &mut Adam, &mut Workspace32) {
+        (&mut self.mlp, &mut self.adam, &mut self.ws32)
+    }
+
     /// This network trained in f32 ([`super::train32`]) while the borrow lasts.
     pub fn f32_trainer(&mut self) -> super::train32::Trainer32<'_> {
         super::train32::Trainer32::new(self)

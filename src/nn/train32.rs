@@ -26,6 +26,8 @@ use super::Activation;
 pub struct Workspace32 {
     activation: Option<Activation>,
     layers: Vec<Layer32>,
+    /// The parameters rounded to f32, laid out as the f64 ones (each W, then its b).
+    params: Vec<f32>,
     input: Vec<f32>,
     /// Pre-activations (the last one is the output), activations and σ'(z) per layer.
     z: Vec<Vec<f32>>,
@@ -33,9 +35,10 @@ pub struct Workspace32 {
     d1: Vec<Vec<f32>>,
     /// A layer's input transposed (batch × n_in) for the weight gradient.
     transposed: Vec<f32>,
+    /// A narrow layer's product in the transposed layout before it is transposed back.
+    narrow: Vec<f32>,
     delta: [Vec<f32>; 2],
     grad32: Vec<f32>,
-    grad: Vec<f64>,
     out: Vec<f64>,
     d_out: Vec<f64>,
     batch: usize,
@@ -48,9 +51,17 @@ struct Layer32 {
     b_at: usize,
     n_in: usize,
     n_out: usize,
-    w: Vec<f32>,
+    /// Wᵀ (n_in × n_out, column-major), for δ_in = Wᵀ δ and narrow layers' forward pass.
     wt: Vec<f32>,
-    b: Vec<f32>,
+}
+
+impl Layer32 {
+    /// Fewer outputs than the kernel's vector block of rows: such a layer's products run in
+    /// the transposed layout (the batch along the rows), where the vectors are full. The same
+    /// fused multiply-adds in the same order per element, so the same bits either way.
+    fn is_narrow(&self, batch: usize) -> bool {
+        self.n_out < 16 && batch > self.n_out
+    }
 }
 
 impl Workspace32 {
@@ -76,20 +87,27 @@ impl Workspace32 {
             layer.n_in = n_in;
             layer.n_out = n_out;
             off = layer.b_at + n_out;
-            layer.w.clear();
-            layer
-                .w
-                .extend(params[layer.w_at..layer.b_at].iter().map(|&v| v as f32));
-            layer.wt.resize(n_in * n_out, 0.0);
-            transpose(&layer.w, n_out, n_in, &mut layer.wt);
-            layer.b.clear();
-            layer
-                .b
-                .extend(params[layer.b_at..off].iter().map(|&v| v as f32));
         }
         assert_eq!(off, params.len(), "parameters of another shape");
+        self.params.clear();
+        self.params.extend(params.iter().map(|&v| v as f32));
         self.grad32.resize(off, 0.0);
-        self.grad.resize(off, 0.0);
+        self.refresh_transposes();
+    }
+
+    /// Wᵀ of every layer from the f32 parameters (after [`Workspace32::load`] or a step that
+    /// rewrote them).
+    fn refresh_transposes(&mut self) {
+        for layer in &mut self.layers {
+            let (n_in, n_out) = (layer.n_in, layer.n_out);
+            layer.wt.resize(n_in * n_out, 0.0);
+            transpose(
+                &self.params[layer.w_at..layer.b_at],
+                n_out,
+                n_in,
+                &mut layer.wt,
+            );
+        }
     }
 
     fn reserve(&mut self, batch: usize) {
@@ -109,6 +127,7 @@ impl Workspace32 {
         }
         self.input.resize(self.layers[0].n_in * batch, 0.0);
         self.transposed.resize(widest * batch, 0.0);
+        self.narrow.resize(widest * batch, 0.0);
         for d in &mut self.delta {
             d.resize(widest * batch, 0.0);
         }
@@ -139,21 +158,40 @@ impl Workspace32 {
         for l in 0..=last {
             let layer = &self.layers[l];
             let (n_in, n_out) = (layer.n_in, layer.n_out);
+            let w = &self.params[layer.w_at..layer.b_at];
+            let b = &self.params[layer.b_at..layer.b_at + n_out];
             let z = &mut self.z[l][..n_out * batch];
-            for col in z.chunks_exact_mut(n_out) {
-                col.copy_from_slice(&layer.b);
-            }
             let input: &[f32] = if l == 0 {
                 &self.input[..n_in * batch]
             } else {
                 &self.a[l - 1][..n_in * batch]
             };
-            gemm_acc(
-                z,
-                n_out,
-                View::dense(&layer.w, n_out, n_in),
-                View::dense(input, n_in, batch),
-            );
+            if l == last && layer.is_narrow(batch) {
+                // zᵀ = aᵀ Wᵀ (batch × n_out), from the bias, then back to n_out × batch.
+                let at = &mut self.transposed[..n_in * batch];
+                transpose(input, n_in, batch, at);
+                let zt = &mut self.narrow[..n_out * batch];
+                for (col, &bias) in zt.chunks_exact_mut(batch).zip(b) {
+                    col.fill(bias);
+                }
+                gemm_acc(
+                    zt,
+                    batch,
+                    View::dense(at, batch, n_in),
+                    View::dense(&layer.wt, n_in, n_out),
+                );
+                transpose(zt, batch, n_out, z);
+            } else {
+                for col in z.chunks_exact_mut(n_out) {
+                    col.copy_from_slice(b);
+                }
+                gemm_acc(
+                    z,
+                    n_out,
+                    View::dense(w, n_out, n_in),
+                    View::dense(input, n_in, batch),
+                );
+            }
             if l < last {
                 apply_with_first(
                     act,
@@ -183,15 +221,32 @@ impl Workspace32 {
                 } else {
                     &self.a[l - 1][..n_in * batch]
                 };
-                let t = &mut self.transposed[..n_in * batch];
-                transpose(input, n_in, batch, t);
-                // ∂W = δ · aᵀ: (n_out × batch) · (batch × n_in), summed over the batch in order.
-                gemm_acc(
-                    &mut self.grad32[layer.w_at..layer.b_at],
-                    n_out,
-                    View::dense(&cur[..n_out * batch], n_out, batch),
-                    View::dense(t, batch, n_in),
-                );
+                let dw = &mut self.grad32[layer.w_at..layer.b_at];
+                if layer.is_narrow(batch) {
+                    // ∂Wᵀ = a · δᵀ: (n_in × batch) · (batch × n_out), then transposed back.
+                    let dt = &mut self.transposed[..n_out * batch];
+                    transpose(&cur[..n_out * batch], n_out, batch, dt);
+                    let dwt = &mut self.narrow[..n_in * n_out];
+                    dwt.fill(0.0);
+                    gemm_acc(
+                        dwt,
+                        n_in,
+                        View::dense(input, n_in, batch),
+                        View::dense(dt, batch, n_out),
+                    );
+                    transpose(dwt, n_in, n_out, dw);
+                } else {
+                    let t = &mut self.transposed[..n_in * batch];
+                    transpose(input, n_in, batch, t);
+                    // ∂W = δ · aᵀ: (n_out × batch) · (batch × n_in), summed over the batch in
+                    // order.
+                    gemm_acc(
+                        dw,
+                        n_out,
+                        View::dense(&cur[..n_out * batch], n_out, batch),
+                        View::dense(t, batch, n_in),
+                    );
+                }
                 let gb = &mut self.grad32[layer.b_at..layer.b_at + n_out];
                 for col in cur[..n_out * batch].chunks_exact(n_out) {
                     gb.iter_mut().zip(col).for_each(|(g, &d)| *g += d);
@@ -350,14 +405,9 @@ impl Network for Trainer32<'_> {
             *d = g as f32;
         }
         ws.backward(batch, true, false);
-        for (g, &v) in ws.grad.iter_mut().zip(&ws.grad32) {
-            *g = v as f64;
-        }
-        let grad = std::mem::take(&mut ws.grad);
-        self.net.adam.update(self.net.mlp.params_mut(), &grad);
-        let (spec, params, ws) = self.net.f32_parts();
-        ws.grad = grad;
-        ws.load(spec, params);
+        let (mlp, adam, ws) = self.net.f32_training_parts();
+        adam.update_rounding(mlp.params_mut(), &ws.grad32, &mut ws.params);
+        ws.refresh_transposes();
         value
     }
 
@@ -476,21 +526,48 @@ mod tests {
         }
     }
 
+    fn squared_error_step(t: &mut Trainer32<'_>, x: &[f64]) -> f64 {
+        t.train_step(x, x.len() / 3, &mut |out, d| {
+            d.iter_mut().zip(out).for_each(|(d, &o)| *d = o - 1.0);
+            out.iter().map(|o| 0.5 * (o - 1.0) * (o - 1.0)).sum()
+        })
+    }
+
     #[test]
     fn a_training_step_moves_the_f64_parameters_and_refreshes_the_copy() {
         let mut net = network(vec![3, 8, 1]);
         let before = net.mlp.params().to_vec();
         let x = [0.1, -0.4, 0.7, 0.2, 0.5, -0.3];
         let mut t = net.f32_trainer();
-        let l0 = t.train_step(&x, 2, &mut |out, d| {
-            d.iter_mut().zip(out).for_each(|(d, &o)| *d = o - 1.0);
-            out.iter().map(|o| 0.5 * (o - 1.0) * (o - 1.0)).sum()
-        });
+        let l0 = squared_error_step(&mut t, &x);
         let mut y = [0.0; 2];
         t.forward(&x, 2, &mut y);
         let l1: f64 = y.iter().map(|o| 0.5 * (o - 1.0) * (o - 1.0)).sum();
         assert!(l1 < l0, "one step towards the target: {l0} -> {l1}");
+        drop(t);
         assert_ne!(before, net.mlp.params());
         assert_eq!(net.adam.step, 1);
+        // The f32 copy is the f64 parameters rounded.
+        let rounded: Vec<f32> = net.mlp.params().iter().map(|&p| p as f32).collect();
+        assert_eq!(net.f32_workspace().params, rounded);
+    }
+
+    #[test]
+    fn training_split_over_calls_gives_the_bits_of_one_call() {
+        // Wide enough (batch 20 > 1 output) for the narrow layer's transposed products.
+        let mut rng = Rng::seed_from_u64(3);
+        let x: Vec<f64> = (0..3 * 20).map(|_| rng.normal()).collect();
+        let (mut one, mut split) = (network(vec![3, 24, 1]), network(vec![3, 24, 1]));
+        let mut t = one.f32_trainer();
+        for _ in 0..4 {
+            squared_error_step(&mut t, &x);
+        }
+        drop(t);
+        for _ in 0..4 {
+            squared_error_step(&mut split.f32_trainer(), &x);
+        }
+        assert_eq!(one.mlp.params(), split.mlp.params());
+        assert_eq!((&one.adam.m, &one.adam.v), (&split.adam.m, &split.adam.v));
+        assert_eq!(one.adam.step, 4);
     }
 }
