@@ -13,6 +13,7 @@ pub mod mlp32;
 pub mod network;
 mod precision;
 pub mod train32;
+pub mod transpose;
 
 pub use activation::Activation;
 pub use adam::{Adam, AdamConfig};
