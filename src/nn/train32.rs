@@ -6,11 +6,14 @@
 //! [`super::kernel::gemm_acc`], whose result per element is one fused multiply-add per inner
 //! index in ascending order, so the gradients have the same bits on AVX-512, AVX2 and portable
 //! code. The transposes the kernel needs (Wᵀ, and aᵀ for ∂W) are copies kept beside the weights.
+//! A last layer narrower than the kernel's block of rows (the critic's one output, the model's
+//! ten) runs its forward product and weight gradient transposed, with the batch along the
+//! rows: the same multiply-adds per element, in full vectors.
 //!
 //! Mixed precision: the parameters and Adam's moments stay the f64 ones of the
 //! [`NativeNetwork`] (what the planner copies from, what a checkpoint saves); each step rounds
-//! the fresh parameters to f32 for the next pass. The loss and its gradient with respect to the
-//! outputs stay f64 in the caller.
+//! the fresh parameters to f32 for the next pass, in Adam's pass over them. The loss and its
+//! gradient with respect to the outputs stay f64 in the caller.
 //!
 //! [`Trainer32`] borrows a network for one training call and implements [`Network`], so the
 //! training loops of the ensemble (eq 1) and of the actor-critic (eqs 9–10) run unchanged on it.
