@@ -11,7 +11,16 @@
 //! * [`rng`] — the one seeded random generator, part of every saved state.
 //! * [`persist`] — versioned, checksummed binary format and atomic file writes; [`persist::Snapshot`]
 //!   saves and restores what each part has learned.
-//! * [`agent`] — the learning controller the fronts drive.
+//! * [`actor_critic`] — the model-free learner: critic and DPG actor (eqs 4–10).
+//! * [`gac`] — the guide actor-critic: the KL- and entropy-constrained guide policy around the
+//!   actor (eqs 14–16, 48–61) and the critic's terminal value for the planner (eqs 17–19).
+//! * [`control`] — H-step model-based control (Algorithm 1): box-constrained iLQR.
+//! * [`emotion`] — the amygdala network (eqs 38–44, Table I), the prediction errors it reads
+//!   (eqs 45–46) and the horizon it sets (eq 47).
+//! * [`config`] — strict loading of JSON configuration, with the file and field path in every error.
+//! * [`error`] — the core's error enums.
+//! * [`agent`] — the learning controller the fronts drive: observe, decide, learn (blocking or
+//!   in the background).
 
 pub mod actor_critic;
 pub mod agent;

@@ -1,7 +1,17 @@
 //! Emotion modulation of the planning horizon (paper §IV-B, eqs 40–47): the state and reward
 //! prediction errors and the episodic reward drive the amygdala network; its output
-//! e = x_CeM sets the horizon.
+//! e = x_CeM sets the horizon. Two wirings are selectable (`emotion.variant`,
+//! [`super::errors::Variant`]); both share the network, its learning rule and eq (47).
 //!
+//! **`limbic` (the default).** The errors are judged against the model's residual and their
+//! own running statistics ([`super::errors`]), and every sign of trouble lengthens the horizon:
+//! calm (1 − surprise, the larger squashed error) is LA's stimulus and excites the habit's
+//! pathway LA → BA → CeM; surprise drives E_ILv, whose ITCv inhibits CeM and lowers e; an
+//! episode below the baseline (ERS < 0, on the scale of the returns' own spread) adds tonic
+//! E_ILv through the next episode (`ers_gain`). Calm and success let e rise and the habit
+//! (H = 0) take over.
+//!
+//! **`paper`** (its exact wiring, for comparison):
 //! * **SPE (eq 45)** = KL(p(x̂) ‖ p(x)) between the ensemble's moment-matched prediction
 //!   N(μ̂, diag σ̂²) of the state just observed and the observation's own distribution
 //!   N(x, σ_obs² I) (READING-NOTES §6: a configured observation noise). Squashed by
@@ -14,9 +24,10 @@
 //!   `rpe_gain`, is E_ILv (E_ILd = 0). So a large SPE excites LA → BA → CeM and raises e,
 //!   while a large RPE excites ITCv, which inhibits CeM and lowers e. At an episode's end the
 //!   weights learn by eq (40) with dR⁺ = ERS and dR⁻ = −dR⁺ (READING-NOTES §8).
-//! * **Horizon (eq 47, READING-NOTES §2).** H = clamp(round(H_max − k·e), 0, H_max). With
-//!   e ∈ [0, B] the default k = H_max / B lets the emotion span every horizon; the paper's
-//!   k = 5e-3 stays reachable through the configuration.
+//!
+//! **Horizon (eq 47, READING-NOTES §2).** H = clamp(round(H_max − k·e), 0, H_max). With
+//! e ∈ [0, B] the default k = H_max / B lets the emotion span every horizon; the paper's
+//! k = 5e-3 stays reachable through the configuration.
 
 use super::amygdala::{oja_episode_update, Amygdala, AmygdalaConfig, Coincidences};
 use super::errors::{squash, RunningLog, Variant};
