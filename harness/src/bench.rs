@@ -286,3 +286,53 @@ pub fn print_plant(task: &str, r: &PlantRow) {
         r.control_step_us, r.physics_steps, r.physics_steps_per_second
     );
 }
+
+/// What `limbic bench` was given besides the task.
+#[derive(Debug, Clone)]
+pub struct BenchArgs {
+    pub quick: bool,
+    /// Horizons whose decisions are timed after learning from `learn_episodes` episodes.
+    pub horizons: Vec<usize>,
+    pub learn_episodes: usize,
+    /// Tasks whose episode-end learning is timed.
+    pub learning_tasks: Vec<String>,
+    /// Random episodes whose buffer the learning rows train on.
+    pub learning_episodes: usize,
+}
+
+/// `limbic bench`: every table, printed in turn.
+pub fn command(
+    task: &limbic::task::TaskConfig,
+    a: &BenchArgs,
+) -> Result<(), crate::jobs::JobError> {
+    let rows = run(task, a.quick);
+    print_table(&rows);
+    println!();
+    let matmul = matmul_rates(&rows);
+    for name in &a.learning_tasks {
+        let learning_task = if *name == task.name {
+            task.clone()
+        } else {
+            crate::tasks::load_with(name, &[])?
+        };
+        let mut plant = crate::plant::plant_for(learning_task)?;
+        crate::bench_learning::print(
+            &crate::bench_learning::learning(plant.as_mut(), a.learning_episodes)?,
+            matmul,
+        );
+        println!();
+    }
+    crate::bench_fmi::print(&crate::bench_fmi::run(task, a.quick)?);
+    let mut plant = crate::plant::plant_for(task.clone())?;
+    println!();
+    print_plant(&task.name, &plant_rate(plant.as_mut(), a.quick)?);
+    if a.learn_episodes > 0 && !a.horizons.is_empty() {
+        println!();
+        crate::bench_decisions::print(&crate::bench_decisions::decisions(
+            plant.as_mut(),
+            &a.horizons,
+            a.learn_episodes,
+        )?);
+    }
+    Ok(())
+}

@@ -1,7 +1,6 @@
 //! The `limbic` command line: argument parsing and dispatch to the jobs, nothing else.
 
-use crate::jobs::{fit, run as run_job, JobError};
-use crate::plant::{CartPole, Plant};
+use crate::jobs::{fit, JobError};
 use crate::tasks;
 use clap::{Parser, Subcommand};
 use limbic::agent::Method;
@@ -263,23 +262,8 @@ pub fn method_for(
     })
 }
 
-/// The plant that simulates a task.
-pub fn plant_for(task: limbic::task::TaskConfig) -> Result<Box<dyn Plant>, JobError> {
-    let engine = task
-        .plant
-        .get("engine")
-        .and_then(|e| e.as_str())
-        .unwrap_or("");
-    match engine {
-        "rapier2d-f64" => Ok(Box::new(CartPole::new(task)?)),
-        "bullet-float64" => Ok(Box::new(crate::plant::JacoArm::new(task)?)),
-        other => Err(JobError::Config(limbic::ConfigError::Invalid {
-            file: task.source.clone(),
-            field: "plant.engine".into(),
-            message: format!("no plant for engine {other:?}"),
-        })),
-    }
-}
+/// The plant that simulates a task (kept here for the callers that found it here).
+pub use crate::plant::plant_for;
 
 pub fn run(cli: Cli) -> Result<(), JobError> {
     match cli.command {
@@ -301,23 +285,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 quiet,
             };
             let r = fit::run(plant.as_mut(), &options, &out)?;
-            println!(
-                "fit {}: {} train / {} held-out transitions; held-out NLL {:.3} nats, 1-step MSE {:.3e} (x′ = x: {:.3e}; \
-                 away from limits, {:.0}% of steps: {:.3e}), open-loop RMSE h=1 {:.3e}, h=10 {:.3e}, h={} {:.3e}",
-                r.task,
-                r.n_train_transitions,
-                r.n_heldout_transitions,
-                r.heldout_nll,
-                r.heldout_mse_1step,
-                r.zero_change_mse_1step,
-                100.0 * (1.0 - r.heldout_limit_fraction),
-                r.heldout_mse_1step_free,
-                r.rollout_rmse[0],
-                r.rollout_rmse[9.min(r.rollout_rmse.len() - 1)],
-                r.rollout_rmse.len(),
-                r.rollout_rmse[r.rollout_rmse.len() - 1],
-            );
-            println!("wrote {}/report.json, trajectories.svg, training.svg, rollout_rmse.svg, replay.bin", out.display());
+            fit::print_summary(&r, &out);
             Ok(())
         }
         Command::Run {
@@ -335,77 +303,23 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             device,
             plant_change,
         } => {
-            let mut task = tasks::load_with(&task, &set)?;
-            if continuing && task.controller.learn_every_steps.is_none() {
-                task.controller.learn_every_steps = Some(task.episode_steps);
-                println!(
-                    "continuing: learning every {} transitions (controller.learn_every_steps)",
-                    task.episode_steps
-                );
-            }
+            let task = tasks::load_with(&task, &set)?;
             let method = method_for(&task, method, horizon)?;
-            let plant_change: Option<run_job::PlantChange> = match plant_change {
-                None => None,
-                Some(text) => Some(
-                    serde_json::from_str(&text)
-                        .map_err(|e| JobError::Usage(format!("--plant-change {text}: {e}")))?,
-                ),
-            };
-            let backend = if backend == "torch" {
-                println!(
-                    "controller: in this process, its networks trained by libtorch on {device}"
-                );
-                run_job::Backend::Torch { device }
-            } else if backend != "native" {
-                return Err(JobError::Usage(format!(
-                    "--backend {backend}: choose native or torch"
-                )));
-            } else if in_process {
-                run_job::Backend::InProcess
-            } else {
-                let dir = crate::master::cosim::prepare_controller_fmu(&task, &out.join("fmu"))?;
-                println!("controller: {} (FMU)", dir.display());
-                run_job::Backend::Fmu(dir)
-            };
-            let mut plant = plant_for(task)?;
-            let options = run_job::RunOptions {
-                method,
-                episodes,
-                seed,
-                quiet,
-                stop_when_solved: false,
-                plant_change,
-                backend,
-            };
-            let r = if continuing {
-                run_job::run_continuing(plant.as_mut(), &options, &out)?
-            } else {
-                run_job::run(plant.as_mut(), &options, &out)?
-            };
-            if let Some(f) = &r.fmu {
-                let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
-                println!(
-                    "controller FMU: serialised state {:.1} MiB ({}); process resident memory \
-                     {:.1} MiB before instantiation, {:.1} MiB after the run (peak {:.1} MiB)",
-                    mib(f.state_bytes as u64),
-                    out.join("controller_state.bin").display(),
-                    mib(f.resident_bytes_before),
-                    mib(f.resident_bytes_after),
-                    mib(f.resident_bytes_peak)
-                );
-            }
-            let last = r.episodes.last();
-            println!(
-                "run {} {} ({} = {}): first solved episode {}, final return {:.1}; wrote {}/report.json, learning_curve.svg",
-                r.task,
-                r.method,
-                if r.method == "emotion" { "H_max" } else { "H" },
-                r.horizon,
-                r.first_solved_episode.map_or("none".to_string(), |e| (e + 1).to_string()),
-                last.map_or(f64::NAN, |e| e.total_reward),
-                out.display()
-            );
-            Ok(())
+            crate::jobs::launch::run_command(
+                task,
+                &crate::jobs::launch::RunArgs {
+                    method,
+                    episodes,
+                    seed,
+                    out,
+                    quiet,
+                    in_process,
+                    continuing,
+                    backend,
+                    device,
+                    plant_change,
+                },
+            )
         }
         Command::Fmu {
             command:
@@ -419,70 +333,17 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     fmi,
                 },
         } => {
-            let version = if fmi == 3 {
-                limbic_fmi::Version::Fmi3
-            } else {
-                limbic_fmi::Version::Fmi2
-            };
             let task = tasks::load_with(&task, &set)?;
-            let given_library = library.is_some();
-            let library = match library {
-                Some(l) => l,
-                None => crate::fmu_build::locate_library(crate::fmu_build::CONTROLLER_LIBRARY)
-                    .map_err(|e| JobError::Fmu(e.to_string()))?,
-            };
-            let state = match state {
-                Some(p) => Some(std::fs::read(&p).map_err(crate::jobs::io_error(&p))?),
-                None => None,
-            };
-            let weights = match weights {
-                Some(p) => {
-                    let text = std::fs::read_to_string(&p).map_err(crate::jobs::io_error(&p))?;
-                    Some(limbic::nn::interchange::WeightFile::from_json(
-                        &text,
-                        &p.display().to_string(),
-                    )?)
-                }
-                None => None,
-            };
-            let fmu_err = |e: crate::fmu_build::BuildError| JobError::Fmu(e.to_string());
-            let path = crate::fmu_build::build_controller_fmu_for(
-                version,
+            crate::jobs::package::build(
                 &task,
-                &library,
-                &out,
-                state.as_deref(),
-                weights.as_ref(),
+                &crate::jobs::package::PackageOptions {
+                    out,
+                    library,
+                    state,
+                    weights,
+                    fmi,
+                },
             )
-            .map_err(fmu_err)?;
-            println!("wrote {}", path.display());
-            println!(
-                "  {}",
-                crate::portability::portability_note(&library).map_err(fmu_err)?
-            );
-            // The plant FMU wraps the rapier cart-pole; the Bullet arm runs in the harness.
-            if task.plant.get("engine").and_then(|e| e.as_str()) == Some("rapier2d-f64") {
-                let plant_library = if given_library {
-                    library.with_file_name(crate::fmu_build::PLANT_LIBRARY)
-                } else {
-                    crate::fmu_build::locate_library(crate::fmu_build::PLANT_LIBRARY)
-                        .map_err(|e| JobError::Fmu(e.to_string()))?
-                };
-                let path =
-                    crate::fmu_build::build_plant_fmu_for(version, &task, &plant_library, &out)
-                        .map_err(fmu_err)?;
-                println!("wrote {}", path.display());
-                println!(
-                    "  {}",
-                    crate::portability::portability_note(&plant_library).map_err(fmu_err)?
-                );
-            } else {
-                println!(
-                    "no plant FMU for {}: its plant runs in the harness (`limbic run --task {}`)",
-                    task.name, task.name
-                );
-            }
-            Ok(())
         }
         Command::Experiment {
             name,
@@ -496,89 +357,22 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             plan,
             json,
         } => {
-            let task_arg = task.clone();
-            let task = tasks::load_with(&task, &set)?;
-            let number = match (name.as_deref(), figure.as_deref()) {
-                (Some("fear-conditioning"), None) | (None, Some("5")) => {
-                    crate::jobs::experiment::run_fear_conditioning(&out)?;
-                    println!(
-                        "wrote {}/fear_conditioning.svg and fear_conditioning.json",
-                        out.display()
-                    );
-                    return Ok(());
-                }
-                (None, Some(n)) => n.to_string(),
-                _ => {
-                    let known = crate::jobs::experiment::figure_keys(&task);
-                    return Err(JobError::Usage(format!(
-                        "choose `limbic experiment fear-conditioning` or `limbic experiment --task {} --figure N` with N one of {known:?}",
-                        task.name
-                    )));
-                }
-            };
-            if seeds == 0 || episodes == 0 {
-                return Err(JobError::Usage(
-                    "--seeds and --episodes must be positive".into(),
-                ));
-            }
-            if plan {
-                let runs = crate::jobs::experiment::plan(&task, &number, seeds, episodes, &out)?;
-                let runs: Vec<_> = runs
-                    .into_iter()
-                    .map(|r| r.with_command(&task_arg, &set))
-                    .collect();
-                if json {
-                    println!(
-                        "{}",
-                        serde_json::to_string_pretty(&runs).expect("plan serialises")
-                    );
-                } else {
-                    for r in &runs {
-                        println!(
-                            "{:<8} H {:>2} seed {} {:>3} episodes  {}  {}",
-                            r.method,
-                            r.horizon,
-                            r.seed,
-                            r.episodes,
-                            r.dir.display(),
-                            if r.done { "done" } else { "to run" }
-                        );
-                    }
-                }
-                return Ok(());
-            }
-            use crate::jobs::experiment::{file_stem, run_figure, table, FigureOutcome};
-            let stem = file_stem(&number);
-            match run_figure(&task, &number, seeds, episodes, threads, &out)? {
-                FigureOutcome::Returns(r) => {
-                    print!("{}", table(&r));
-                    println!(
-                        "wrote {0}/{stem}.svg, {stem}.json, {stem}.md and one folder per run",
-                        out.display()
-                    );
-                }
-                FigureOutcome::Change(r) => {
-                    print!("{}", crate::jobs::experiment::change::table(&r));
-                    println!(
-                        "wrote {0}/{stem}.svg, {stem}.json, {stem}.md and one folder per run",
-                        out.display()
-                    );
-                }
-                FigureOutcome::Traces(shown) => println!(
-                    "wrote {}/{stem}.svg (episodes {shown:?} of the seed-0 emotion run)",
-                    out.display()
-                ),
-                FigureOutcome::Trajectories(finals) => {
-                    for (method, d) in finals {
-                        println!(
-                            "{method}: last episode ends {:.1} cm from the goal",
-                            d * 100.0
-                        );
-                    }
-                    println!("wrote {0}/{stem}.svg and {stem}.json", out.display());
-                }
-            }
-            Ok(())
+            let loaded = tasks::load_with(&task, &set)?;
+            crate::jobs::experiment::command::run(
+                &loaded,
+                &crate::jobs::experiment::command::ExperimentArgs {
+                    task,
+                    set,
+                    name,
+                    figure,
+                    seeds,
+                    episodes,
+                    threads,
+                    out,
+                    plan,
+                    json,
+                },
+            )
         }
         Command::Bench {
             task,
@@ -590,39 +384,16 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             learning_episodes,
         } => {
             let task = tasks::load_with(&task, &set)?;
-            let rows = crate::bench::run(&task, quick);
-            crate::bench::print_table(&rows);
-            println!();
-            let matmul = crate::bench::matmul_rates(&rows);
-            for name in &learning_tasks {
-                let learning_task = if *name == task.name {
-                    task.clone()
-                } else {
-                    tasks::load_with(name, &[])?
-                };
-                let mut plant = plant_for(learning_task)?;
-                crate::bench_learning::print(
-                    &crate::bench_learning::learning(plant.as_mut(), learning_episodes)?,
-                    matmul,
-                );
-                println!();
-            }
-            crate::bench_fmi::print(&crate::bench_fmi::run(&task, quick)?);
-            let mut plant = plant_for(task.clone())?;
-            println!();
-            crate::bench::print_plant(
-                &task.name,
-                &crate::bench::plant_rate(plant.as_mut(), quick)?,
-            );
-            if learn_episodes > 0 && !horizons.is_empty() {
-                println!();
-                crate::bench_decisions::print(&crate::bench_decisions::decisions(
-                    plant.as_mut(),
-                    &horizons,
+            crate::bench::command(
+                &task,
+                &crate::bench::BenchArgs {
+                    quick,
+                    horizons,
                     learn_episodes,
-                )?);
-            }
-            Ok(())
+                    learning_tasks,
+                    learning_episodes,
+                },
+            )
         }
         Command::Soak {
             task,
@@ -645,19 +416,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                 seed,
                 report_every,
             };
-            let mut plant = plant_for(task.clone())?;
-            let report = crate::jobs::soak::soak(
-                &task,
-                plant.as_mut(),
-                &out.join("fmu"),
-                &setup,
-                crate::jobs::soak::print_sample,
-            )?;
-            crate::jobs::soak::print_summary(&report);
-            let json = serde_json::to_string_pretty(&report).unwrap_or_default();
-            std::fs::create_dir_all(&out).map_err(crate::jobs::io_error(&out))?;
-            limbic::persist::write_atomic(&out.join("report.json"), json.as_bytes())?;
-            Ok(())
+            crate::jobs::soak::command(&task, &setup, &out)
         }
         Command::Tasks => {
             for name in tasks::embedded_names() {

@@ -445,7 +445,6 @@ mod tests {
         t.forward(&x, 2, &mut y);
         let l1: f64 = y.iter().map(|o| 0.5 * (o - 1.0) * (o - 1.0)).sum();
         assert!(l1 < l0, "one step towards the target: {l0} -> {l1}");
-        drop(t);
         assert_ne!(before, net.mlp.params());
         assert_eq!(net.adam.step, 1);
         // The f32 copy is the f64 parameters rounded.
@@ -463,7 +462,6 @@ mod tests {
         for _ in 0..4 {
             squared_error_step(&mut t, &x);
         }
-        drop(t);
         for _ in 0..4 {
             squared_error_step(&mut split.f32_trainer(), &x);
         }

@@ -35,6 +35,24 @@ pub enum PlantError {
     Engine(String),
 }
 
+/// The plant that simulates `task`, chosen by its `plant.engine`.
+pub fn plant_for(task: TaskConfig) -> Result<Box<dyn Plant>, PlantError> {
+    let engine = task
+        .plant
+        .get("engine")
+        .and_then(|e| e.as_str())
+        .unwrap_or("");
+    match engine {
+        "rapier2d-f64" => Ok(Box::new(CartPole::new(task)?)),
+        "bullet-float64" => Ok(Box::new(JacoArm::new(task)?)),
+        other => Err(PlantError::Config(limbic::ConfigError::Invalid {
+            file: task.source.clone(),
+            field: "plant.engine".into(),
+            message: format!("no plant for engine {other:?}"),
+        })),
+    }
+}
+
 pub trait Plant {
     /// The task this plant belongs to: observation and action specs, reward, episode length.
     fn task(&self) -> &TaskConfig;

@@ -4,6 +4,8 @@ pub mod controller;
 pub mod experiment;
 pub mod fit;
 pub mod histogram;
+pub mod launch;
+pub mod package;
 pub mod run;
 pub mod soak;
 pub mod solved;

@@ -488,3 +488,30 @@ fn learning_curve(r: &RunReport) -> Figure {
     }
     fig
 }
+
+/// The command line's summary of a run (`limbic run`).
+pub fn print_summary(r: &RunReport, out: &Path) {
+    if let Some(f) = &r.fmu {
+        let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+        println!(
+            "controller FMU: serialised state {:.1} MiB ({}); process resident memory \
+             {:.1} MiB before instantiation, {:.1} MiB after the run (peak {:.1} MiB)",
+            mib(f.state_bytes as u64),
+            out.join("controller_state.bin").display(),
+            mib(f.resident_bytes_before),
+            mib(f.resident_bytes_after),
+            mib(f.resident_bytes_peak)
+        );
+    }
+    let last = r.episodes.last();
+    println!(
+        "run {} {} ({} = {}): first solved episode {}, final return {:.1}; wrote {}/report.json, learning_curve.svg",
+        r.task,
+        r.method,
+        if r.method == "emotion" { "H_max" } else { "H" },
+        r.horizon,
+        r.first_solved_episode.map_or("none".to_string(), |e| (e + 1).to_string()),
+        last.map_or(f64::NAN, |e| e.total_reward),
+        out.display()
+    );
+}

@@ -5,7 +5,7 @@
 
 use crate::jobs::controller::resident_bytes;
 use crate::jobs::histogram::Histogram;
-use crate::jobs::JobError;
+use crate::jobs::{io_error, JobError};
 use crate::plant::Plant;
 use limbic::agent::Method;
 use limbic::task::TaskConfig;
@@ -179,4 +179,15 @@ pub fn print_summary(r: &SoakReport) {
         mib(last),
         mib(max)
     );
+}
+
+/// `limbic soak`: the run, a line per report interval, the summary and `report.json`.
+pub fn command(task: &TaskConfig, setup: &SoakSetup, out: &Path) -> Result<(), JobError> {
+    let mut plant = crate::plant::plant_for(task.clone())?;
+    let report = soak(task, plant.as_mut(), &out.join("fmu"), setup, print_sample)?;
+    print_summary(&report);
+    let json = serde_json::to_string_pretty(&report).unwrap_or_default();
+    std::fs::create_dir_all(out).map_err(io_error(out))?;
+    limbic::persist::write_atomic(&out.join("report.json"), json.as_bytes())?;
+    Ok(())
 }

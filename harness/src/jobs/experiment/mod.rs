@@ -9,6 +9,7 @@
 //! Runs are spread over threads without changing any result.
 
 pub mod change;
+pub mod command;
 pub mod fear;
 pub mod figures;
 pub mod returns;
@@ -133,7 +134,8 @@ fn run_all_with(
                 let (dir, options) = planned_run(out, method, seed, episodes, change);
                 let outcome = match previous_run(&dir, task, &options) {
                     Some(r) => Ok(r),
-                    None => crate::cli::plant_for(task.clone())
+                    None => crate::plant::plant_for(task.clone())
+                        .map_err(JobError::from)
                         .and_then(|mut plant| run(plant.as_mut(), &options, &dir)),
                 };
                 match outcome {

@@ -398,3 +398,27 @@ fn rollout_metrics(
         free: free.stats(),
     }
 }
+
+/// The command line's summary of a fit (`limbic fit`).
+pub fn print_summary(r: &FitReport, out: &Path) {
+    println!(
+        "fit {}: {} train / {} held-out transitions; held-out NLL {:.3} nats, 1-step MSE {:.3e} (x′ = x: {:.3e}; \
+         away from limits, {:.0}% of steps: {:.3e}), open-loop RMSE h=1 {:.3e}, h=10 {:.3e}, h={} {:.3e}",
+        r.task,
+        r.n_train_transitions,
+        r.n_heldout_transitions,
+        r.heldout_nll,
+        r.heldout_mse_1step,
+        r.zero_change_mse_1step,
+        100.0 * (1.0 - r.heldout_limit_fraction),
+        r.heldout_mse_1step_free,
+        r.rollout_rmse[0],
+        r.rollout_rmse[9.min(r.rollout_rmse.len() - 1)],
+        r.rollout_rmse.len(),
+        r.rollout_rmse[r.rollout_rmse.len() - 1],
+    );
+    println!(
+        "wrote {}/report.json, trajectories.svg, training.svg, rollout_rmse.svg, replay.bin",
+        out.display()
+    );
+}

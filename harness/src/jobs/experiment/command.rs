@@ -1,0 +1,110 @@
+//! `limbic experiment`: one of the task's figures (or the fear-conditioning experiment), its
+//! plan, and the table it prints.
+
+use super::super::JobError;
+use limbic::task::TaskConfig;
+use std::path::PathBuf;
+
+/// What `limbic experiment` was given besides the loaded task.
+#[derive(Debug, Clone)]
+pub struct ExperimentArgs {
+    /// The task as named on the command line (for the runs' own command lines in a plan).
+    pub task: String,
+    /// The `--set` overrides, likewise.
+    pub set: Vec<String>,
+    pub name: Option<String>,
+    pub figure: Option<String>,
+    pub seeds: usize,
+    pub episodes: usize,
+    pub threads: usize,
+    pub out: PathBuf,
+    /// Only list the runs (done or to run).
+    pub plan: bool,
+    /// The plan as JSON.
+    pub json: bool,
+}
+
+/// Run (or plan) the experiment and print its table.
+pub fn run(task: &TaskConfig, a: &ExperimentArgs) -> Result<(), JobError> {
+    let number = match (a.name.as_deref(), a.figure.as_deref()) {
+        (Some("fear-conditioning"), None) | (None, Some("5")) => {
+            super::run_fear_conditioning(&a.out)?;
+            println!(
+                "wrote {}/fear_conditioning.svg and fear_conditioning.json",
+                a.out.display()
+            );
+            return Ok(());
+        }
+        (None, Some(n)) => n.to_string(),
+        _ => {
+            let known = super::figure_keys(task);
+            return Err(JobError::Usage(format!(
+                "choose `limbic experiment fear-conditioning` or `limbic experiment --task {} --figure N` with N one of {known:?}",
+                task.name
+            )));
+        }
+    };
+    if a.seeds == 0 || a.episodes == 0 {
+        return Err(JobError::Usage(
+            "--seeds and --episodes must be positive".into(),
+        ));
+    }
+    if a.plan {
+        let runs = super::plan(task, &number, a.seeds, a.episodes, &a.out)?;
+        let runs: Vec<_> = runs
+            .into_iter()
+            .map(|r| r.with_command(&a.task, &a.set))
+            .collect();
+        if a.json {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&runs).expect("plan serialises")
+            );
+        } else {
+            for r in &runs {
+                println!(
+                    "{:<8} H {:>2} seed {} {:>3} episodes  {}  {}",
+                    r.method,
+                    r.horizon,
+                    r.seed,
+                    r.episodes,
+                    r.dir.display(),
+                    if r.done { "done" } else { "to run" }
+                );
+            }
+        }
+        return Ok(());
+    }
+    use super::{file_stem, run_figure, table, FigureOutcome};
+    let stem = file_stem(&number);
+    match run_figure(task, &number, a.seeds, a.episodes, a.threads, &a.out)? {
+        FigureOutcome::Returns(r) => {
+            print!("{}", table(&r));
+            println!(
+                "wrote {0}/{stem}.svg, {stem}.json, {stem}.md and one folder per run",
+                a.out.display()
+            );
+        }
+        FigureOutcome::Change(r) => {
+            print!("{}", super::change::table(&r));
+            println!(
+                "wrote {0}/{stem}.svg, {stem}.json, {stem}.md and one folder per run",
+                a.out.display()
+            );
+        }
+        FigureOutcome::Traces(shown) => println!(
+            "wrote {}/{stem}.svg (episodes {shown:?} of the seed-0 emotion run)",
+            a.out.display()
+        ),
+        FigureOutcome::Trajectories(finals) => {
+            for (method, d) in finals {
+                println!(
+                    "{method}: last episode ends {:.1} cm from the goal",
+                    d * 100.0
+                );
+            }
+            println!("wrote {0}/{stem}.svg and {stem}.json", a.out.display());
+        }
+    }
+    Ok(())
+}
