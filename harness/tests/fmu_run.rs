@@ -7,6 +7,7 @@ use common::small_task;
 use limbic::agent::LearningMode;
 use limbic::agent::Method;
 use limbic::nn::Precision;
+use limbic::task::TaskConfig;
 use limbic_harness::jobs::run::{run, run_continuing, Backend, RunOptions};
 use limbic_harness::plant::CartPole;
 use std::path::PathBuf;
@@ -110,4 +111,42 @@ fn background_and_continuing_runs_through_the_fmu_equal_the_in_process_ones() {
         // Learning happened: the critic was trained by the second window or episode.
         assert!(a.episodes[1].critic_loss > 0.0, "continuing {continuing}");
     }
+}
+
+/// `controller.action_delay = 1`: the runner is a Jacobi master (the plant applies the previous
+/// output over each period) in process as through the FMU, and both give the same bits; the
+/// delay changes the run (it is not the Gauss-Seidel run under another name).
+#[test]
+fn a_jacobi_run_in_process_equals_the_one_through_the_fmu() {
+    let mut task = small_task();
+    task.controller.action_delay = 1;
+    let base = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("fmu_run_jacobi");
+    let fmu =
+        limbic_harness::master::cosim::prepare_controller_fmu(&task, &base.join("fmu")).unwrap();
+    let go = |task: &TaskConfig, backend: Backend, dir: &str| {
+        let mut plant = CartPole::new(task.clone()).unwrap();
+        let options = RunOptions {
+            method: Method::Mb { horizon: 2 },
+            episodes: 3,
+            seed: 4,
+            quiet: true,
+            stop_when_solved: false,
+            plant_change: None,
+            backend,
+        };
+        run(&mut plant, &options, &base.join(dir)).unwrap()
+    };
+    let bits = |r: &limbic_harness::jobs::run::RunReport| -> Vec<u64> {
+        r.episodes
+            .iter()
+            .flat_map(|e| [e.total_reward.to_bits(), e.critic_loss.to_bits()])
+            .collect()
+    };
+    let a = go(&task, Backend::InProcess, "in_process");
+    let b = go(&task, Backend::Fmu(fmu), "through_fmu");
+    assert_eq!(bits(&a), bits(&b));
+    let mut gauss_seidel = task.clone();
+    gauss_seidel.controller.action_delay = 0;
+    let c = go(&gauss_seidel, Backend::InProcess, "gauss_seidel");
+    assert_ne!(bits(&a), bits(&c));
 }

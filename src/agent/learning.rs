@@ -64,6 +64,13 @@ impl Agent {
         }
     }
 
+    /// The native training this agent's configuration asks for (its precision).
+    pub fn native_training(&self) -> NativeTraining {
+        NativeTraining {
+            precision: self.config.training_precision,
+        }
+    }
+
     /// [`Agent::learn_if_due`] with the native networks.
     pub fn learn_if_due_natively(&mut self) -> Result<Option<EpisodeLearning>, AgentError> {
         self.learn_if_due(&mut NativeTraining {

@@ -6,6 +6,7 @@ mod backend;
 mod background;
 mod budget;
 mod config;
+mod control_loop;
 mod delay;
 mod inputs;
 mod learning;
@@ -19,6 +20,7 @@ pub use background::LearningMode;
 use background::Pending;
 pub use budget::{DecisionBudget, DecisionCosts};
 pub use config::{ControllerConfig, InputPolicy, Method, Precision};
+pub use control_loop::{Completed, ControlLoop, DecisionMode, LoopError};
 use planning::planning_dynamics;
 
 use crate::actor_critic::{ActorCritic, TrainStats};

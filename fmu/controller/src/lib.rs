@@ -16,7 +16,7 @@ mod parameters;
 mod state;
 pub mod variables;
 
-use limbic::agent::Agent;
+use limbic::agent::{Agent, ControlLoop, DecisionMode, LoopError};
 use limbic::nn::interchange::WeightFile;
 use limbic::task::TaskConfig;
 use limbic_fmi::{FmuError, FmuModel, Logger, SampleHold, Variable};
@@ -75,14 +75,9 @@ pub struct ControllerFmu {
     out: Outputs,
     /// The agent and the parameters it was built with.
     agent: Option<(Agent, Parameters)>,
-    /// The last decision's observation and the action applied after it, waiting for the next
-    /// observation.
-    pending: Option<(Vec<f64>, Vec<f64>)>,
-    /// Scratch: the action the plant applies over the coming period.
-    applied: Vec<f64>,
-    /// Scratch: the last decision (its action's allocation is reused: nothing is allocated per
-    /// step).
-    decision: limbic::agent::Decision,
+    /// The learning loop: the transition waiting for the next observation, and the last
+    /// decision (nothing is allocated per step).
+    control: ControlLoop,
     /// The state to return to on `fmi2Reset` (from `resources/initial_state.bin`, if any).
     initial_state: Option<Vec<u8>>,
     /// Networks every new agent starts from (`resources/weights.json`, if any: e.g. trained
@@ -112,9 +107,7 @@ impl ControllerFmu {
                 ..Outputs::default()
             },
             agent: None,
-            pending: None,
-            applied: vec![0.0; m],
-            decision: limbic::agent::Decision::default(),
+            control: ControlLoop::new(),
             initial_state: None,
             weights: None,
             clock: SampleHold::new(task.control_dt),
@@ -133,7 +126,7 @@ impl ControllerFmu {
         self.episode_end = d.episode_end;
         self.out = d.out;
         self.agent = d.agent;
-        self.pending = d.pending;
+        self.control.set_pending(d.pending);
         self.clock = d.clock;
     }
 
@@ -158,7 +151,7 @@ impl ControllerFmu {
         }
         agent.start_episode();
         self.agent = Some((agent, self.params));
-        self.pending = None;
+        self.control.set_pending(None);
         Ok(())
     }
 
@@ -170,38 +163,38 @@ impl ControllerFmu {
         agent.set_exploration_std(params.exploration_std);
         agent.set_decision_budget(params.budget());
         agent.set_input_policy(params.input_policy());
-        let previous = self.pending.take();
-        if let Some((x, u)) = &previous {
-            let r = if params.external_reward {
-                reward_in
-            } else {
-                self.task.reward.reward(x, u)
-            };
-            let before = agent.gate.kept_out_total;
-            agent
-                .observe(x, u, r, &self.observation, episode, params.learning)
-                .map_err(|e| FmuError::new(e.to_string()))?;
-            self.out.reward_last = r;
-            if params.learning
-                && agent
-                    .learn_if_due_natively()
-                    .map_err(|e| FmuError::new(format!("learning failed: {e}")))?
-                    .is_some()
-            {
+        let mut native = agent.native_training();
+        let fail = |e: LoopError| FmuError::new(e.to_string());
+        let reward = params.external_reward.then_some(reward_in);
+        let completed = self
+            .control
+            .complete(
+                agent,
+                &self.observation,
+                episode,
+                reward,
+                params.learning,
+                &mut native,
+            )
+            .map_err(fail)?;
+        if let Some(c) = completed {
+            self.out.reward_last = c.reward;
+            if c.learned.is_some() {
                 log.event(&format!(
                     "learning after {} steps of episode {}",
                     self.out.steps,
                     episode + 1
                 ));
             }
-            if agent.gate.kept_out_total > before {
+            if c.kept_out {
                 log.warning(&format!(
-                    "episode {}, step {}: the transition into observation {:?} (reward {r}) is \
+                    "episode {}, step {}: the transition into observation {:?} (reward {}) is \
                      far from every value seen and the model did not predict it: kept out of \
                      training",
                     episode + 1,
                     self.out.steps,
-                    self.observation
+                    self.observation,
+                    c.reward
                 ));
             }
         }
@@ -211,10 +204,11 @@ impl ControllerFmu {
         self.out.episode_return = agent.episode_return();
         if self.episode_end {
             let ret = agent.episode_return();
-            if params.learning {
-                let l = agent
-                    .end_episode()
-                    .map_err(|e| FmuError::new(format!("learning failed: {e}")))?;
+            let learned = self
+                .control
+                .end_episode(agent, params.learning, &mut native)
+                .map_err(fail)?;
+            if let Some(l) = learned {
                 self.out.ers = l.ers.unwrap_or(0.0);
                 if let Some(last) = agent.last_learning() {
                     self.out.critic_loss = last.actor_critic.critic_loss;
@@ -236,7 +230,6 @@ impl ControllerFmu {
                     self.out.steps
                 ));
             }
-            agent.start_episode();
             self.out.episodes += 1;
             self.out.steps = 0;
             self.out.action.iter_mut().for_each(|a| *a = 0.0);
@@ -248,17 +241,14 @@ impl ControllerFmu {
         // With action_delay = 1 the plant applies this FMU's current output over the coming
         // period (a master stepping every FMU from the previous values): the decision is made
         // for the state after it, and the transition is recorded with it.
-        let delayed = params.action_delay == 1;
-        self.applied.copy_from_slice(&self.out.action);
-        let d = &mut self.decision;
-        if delayed {
-            agent.act_after_into(&self.observation, &self.applied, params.learning, d)
-        } else if params.learning {
-            agent.act_into(&self.observation, true, d)
-        } else {
-            agent.decide_into(&self.observation, d)
-        }
-        .map_err(|e| FmuError::new(e.to_string()))?;
+        let mode = DecisionMode {
+            learning: params.learning,
+            delayed: params.action_delay == 1,
+        };
+        let d = self
+            .control
+            .decide(agent, &self.observation, &self.out.action, mode)
+            .map_err(fail)?;
         self.out.action.copy_from_slice(&d.action);
         // A background learning may have taken over at this decision.
         if let Some(last) = agent.last_learning() {
@@ -272,16 +262,6 @@ impl ControllerFmu {
             (self.out.spe_raw, self.out.rpe_raw) = (e.spe_raw, e.rpe_raw);
         }
         self.out.steps += 1;
-        // The previous transition's buffers hold this one now: no allocation per step.
-        let (mut x, mut u) = previous.unwrap_or_else(|| {
-            (
-                vec![0.0; self.observation.len()],
-                vec![0.0; self.applied.len()],
-            )
-        });
-        x.copy_from_slice(&self.observation);
-        u.copy_from_slice(if delayed { &self.applied } else { &d.action });
-        self.pending = Some((x, u));
         Ok(())
     }
 }

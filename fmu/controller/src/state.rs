@@ -99,8 +99,8 @@ pub(super) fn encode(m: &ControllerFmu) -> Vec<u8> {
         w.u32(v as u32);
     }
     w.f64(m.clock.elapsed);
-    w.bool(m.pending.is_some());
-    if let Some((x, u)) = &m.pending {
+    w.bool(m.control.pending().is_some());
+    if let Some((x, u)) = m.control.pending() {
         w.f64s(x);
         w.f64s(u);
     }

@@ -3,7 +3,9 @@
 //! run gives the same numbers either way.
 
 use super::JobError;
-use limbic::agent::{Agent, Method, NativeTraining, TrainingBackend};
+use limbic::agent::{
+    Agent, ControlLoop, DecisionMode, LoopError, Method, NativeTraining, TrainingBackend,
+};
 use limbic::task::TaskConfig;
 
 /// One decision as the loop records it.
@@ -86,7 +88,12 @@ fn proc_status_kb(key: &str) -> u64 {
 /// by a second backend (`--backend torch`).
 pub struct InProcess {
     agent: Agent,
-    pending: Option<(Vec<f64>, Vec<f64>)>,
+    control: ControlLoop,
+    /// `controller.action_delay = 1`: the runner applies the previous output over each period
+    /// (a Jacobi master), as the FMU front assumes.
+    delayed: bool,
+    /// The last action output (zeros at an episode's start).
+    output: Vec<f64>,
     total: f64,
     trainer: Box<dyn TrainingBackend>,
     /// Write the learned networks to `weights.json` after the run.
@@ -122,7 +129,9 @@ impl InProcess {
         agent.start_episode();
         Ok(InProcess {
             agent,
-            pending: None,
+            control: ControlLoop::new(),
+            delayed: task.controller.action_delay == 1,
+            output: vec![0.0; task.action_dim()],
             total: 0.0,
             trainer,
             export_weights,
@@ -132,13 +141,14 @@ impl InProcess {
     }
 
     fn record(&mut self, obs: &[f64], episode: u32) -> Result<(), JobError> {
-        if let Some((x, u)) = self.pending.take() {
-            self.total += self
-                .agent
-                .record(&x, &u, obs, episode)
-                .map_err(limbic::agent::AgentError::from)?;
+        let trainer = self.trainer.as_mut();
+        if let Some(c) =
+            self.control
+                .complete(&mut self.agent, obs, episode, None, true, trainer)?
+        {
+            self.total += c.reward;
             // As the FMU does after each transition (`controller.learn_every_steps`).
-            if let Some(l) = self.agent.learn_if_due(self.trainer.as_mut())? {
+            if let Some(l) = c.learned {
                 self.window_learning += l.seconds;
             }
         }
@@ -146,17 +156,36 @@ impl InProcess {
     }
 }
 
+impl From<LoopError> for JobError {
+    fn from(e: LoopError) -> Self {
+        match e {
+            LoopError::Agent(e) | LoopError::Learning(e) => JobError::Agent(e),
+        }
+    }
+}
+
 impl LoopController for InProcess {
     fn step(&mut self, obs: &[f64], episode: u32) -> Result<StepDecision, JobError> {
         self.record(obs, episode)?;
-        let d = self.agent.act(obs, true)?;
-        self.pending = Some((obs.to_vec(), d.action.clone()));
+        let mode = DecisionMode {
+            learning: true,
+            delayed: self.delayed,
+        };
+        let d = self
+            .control
+            .decide(&mut self.agent, obs, &self.output, mode)?;
+        self.output.copy_from_slice(&d.action);
         Ok(StepDecision {
             seconds: d.seconds,
             horizon: d.horizon,
             iterations: d.iterations,
-            emotion: d.emotion.map(|e| (e.emotion, e.spe, e.rpe)),
-            action: d.action,
+            emotion: d.emotion.as_ref().map(|e| (e.emotion, e.spe, e.rpe)),
+            // What the plant applies over the coming period.
+            action: if self.delayed {
+                self.control.applied().to_vec()
+            } else {
+                d.action.clone()
+            },
         })
     }
 
@@ -166,8 +195,11 @@ impl LoopController for InProcess {
         self.window_learning = 0.0;
         let kept_out = self.agent.gate.kept_out_episode as usize;
         let out_of_range = self.agent.gate.out_of_range_episode as usize;
-        let learning = self.agent.end_episode_with(self.trainer.as_mut())?;
-        self.agent.start_episode();
+        let learning = self
+            .control
+            .end_episode(&mut self.agent, true, self.trainer.as_mut())?
+            .unwrap_or_default();
+        self.output.iter_mut().for_each(|u| *u = 0.0);
         Ok(EpisodeEnd {
             total_reward: std::mem::take(&mut self.total),
             learning_seconds: learning.seconds,

@@ -26,6 +26,9 @@ pub struct FmuController {
     /// A continuing run: the FMU's episode_return, kept_out and out_of_range (which count since
     /// the episode began) when the window started.
     window_start: (f64, i32, i32),
+    /// With `controller.action_delay = 1` this loop is a Jacobi master: the plant applies the
+    /// FMU's previous output over each period (zeros at an episode's start).
+    delayed: Option<Vec<f64>>,
 }
 
 impl From<SlaveError> for JobError {
@@ -64,6 +67,7 @@ impl FmuController {
             dt: task.control_dt,
             buf: Vec::new(),
             window_start: (0.0, 0, 0),
+            delayed: (task.controller.action_delay == 1).then(|| vec![0.0; task.action_dim()]),
         })
     }
 
@@ -90,7 +94,10 @@ impl FmuController {
 impl LoopController for FmuController {
     fn step(&mut self, obs: &[f64], _episode: u32) -> Result<StepDecision, JobError> {
         self.advance(obs, false)?;
-        let action = self.reals(&self.action.clone())?;
+        let mut action = self.reals(&self.action.clone())?;
+        if let Some(previous) = &mut self.delayed {
+            std::mem::swap(previous, &mut action);
+        }
         let r = self.reals(&[v::DECISION_TIME, v::EMOTION, v::SPE, v::RPE])?;
         let mut ints = [0i32; 3];
         self.slave
@@ -109,6 +116,9 @@ impl LoopController for FmuController {
         let t = Instant::now();
         self.advance(obs, true)?;
         let learning_seconds = t.elapsed().as_secs_f64();
+        if let Some(previous) = &mut self.delayed {
+            previous.iter_mut().for_each(|u| *u = 0.0);
+        }
         let r = self.reals(&[v::EPISODE_RETURN, v::CRITIC_LOSS, v::ERS])?;
         let mut counts = [0i32; 2];
         self.slave
