@@ -19,6 +19,7 @@
 //!   (eqs 45–46) and the horizon it sets (eq 47).
 //! * [`config`] — strict loading of JSON configuration, with the file and field path in every error.
 //! * [`error`] — the core's error enums.
+//! * [`controller`] — the `controller` section of a task file (method, exploration, learning).
 //! * [`agent`] — the learning controller the fronts drive: observe, decide, learn (blocking or
 //!   in the background).
 
@@ -26,6 +27,7 @@ pub mod actor_critic;
 pub mod agent;
 pub mod config;
 pub mod control;
+pub mod controller;
 pub mod dynamics;
 pub mod emotion;
 pub mod error;

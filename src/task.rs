@@ -6,8 +6,8 @@
 //! opaque JSON: it must not depend on how a plant is simulated, and the harness checks those
 //! sections itself with the same strictness (unknown or missing fields name file and field).
 
-use crate::agent::ControllerConfig;
 use crate::config::{parse_json, Check};
+use crate::controller::ControllerConfig;
 use crate::dynamics::EnsembleConfig;
 use crate::error::ConfigError;
 use crate::reward::QuadraticReward;

@@ -1,6 +1,5 @@
 use crate::config::Check;
 use crate::error::ConfigError;
-use crate::gac::{guide_entropy, GacConfig};
 use crate::nn::Activation;
 use serde::{Deserialize, Serialize};
 
@@ -65,4 +64,26 @@ impl ActorCriticConfig {
         }
         Ok(())
     }
+}
+
+/// The bounds of the guide policy π̂ that GAC forms around this actor (eqs 14–16, 48–61): part
+/// of the actor-critic's configuration (the task file's `actor_critic.gac`), read by
+/// [`crate::gac`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GacConfig {
+    /// ε, the KL bound (paper: 1e-4).
+    pub kl_bound: f64,
+    /// κ, the entropy lower bound (paper: 0.05).
+    pub entropy_bound: f64,
+    /// Curvature floor δ: H₀ is made ≼ −δI before use (READING-NOTES §3).
+    pub min_curvature: f64,
+}
+
+/// ln 2π.
+pub(crate) const LOG_2PI: f64 = 1.837_877_066_409_345_3;
+
+/// H(πθ) = ½ Σ log(2πe σ_i²) of a diagonal Gaussian guide.
+pub fn guide_entropy(sigma2: &[f64]) -> f64 {
+    sigma2.iter().map(|v| 0.5 * (1.0 + LOG_2PI + v.ln())).sum()
 }

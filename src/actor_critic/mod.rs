@@ -10,9 +10,9 @@
 //! Both networks see inputs normalised with statistics of the replay buffer (refitted at each
 //! `train` call); the actor's output is squashed into the action box, u = c + h ⊙ tanh(y).
 
-mod config;
+pub(crate) mod config;
 mod inference;
 mod networks;
 
-pub use config::ActorCriticConfig;
+pub use config::{guide_entropy, ActorCriticConfig, GacConfig};
 pub use networks::{ActorCritic, TrainStats};

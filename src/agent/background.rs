@@ -19,30 +19,11 @@ use crate::error::{DataError, PersistError};
 use crate::nn::Precision;
 use crate::persist::{Reader, Snapshot, Writer};
 use crate::rng::Rng;
-use serde::{Deserialize, Serialize};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::Instant;
 
-/// Where learning runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum LearningMode {
-    /// In the call that ends the episode (the call returns when learning is done).
-    #[default]
-    Blocking,
-    /// In a worker thread; the new networks take over at a fixed later decision.
-    Background,
-}
-
-impl LearningMode {
-    pub fn name(&self) -> &'static str {
-        match self {
-            LearningMode::Blocking => "blocking",
-            LearningMode::Background => "background",
-        }
-    }
-}
+pub use crate::controller::LearningMode;
 
 /// What one learning trains: copies of the networks and a snapshot of the data.
 pub(super) struct Job {

@@ -5,7 +5,6 @@
 mod backend;
 mod background;
 mod budget;
-mod config;
 mod control_loop;
 mod delay;
 mod inputs;
@@ -15,11 +14,11 @@ mod planning;
 mod snapshot;
 mod weights;
 
+pub use crate::controller::{ControllerConfig, InputPolicy, Method, Precision};
 pub use backend::{NativeTraining, TrainingBackend};
 pub use background::LearningMode;
 use background::Pending;
 pub use budget::{DecisionBudget, DecisionCosts};
-pub use config::{ControllerConfig, InputPolicy, Method, Precision};
 pub use control_loop::{Completed, ControlLoop, DecisionMode, LoopError};
 use planning::planning_dynamics;
 

@@ -21,22 +21,11 @@
 //!
 //! Feasibility: as η grows π̂ approaches πθ, so the bounds can only both hold if the actor's
 //! own entropy H(πθ) = ½ log|2πeΣ| is at least about κ. Otherwise the dual is unbounded below;
-//! [`guide_entropy`] lets configurations check this, and the upper bounds stop the solver
+//! [`crate::actor_critic::guide_entropy`] lets configurations check this, and the upper bounds stop the solver
 //! (`Guide::feasible` is then false).
 
+use crate::actor_critic::GacConfig;
 use crate::control::linalg::{cholesky, cholesky_log_det, cholesky_solve};
-use serde::{Deserialize, Serialize};
-
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GacConfig {
-    /// ε, the KL bound (paper: 1e-4).
-    pub kl_bound: f64,
-    /// κ, the entropy lower bound (paper: 0.05).
-    pub entropy_bound: f64,
-    /// Curvature floor δ: H₀ is made ≼ −δI before use (READING-NOTES §3).
-    pub min_curvature: f64,
-}
 
 /// The solved guide policy.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,7 +41,7 @@ pub struct Guide {
 
 const ETA_MIN: f64 = 1e-10;
 const DUAL_MAX: f64 = 1e12;
-const LOG_2PI: f64 = 1.837_877_066_409_345_3;
+use crate::actor_critic::config::LOG_2PI;
 
 /// The quantities of one (η, ω): dual value, gradient, Hessian, and the policy's KL/entropy.
 #[derive(Debug, Clone, Copy)]
@@ -264,11 +253,6 @@ fn free_gradient(eta: f64, omega: f64, p: &DualPoint, cfg: &GacConfig) -> f64 {
         p.grad[1]
     };
     a.abs().max(b.abs())
-}
-
-/// H(πθ) = ½ Σ log(2πe σ_i²) of a diagonal Gaussian guide.
-pub fn guide_entropy(sigma2: &[f64]) -> f64 {
-    sigma2.iter().map(|v| 0.5 * (1.0 + LOG_2PI + v.ln())).sum()
 }
 
 /// Replace the symmetric m × m matrix by its nearest matrix with eigenvalues ≤ −δ, so that the

@@ -4,5 +4,6 @@
 pub mod guide;
 pub mod terminal;
 
-pub use guide::{guide_entropy, make_negative_definite, GacConfig, Guide, GuideProblem};
+pub use crate::actor_critic::{guide_entropy, GacConfig};
+pub use guide::{make_negative_definite, Guide, GuideProblem};
 pub use terminal::{CriticTerminal, GuideWorkspace};

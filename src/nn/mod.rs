@@ -14,6 +14,7 @@ pub mod network;
 mod precision;
 pub mod train32;
 pub mod transpose;
+pub mod workspace32;
 
 pub use activation::Activation;
 pub use adam::{Adam, AdamConfig};

@@ -4,7 +4,7 @@
 
 use super::adam::{Adam, AdamConfig};
 use super::mlp::{Mlp, MlpSpec, MlpWorkspace};
-use super::train32::Workspace32;
+use super::workspace32::Workspace32;
 use crate::rng::Rng;
 
 pub trait Network {
@@ -114,11 +114,6 @@ impl NativeNetwork {
     /// The master weights, their optimiser and the f32 buffers (disjoint borrows).
     pub(super) fn f32_training_parts(&mut self) -> (&mut Mlp, &mut Adam, &mut Workspace32) {
         (&mut self.mlp, &mut self.adam, &mut self.ws32)
-    }
-
-    /// This network trained in f32 ([`super::train32`]) while the borrow lasts.
-    pub fn f32_trainer(&mut self) -> super::train32::Trainer32<'_> {
-        super::train32::Trainer32::new(self)
     }
 }
 

@@ -1,6 +1,7 @@
-//! The `controller` section of a task file.
+//! The `controller` section of a task file: which method decides, how it explores, plans,
+//! learns and treats its inputs. Its own module (the agent reads it, the task file holds it), so
+//! that neither the agent nor the task depends on the other for it.
 
-use super::background::LearningMode;
 use crate::actor_critic::ActorCriticConfig;
 use crate::config::Check;
 use crate::control::IlqrConfig;
@@ -8,6 +9,26 @@ use crate::emotion::EmotionConfig;
 use crate::error::ConfigError;
 pub use crate::nn::Precision;
 use serde::{Deserialize, Serialize};
+
+/// Where learning runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LearningMode {
+    /// In the call that ends the episode (the call returns when learning is done).
+    #[default]
+    Blocking,
+    /// In a worker thread; the new networks take over at a fixed later decision.
+    Background,
+}
+
+impl LearningMode {
+    pub fn name(&self) -> &'static str {
+        match self {
+            LearningMode::Blocking => "blocking",
+            LearningMode::Background => "background",
+        }
+    }
+}
 
 /// What a finite observation outside its declared range does (`controller.input_policy`).
 ///
