@@ -7,8 +7,9 @@
 use limbic::nn::interchange::WeightFile;
 use limbic::task::TaskConfig;
 use limbic_controller_fmu::{ControllerFmu, INITIAL_STATE_FILE, TASK_FILE};
-use limbic_fmi::description::{binaries_dir, check_variables, describe, xml_escape, Description};
+use limbic_fmi::description::{check_variables, xml_escape, Description};
 use limbic_fmi::description3::check_variables3;
+use limbic_fmi::standard::{binaries_dir, describe};
 use limbic_fmi::{Causality, Variable, Version};
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -54,23 +54,6 @@ pub struct Description<'a> {
     pub has_state: bool,
 }
 
-/// The description in the standard `version` asks for.
-pub fn describe(version: super::Version, d: &Description) -> String {
-    match version {
-        super::Version::Fmi2 => model_description(d),
-        super::Version::Fmi3 => super::description3::model_description3(d),
-    }
-}
-
-/// Where an FMU archive keeps its Linux x86-64 binary: FMI 2.0's platform name or FMI 3.0's
-/// platform tuple.
-pub fn binaries_dir(version: super::Version) -> &'static str {
-    match version {
-        super::Version::Fmi2 => "binaries/linux64",
-        super::Version::Fmi3 => "binaries/x86_64-linux",
-    }
-}
-
 /// Every value reference names one variable per type (two variables of one type sharing a
 /// value reference would be the same variable to a master), and every name is unique.
 pub fn check_variables(variables: &[Variable]) -> Result<(), String> {

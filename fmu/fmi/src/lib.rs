@@ -19,6 +19,7 @@ pub mod machine;
 pub mod model;
 pub mod resources;
 pub mod sample_hold;
+pub mod standard;
 pub mod types;
 pub mod types3;
 
