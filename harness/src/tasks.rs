@@ -142,6 +142,20 @@ pub fn load(name_or_path: &str) -> Result<TaskConfig, ConfigError> {
     })
 }
 
+/// The task file's `experiments.<name>` section, parsed strictly (errors name the file and the
+/// field; a missing section reads as null).
+pub(crate) fn experiment_settings<T: serde::de::DeserializeOwned>(
+    task: &limbic::task::TaskConfig,
+    name: &str,
+) -> Result<T, limbic::ConfigError> {
+    let value = task
+        .experiments
+        .get(name)
+        .cloned()
+        .unwrap_or(serde_json::Value::Null);
+    limbic::config::parse_value(&value, &task.source, &format!("experiments.{name}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -8,52 +8,9 @@ pub mod launch;
 pub mod package;
 pub mod run;
 pub mod soak;
-pub mod solved;
+/// Kept at its old path (it lives at the crate's top, where the FMI master can use it).
+pub use crate::solved;
 
-use crate::plant::PlantError;
-use thiserror::Error;
-
-#[derive(Debug, Error)]
-pub enum JobError {
-    #[error(transparent)]
-    Config(#[from] limbic::ConfigError),
-    #[error(transparent)]
-    Plant(#[from] PlantError),
-    #[error(transparent)]
-    Data(#[from] limbic::DataError),
-    #[error(transparent)]
-    Persist(#[from] limbic::PersistError),
-    #[error(transparent)]
-    Agent(limbic::agent::AgentError),
-    #[error("{path}: {source}")]
-    Io {
-        path: String,
-        #[source]
-        source: std::io::Error,
-    },
-    #[error("{0}")]
-    Usage(String),
-    #[error("FMU: {0}")]
-    Fmu(String),
-}
-
-pub(crate) fn io_error(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> JobError + '_ {
-    move |source| JobError::Io {
-        path: path.display().to_string(),
-        source,
-    }
-}
-
-/// The task file's `experiments.<name>` section, parsed strictly (errors name the file and the
-/// field; a missing section reads as null).
-pub(crate) fn experiment_settings<T: serde::de::DeserializeOwned>(
-    task: &limbic::task::TaskConfig,
-    name: &str,
-) -> Result<T, limbic::ConfigError> {
-    let value = task
-        .experiments
-        .get(name)
-        .cloned()
-        .unwrap_or(serde_json::Value::Null);
-    limbic::config::parse_value(&value, &task.source, &format!("experiments.{name}"))
-}
+pub(crate) use crate::error::io_error;
+pub use crate::error::JobError;
+pub(crate) use crate::tasks::experiment_settings;

@@ -62,9 +62,7 @@ impl UnpackedFmu {
     /// `binaries/linux64/<modelIdentifier>.so` (FMI 3.0: `binaries/x86_64-linux/`).
     pub fn library_path(&self) -> PathBuf {
         self.dir
-            .join(limbic_fmi::standard::binaries_dir(
-                self.description.version,
-            ))
+            .join(limbic_fmi::standard::binaries_dir(self.description.version))
             .join(format!("{}.so", self.description.model_identifier))
     }
 

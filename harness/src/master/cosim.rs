@@ -5,8 +5,8 @@
 use super::archive::UnpackedFmu;
 use super::instance::FmiInstance;
 use super::slave::SlaveError;
-use crate::jobs::controller::{EpisodeEnd, FmuSummary, LoopController, StepDecision};
-use crate::jobs::JobError;
+use crate::error::JobError;
+use crate::loop_controller::{EpisodeEnd, FmuSummary, LoopController, StepDecision};
 use limbic::agent::Method;
 use limbic::task::TaskConfig;
 use limbic_controller_fmu::variables as v;
@@ -46,7 +46,7 @@ impl FmuController {
         seed: u64,
         echo_log: bool,
     ) -> Result<Self, JobError> {
-        let resident_before = crate::jobs::controller::resident_bytes();
+        let resident_before = crate::loop_controller::resident_bytes();
         let mut slave = super::instance::open(fmu, "controller", echo_log, echo_log)?;
         let seed = i32::try_from(seed)
             .map_err(|_| JobError::Fmu(format!("seed {seed} does not fit the FMU's Integer")))?;
@@ -151,14 +151,14 @@ impl LoopController for FmuController {
     }
 
     fn finish(&mut self, out: &std::path::Path) -> Result<Option<FmuSummary>, JobError> {
-        let resident_after = crate::jobs::controller::resident_bytes();
+        let resident_after = crate::loop_controller::resident_bytes();
         let bytes = self.slave.serialize_state()?;
         limbic::persist::write_atomic(&out.join("controller_state.bin"), &bytes)?;
         Ok(Some(FmuSummary {
             state_bytes: bytes.len(),
             resident_bytes_before: self.resident_before,
             resident_bytes_after: resident_after,
-            resident_bytes_peak: crate::jobs::controller::peak_resident_bytes(),
+            resident_bytes_peak: crate::loop_controller::peak_resident_bytes(),
         }))
     }
 }
@@ -185,7 +185,7 @@ pub fn prepare_controller_fmu_for(
         .map_err(|e| JobError::Fmu(e.to_string()))?;
     let unpacked = dir.join("unpacked");
     if unpacked.exists() {
-        std::fs::remove_dir_all(&unpacked).map_err(crate::jobs::io_error(&unpacked))?;
+        std::fs::remove_dir_all(&unpacked).map_err(crate::error::io_error(&unpacked))?;
     }
     super::archive::unpack(&fmu, &unpacked).map_err(|e| JobError::Fmu(e.to_string()))?;
     Ok(unpacked)

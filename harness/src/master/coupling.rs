@@ -14,9 +14,9 @@
 
 use super::archive::UnpackedFmu;
 use super::instance::FmiInstance;
-use crate::jobs::solved::SolvedJudge;
-use crate::jobs::JobError;
+use crate::error::JobError;
 use crate::plant_fmu;
+use crate::solved::SolvedJudge;
 use limbic::task::TaskConfig;
 use limbic_controller_fmu::variables as v;
 

@@ -8,7 +8,7 @@ use super::library::Fmi2Library;
 use super::library3::Fmi3Library;
 use super::slave::{LogLine, Slave, SlaveError};
 use super::slave3::Slave3;
-use crate::jobs::JobError;
+use crate::error::JobError;
 use std::sync::Arc;
 
 pub trait FmiInstance: Send {

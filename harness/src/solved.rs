@@ -68,7 +68,7 @@ pub struct SolvedJudge {
 
 impl SolvedJudge {
     pub fn from_task(task: &TaskConfig) -> Result<Self, ConfigError> {
-        let s: RunSettings = crate::jobs::experiment_settings(task, "run")?;
+        let s: RunSettings = crate::tasks::experiment_settings(task, "run")?;
         let c = Check::new(&task.source).section("experiments.run.solved");
         let find = |field: &str, name: &str| {
             task.observation
