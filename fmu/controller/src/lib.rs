@@ -13,6 +13,7 @@
 //! GUID in `modelDescription.xml` is a hash of that file, checked at instantiation.
 
 mod parameters;
+mod resources;
 mod state;
 pub mod variables;
 
@@ -25,12 +26,7 @@ pub use parameters::Parameters;
 use std::path::Path;
 use variables::*;
 
-/// Name of the task configuration inside `resources/`.
-pub const TASK_FILE: &str = "task.json";
-/// Name of an optional starting state (serialised FMU state) inside `resources/`.
-pub const INITIAL_STATE_FILE: &str = "initial_state.bin";
-/// Weights in limbic's shared format that every new agent of the FMU starts from.
-pub const WEIGHTS_FILE: &str = "weights.json";
+pub use resources::{INITIAL_STATE_FILE, TASK_FILE, WEIGHTS_FILE};
 
 /// The exact text the FMU's `resources/task.json` holds (its GUID is a hash of it).
 pub fn task_text(task: &TaskConfig) -> String {

@@ -1,8 +1,8 @@
 //! The controller FMU's parameters and the agent they build: the fixed ones shape the agent
 //! (a change rebuilds it at the next step), the tunable ones take effect at any step.
 
+use super::resources::WEIGHTS_FILE;
 use super::variables::method_code;
-use super::WEIGHTS_FILE;
 use limbic::agent::{Agent, DecisionBudget, InputPolicy, LearningMode, Method};
 use limbic::nn::interchange::WeightFile;
 use limbic::task::TaskConfig;

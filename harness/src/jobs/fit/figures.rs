@@ -1,7 +1,7 @@
 //! The figures of `limbic fit`: predicted against true trajectories, the training curve, and
 //! open-loop error against horizon.
 
-use super::{FitReport, FitSettings};
+use super::report::{FitReport, FitSettings};
 use crate::episode::Episode;
 use crate::plot::{Figure, Panel, BLACK, BLUE, GREY, ORANGE};
 use limbic::dynamics::Ensemble;
