@@ -3,8 +3,7 @@
 //! under one). Rebuilt lazily whenever the f64 networks changed (training, a restore, imported
 //! weights); never saved, since they are a function of what is.
 
-use super::ActorCritic;
-use crate::nn::{Mlp32, Precision};
+use crate::nn::{Mlp, Mlp32, Precision};
 
 #[derive(Debug, Clone, Default)]
 pub(super) struct Inference {
@@ -26,35 +25,18 @@ impl Inference {
             ..Inference::default()
         }
     }
-}
 
-impl ActorCritic {
-    /// The arithmetic of the planning evaluations: [`ActorCritic::policy`], `q_only`,
-    /// `q_action_derivatives`, `q_derivatives`. Training is f64 either way. The default of a
-    /// new `ActorCritic` is f64; the agent sets its controller's `planning_precision`.
-    pub fn set_inference_precision(&mut self, precision: Precision) {
-        self.inference.precision = precision;
-    }
-
-    pub fn inference_precision(&self) -> Precision {
-        self.inference.precision
-    }
-
-    /// Mark the networks changed (their f32 copies are rebuilt before the next use).
-    pub(crate) fn touch(&mut self) {
-        self.version += 1;
-    }
-
-    /// The f32 copies when planning in f32, rebuilt first if stale.
-    pub(super) fn fast(&mut self) -> Option<&mut Inference> {
-        if self.inference.precision != Precision::F32 {
+    /// The f32 copies when planning in f32, rebuilt first from `actor` and `critic` if they
+    /// changed since (`version` counts their changes).
+    pub(super) fn current(&mut self, version: u64, actor: &Mlp, critic: &Mlp) -> Option<&mut Self> {
+        if self.precision != Precision::F32 {
             return None;
         }
-        if self.inference.built_from != Some(self.version) {
-            self.inference.actor.refresh(&self.actor.mlp);
-            self.inference.critic.refresh(&self.critic.mlp);
-            self.inference.built_from = Some(self.version);
+        if self.built_from != Some(version) {
+            self.actor.refresh(actor);
+            self.critic.refresh(critic);
+            self.built_from = Some(version);
         }
-        Some(&mut self.inference)
+        Some(self)
     }
 }

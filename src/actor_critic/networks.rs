@@ -518,6 +518,30 @@ fn train_loop(
     stats
 }
 
+impl ActorCritic {
+    /// The arithmetic of the planning evaluations: [`ActorCritic::policy`], `q_only`,
+    /// `q_action_derivatives`, `q_derivatives`. Training is f64 either way. The default of a
+    /// new `ActorCritic` is f64; the agent sets its controller's `planning_precision`.
+    pub fn set_inference_precision(&mut self, precision: Precision) {
+        self.inference.precision = precision;
+    }
+
+    pub fn inference_precision(&self) -> Precision {
+        self.inference.precision
+    }
+
+    /// Mark the networks changed (their f32 copies are rebuilt before the next use).
+    pub(crate) fn touch(&mut self) {
+        self.version += 1;
+    }
+
+    /// The f32 copies when planning in f32 ([`super::inference`]), rebuilt first if stale.
+    pub(super) fn fast(&mut self) -> Option<&mut super::inference::Inference> {
+        self.inference
+            .current(self.version, &self.actor.mlp, &self.critic.mlp)
+    }
+}
+
 impl Snapshot for ActorCritic {
     fn save(&self, w: &mut crate::persist::Writer) {
         self.critic.save(w);

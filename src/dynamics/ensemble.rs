@@ -12,7 +12,7 @@
 use super::config::EnsembleConfig;
 use super::moment_matching::moment_match;
 use super::normalizer::Normalizer;
-use super::planning::PlanningEnsemble;
+use super::planning::{PlanningEnsemble, Source};
 use crate::error::{check_finite, check_len, DataError};
 use crate::nn::{AdamConfig, MlpSpec, NativeNetwork, Network};
 use crate::rng::Rng;
@@ -144,10 +144,15 @@ impl Ensemble {
     /// The planner's f32 copy of μ̄ ([`PlanningEnsemble`]), rebuilt first if the ensemble
     /// changed since it was last built.
     pub fn planning_model(&mut self) -> &mut PlanningEnsemble {
-        if !self.planning.is_current(self) {
-            let mut planning = std::mem::take(&mut self.planning);
-            planning.rebuild(self);
-            self.planning = planning;
+        if !self.planning.is_current(self.version) {
+            self.planning.rebuild(&Source {
+                version: self.version,
+                state_dim: self.state_dim,
+                action_dim: self.action_dim,
+                members: &self.members,
+                input_norm: &self.input_norm,
+                output_norm: &self.output_norm,
+            });
         }
         &mut self.planning
     }

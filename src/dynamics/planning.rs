@@ -21,9 +21,10 @@
 //! **Determinism**: the kernels ([`crate::nn::kernel`]) fix each element's order of operations,
 //! so one state alone or in a batch, on any CPU, gives the same bits.
 
-use super::Ensemble;
+use super::normalizer::Normalizer;
 use crate::nn::activation32::{apply, apply_with_first};
 use crate::nn::kernel::{gemm_acc, View};
+use crate::nn::NativeNetwork;
 use crate::nn::{Activation, Network};
 
 /// One hidden layer after the first: N member blocks (h × h_prev each, column-major).
@@ -79,32 +80,44 @@ fn layer_offsets(sizes: &[usize]) -> Vec<(usize, usize, usize, usize)> {
         .collect()
 }
 
+/// What a rebuild reads of the ensemble ([`super::Ensemble::planning_model`] lends it): the
+/// copy depends on the members and normalisers, not on the ensemble's type.
+pub struct Source<'a> {
+    /// The ensemble's version (it changes with every fit or restore).
+    pub version: u64,
+    pub state_dim: usize,
+    pub action_dim: usize,
+    pub members: &'a [NativeNetwork],
+    pub input_norm: &'a Normalizer,
+    pub output_norm: &'a Normalizer,
+}
+
 impl PlanningEnsemble {
-    /// Whether this copy reflects `ensemble`'s current parameters.
     /// Forget what this copy was built from (its buffers stay for the next rebuild).
     pub(super) fn invalidate(&mut self) {
         self.built_from = None;
     }
 
-    pub fn is_current(&self, ensemble: &Ensemble) -> bool {
-        self.built_from == Some(ensemble.version())
+    /// Whether this copy reflects the ensemble's parameters at `version`.
+    pub fn is_current(&self, version: u64) -> bool {
+        self.built_from == Some(version)
     }
 
     /// Rebuild from the ensemble's members and normalisers (after each fit).
-    pub fn rebuild(&mut self, ens: &Ensemble) {
-        let (d, a) = (ens.state_dim(), ens.action_dim());
+    pub fn rebuild(&mut self, src: &Source<'_>) {
+        let (d, a) = (src.state_dim, src.action_dim);
         let n_in = d + a;
-        let spec = ens.member_spec().clone();
+        let spec = src.members[0].spec().clone();
         let sizes = &spec.sizes;
         let offsets = layer_offsets(sizes);
-        let n = ens.n_members();
-        let (inorm, onorm) = ens.normalizers();
+        let n = src.members.len();
+        let (inorm, onorm) = (src.input_norm, src.output_norm);
         let inv_n = 1.0 / n as f64;
         self.d = d;
         self.a = a;
         self.members = n;
         self.d_pad = d.div_ceil(8) * 8;
-        self.built_from = Some(ens.version());
+        self.built_from = Some(src.version);
         let last = offsets.len() - 1;
         // With no hidden layer the whole member is one affine map: fold it all into `last`.
         self.activation = (last > 0).then_some(spec.activation);
@@ -113,7 +126,7 @@ impl PlanningEnsemble {
         self.last_c = onorm.mean.clone();
         let mut last_sum = vec![0.0f64; d * last_in];
         for m in 0..n {
-            let p = ens.member(m).parameters();
+            let p = src.members[m].parameters();
             let (w_off, b_off, l_in, _) = offsets[last];
             let l_out = sizes[last + 1];
             for i in 0..d {
@@ -148,7 +161,7 @@ impl PlanningEnsemble {
         self.first_w = vec![0.0; n * h0 * n_in];
         self.first_b = vec![0.0; n * h0];
         for m in 0..n {
-            let p = ens.member(m).parameters();
+            let p = src.members[m].parameters();
             let (w_off, b_off, _, _) = offsets[0];
             for i in 0..h0 {
                 let mut b = p[b_off + i];
@@ -170,7 +183,7 @@ impl PlanningEnsemble {
                     prev: l_in,
                 };
                 for m in 0..n {
-                    let p = ens.member(m).parameters();
+                    let p = src.members[m].parameters();
                     layer
                         .w
                         .extend(p[w_off..w_off + l_in * l_out].iter().map(|&v| v as f32));
