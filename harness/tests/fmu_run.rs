@@ -97,12 +97,6 @@ fn background_and_continuing_runs_through_the_fmu_equal_the_in_process_ones() {
                 run(&mut plant, &options, &out).unwrap()
             }
         };
-        let bits = |r: &limbic_harness::jobs::run::RunReport| -> Vec<u64> {
-            r.episodes
-                .iter()
-                .flat_map(|e| [e.total_reward.to_bits(), e.critic_loss.to_bits()])
-                .collect()
-        };
         let a = go(Backend::InProcess, "in_process");
         let b = go(Backend::Fmu(fmu.clone()), "through_fmu");
         assert_eq!(bits(&a), bits(&b), "continuing {continuing}");
@@ -136,12 +130,6 @@ fn a_jacobi_run_in_process_equals_the_one_through_the_fmu() {
         };
         run(&mut plant, &options, &base.join(dir)).unwrap()
     };
-    let bits = |r: &limbic_harness::jobs::run::RunReport| -> Vec<u64> {
-        r.episodes
-            .iter()
-            .flat_map(|e| [e.total_reward.to_bits(), e.critic_loss.to_bits()])
-            .collect()
-    };
     let a = go(&task, Backend::InProcess, "in_process");
     let b = go(&task, Backend::Fmu(fmu), "through_fmu");
     assert_eq!(bits(&a), bits(&b));
@@ -149,4 +137,12 @@ fn a_jacobi_run_in_process_equals_the_one_through_the_fmu() {
     gauss_seidel.controller.action_delay = 0;
     let c = go(&gauss_seidel, Backend::InProcess, "gauss_seidel");
     assert_ne!(bits(&a), bits(&c));
+}
+
+/// Every episode's return and critic loss as bits, for exact comparisons.
+fn bits(r: &limbic_harness::jobs::run::RunReport) -> Vec<u64> {
+    r.episodes
+        .iter()
+        .flat_map(|e| [e.total_reward.to_bits(), e.critic_loss.to_bits()])
+        .collect()
 }

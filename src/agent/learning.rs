@@ -23,9 +23,7 @@ impl Agent {
     /// Learning at the end of an episode: the ensemble (about `model_steps_per_episode`
     /// gradient steps), then critic and actor (`actor_critic.updates_per_episode`).
     pub fn end_episode(&mut self) -> Result<EpisodeLearning, AgentError> {
-        self.end_episode_with(&mut NativeTraining {
-            precision: self.config.training_precision,
-        })
+        self.end_episode_with(&mut self.native_training())
     }
 
     /// [`Agent::end_episode`] with the networks trained by `backend`. In the background mode a
@@ -73,9 +71,7 @@ impl Agent {
 
     /// [`Agent::learn_if_due`] with the native networks.
     pub fn learn_if_due_natively(&mut self) -> Result<Option<EpisodeLearning>, AgentError> {
-        self.learn_if_due(&mut NativeTraining {
-            precision: self.config.training_precision,
-        })
+        self.learn_if_due(&mut self.native_training())
     }
 
     /// The ensemble's fit and the actor-critic's updates, here or in the background; a pending
