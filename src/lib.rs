@@ -8,7 +8,8 @@
 //! * [`nn`] — the networks everything is built from, with exact input derivatives.
 //! * [`task`] — a task configuration: variables, reward (eq 12), episode length, model sizes.
 //! * [`reward`] — the quadratic reward of eq (12), with the sign of READING-NOTES §1.
-//! * [`rng`] — the one seeded random generator, part of every saved state.
+//! * [`rng`] — the one seeded random generator, part of every saved state (from
+//!   `limbic-conventions`, which the plants share).
 //! * [`persist`] — versioned, checksummed binary format and atomic file writes; [`persist::Snapshot`]
 //!   saves and restores what each part has learned.
 //! * [`actor_critic`] — the model-free learner: critic and DPG actor (eqs 4–10).
@@ -17,7 +18,8 @@
 //! * [`control`] — H-step model-based control (Algorithm 1): box-constrained iLQR.
 //! * [`emotion`] — the amygdala network (eqs 38–44, Table I), the prediction errors it reads
 //!   (eqs 45–46) and the horizon it sets (eq 47).
-//! * [`config`] — strict loading of JSON configuration, with the file and field path in every error.
+//! * [`config`] — strict loading of JSON configuration, with the file and field path in every
+//!   error (from `limbic-conventions`).
 //! * [`error`] — the core's error enums.
 //! * [`controller`] — the `controller` section of a task file (method, exploration, learning).
 //! * [`agent`] — the learning controller the fronts drive: observe, decide, learn (blocking or
@@ -25,7 +27,6 @@
 
 pub mod actor_critic;
 pub mod agent;
-pub mod config;
 pub mod control;
 pub mod controller;
 pub mod dynamics;
@@ -35,8 +36,10 @@ pub mod gac;
 pub mod nn;
 pub mod persist;
 pub mod reward;
-pub mod rng;
 pub mod task;
+
+// Shared with the plants (crate `limbic-conventions`), so that a plant needs no controller.
+pub use limbic_conventions::{config, rng};
 
 pub use error::{ConfigError, DataError, PersistError};
 pub use rng::Rng;

@@ -253,6 +253,25 @@ pub trait Snapshot {
     fn restore(&mut self, r: &mut Reader<'_>) -> Result<(), PersistError>;
 }
 
+/// The generator's four words and its spare normal: a restored controller continues with the
+/// draws it would have made.
+impl Snapshot for crate::rng::Rng {
+    fn save(&self, w: &mut Writer) {
+        let (s, spare) = self.state();
+        for v in s {
+            w.u64(v);
+        }
+        w.opt_f64(spare);
+    }
+    fn restore(&mut self, r: &mut Reader<'_>) -> Result<(), PersistError> {
+        let s = [r.u64()?, r.u64()?, r.u64()?, r.u64()?];
+        let spare = r.opt_f64()?;
+        *self = crate::rng::Rng::from_state(s, spare)
+            .ok_or_else(|| PersistError::Corrupt("generator state".into()))?;
+        Ok(())
+    }
+}
+
 /// Write `bytes` to `path` atomically: a reader sees the old file or the new one, never a mix.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), PersistError> {
     let io = |source| PersistError::Io {

@@ -13,45 +13,9 @@ use crate::error::ConfigError;
 use crate::reward::QuadraticReward;
 use serde::{Deserialize, Serialize};
 
-/// The most observation (and action) components a task may declare.
-pub const MAX_COMPONENTS: usize = 1024;
-
-/// The range an observation has when its task file declares none: any value a sensor in SI
-/// units produces. A task should declare its plant's physical range (it becomes the min/max
-/// of the FMU's input, and a value outside it is refused before it reaches learning).
-pub const DEFAULT_OBSERVATION_BOUND: f64 = 1e6;
-
-fn default_min() -> f64 {
-    -DEFAULT_OBSERVATION_BOUND
-}
-fn default_max() -> f64 {
-    DEFAULT_OBSERVATION_BOUND
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct VariableSpec {
-    pub name: String,
-    pub description: String,
-    #[serde(default)]
-    pub unit: Option<String>,
-    /// The physical range of the observation (default ±[`DEFAULT_OBSERVATION_BOUND`]).
-    #[serde(default = "default_min")]
-    pub min: f64,
-    #[serde(default = "default_max")]
-    pub max: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ActionSpec {
-    pub name: String,
-    pub description: String,
-    #[serde(default)]
-    pub unit: Option<String>,
-    pub min: f64,
-    pub max: f64,
-}
+pub use limbic_conventions::declarations::{
+    ActionSpec, VariableSpec, DEFAULT_OBSERVATION_BOUND, MAX_COMPONENTS,
+};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -102,31 +66,14 @@ impl TaskConfig {
 
     pub fn validate(&self) -> Result<(), ConfigError> {
         let check = Check::new(&self.source);
-        if self.name.is_empty()
-            || !self
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_')
-        {
-            return Err(check.fail("name", "must be a non-empty identifier ([A-Za-z0-9_])"));
-        }
-        check.in_range("control_dt", self.control_dt, 1e-6, 10.0)?;
-        check.count("episode_steps", self.episode_steps, 1, 1_000_000)?;
-        check.count("observation", self.observation.len(), 1, MAX_COMPONENTS)?;
-        check.count("action", self.action.len(), 1, MAX_COMPONENTS)?;
-        let observed = self.observation.iter().map(|o| (o.min, o.max));
-        let acted = self.action.iter().map(|a| (a.min, a.max));
-        let named = std::iter::repeat("observation")
-            .zip(observed.enumerate())
-            .chain(std::iter::repeat("action").zip(acted.enumerate()));
-        for (section, (i, (min, max))) in named {
-            let c = check.section(&format!("{section}[{i}]"));
-            c.all_finite("min", &[min])?;
-            c.all_finite("max", &[max])?;
-            if min >= max {
-                return Err(c.fail("max", format!("{max} must exceed min {min}")));
-            }
-        }
+        limbic_conventions::declarations::check_interface(
+            &check,
+            &self.name,
+            self.control_dt,
+            self.episode_steps,
+            &self.observation,
+            &self.action,
+        )?;
         self.reward.validate(
             &check.section("reward"),
             self.state_dim(),
@@ -152,5 +99,26 @@ impl TaskConfig {
             self.action.iter().map(|a| a.min).collect(),
             self.action.iter().map(|a| a.max).collect(),
         )
+    }
+}
+
+/// The plant's part of the task (`limbic-conventions`): what a plant reads of this file.
+impl From<&TaskConfig> for limbic_conventions::PlantTask {
+    fn from(t: &TaskConfig) -> Self {
+        limbic_conventions::PlantTask {
+            name: t.name.clone(),
+            control_dt: t.control_dt,
+            episode_steps: t.episode_steps,
+            observation: t.observation.clone(),
+            action: t.action.clone(),
+            plant: t.plant.clone(),
+            source: t.source.clone(),
+        }
+    }
+}
+
+impl From<TaskConfig> for limbic_conventions::PlantTask {
+    fn from(t: TaskConfig) -> Self {
+        (&t).into()
     }
 }

@@ -1,6 +1,7 @@
 //! The limbic harness: jobs, experiments, the FMI masters and the `limbic` command line, around
-//! the plants (`limbic-plants`, re-exported as [`plant`] and [`plant_fmu`]). What must never reach
-//! an FMU (the command line, archives, dynamic loading, libtorch) lives in this crate.
+//! the plants (`limbic-plants`, driven with the whole task beside them: [`plant`], [`plant_fmu`]).
+//! What must never reach an FMU (the command line, archives, dynamic loading, libtorch) lives in
+//! this crate.
 
 pub mod bench;
 pub mod bench_decisions;
@@ -13,9 +14,9 @@ pub mod fmu_build;
 pub mod jobs;
 pub mod loop_controller;
 pub mod master;
+pub mod plant;
+pub mod plant_fmu;
 pub mod plot;
 pub mod portability;
 pub mod solved;
-pub use limbic_plants as plant;
-pub use limbic_plants::fmu as plant_fmu;
 pub mod tasks;

@@ -1,8 +1,10 @@
 //! The crate boundaries, as Cargo sees them. The controller FMU's crate stays free of what must
 //! never reach its library: no plant (rapier, the plants crate and its Bullet shim, the
 //! harness), no libtorch (tch), no command line or archive handling (clap, zip), no dynamic
-//! loading (libloading); the plant FMU's crate has rapier but nothing else of that list and no
-//! Bullet; the FMI layer knows no model (not even the core), and the core no FMI. Read from
+//! loading (libloading); the plant FMU's crate has rapier but nothing else of that list, no
+//! Bullet and no controller (neither the core nor the controller FMU: the plants share only
+//! `limbic-conventions` with the core); the FMI layer knows no model (not even the core), and
+//! the core no FMI. Read from
 //! `cargo tree`, so a dependency added anywhere below these crates fails here before it can leak
 //! into a shipped `.so`.
 
@@ -86,6 +88,24 @@ fn the_plant_fmu_crate_has_rapier_and_nothing_else_forbidden_and_no_bullet() {
         !features.split(',').any(|f| f == "bullet"),
         "the plant FMU's plants are built with Bullet: {features}"
     );
+}
+
+#[test]
+fn the_plants_and_the_plant_fmu_carry_no_controller() {
+    // They share the task file's conventions with the core (limbic-conventions), not the core.
+    for package in ["limbic-plants", "limbic-plant-fmu"] {
+        let deps = dependencies(package);
+        assert!(
+            deps.iter().any(|d| d == "limbic-conventions"),
+            "the tree was read: {deps:?}"
+        );
+        for name in ["limbic", "limbic-controller-fmu", "faer", "clarabel"] {
+            assert!(
+                !deps.iter().any(|d| d == name),
+                "{package} depends on {name}: {deps:?}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -45,8 +45,9 @@ impl Layout {
     }
 }
 
-/// The controller's fixed references start here: above the largest blocks a task may declare.
-pub const FIXED_BASE: u32 = 10_000;
+/// The controller's fixed references start here: above the largest blocks a task may declare
+/// (the plant FMU's start there too).
+pub use limbic_fmi::layout::FIXED_BASE;
 const _: () = assert!((2 * MAX_COMPONENTS as u32) < FIXED_BASE);
 
 pub const DECISION_TIME: u32 = FIXED_BASE + 300;

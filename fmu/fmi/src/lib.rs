@@ -14,6 +14,7 @@ pub mod description;
 pub mod description3;
 pub mod export3;
 pub mod glue;
+pub mod layout;
 pub mod logger;
 pub mod machine;
 pub mod model;

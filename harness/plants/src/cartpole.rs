@@ -11,13 +11,13 @@
 //! (we read joint coordinates and joint velocities, not body velocities); forces persist (we
 //! reset them before applying each action); bodies can fall asleep when still (sleeping is off).
 
-use super::{clamp_action, CartPoleParams, Plant, PlantError};
-use limbic::task::TaskConfig;
-use limbic::Rng;
+use super::{clamp_action, CartPoleParams, PlantError, Simulation};
+use limbic_conventions::PlantTask;
+use limbic_conventions::Rng;
 use rapier2d_f64::prelude::*;
 
 pub struct CartPole {
-    task: TaskConfig,
+    task: PlantTask,
     params: CartPoleParams,
     world: PhysicsWorld,
     cart: RigidBodyHandle,
@@ -27,7 +27,7 @@ pub struct CartPole {
 }
 
 impl CartPole {
-    pub fn new(task: TaskConfig) -> Result<Self, PlantError> {
+    pub fn new(task: PlantTask) -> Result<Self, PlantError> {
         let params = CartPoleParams::from_task(&task)?;
         let start = params.initial_mean;
         let (world, cart, rail_joint, pole_joint) = build_world(&params, &task, start);
@@ -88,7 +88,7 @@ fn wrap_angle(theta: f64) -> f64 {
 
 fn build_world(
     p: &CartPoleParams,
-    task: &TaskConfig,
+    task: &PlantTask,
     state: [f64; 4],
 ) -> (
     PhysicsWorld,
@@ -150,8 +150,8 @@ fn build_world(
     (world, cart, rail_joint, pole_joint)
 }
 
-impl Plant for CartPole {
-    fn task(&self) -> &TaskConfig {
+impl Simulation for CartPole {
+    fn task(&self) -> &PlantTask {
         &self.task
     }
 

@@ -1,7 +1,7 @@
 //! The `plant` section of `models/cartpole.json`: the cart-pole's physics.
 
-use limbic::config::{parse_value, Check};
-use limbic::ConfigError;
+use limbic_conventions::config::{parse_value, Check};
+use limbic_conventions::ConfigError;
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -34,7 +34,7 @@ pub struct CartPoleParams {
 }
 
 impl CartPoleParams {
-    pub fn from_task(task: &limbic::task::TaskConfig) -> Result<Self, ConfigError> {
+    pub fn from_task(task: &limbic_conventions::PlantTask) -> Result<Self, ConfigError> {
         let p: CartPoleParams = parse_value(&task.plant, &task.source, "plant")?;
         p.validate(&Check::new(&task.source).section("plant"))?;
         Ok(p)

@@ -14,15 +14,15 @@
 //! initialisation, so that masters that pulse `reset` at the start and masters that do not see
 //! the same episodes.
 
-use crate::{CartPole, Plant};
-use limbic::task::TaskConfig;
-use limbic::Rng;
+use crate::{CartPole, Simulation};
+use limbic_conventions::PlantTask;
+use limbic_conventions::Rng;
 use limbic_fmi::{
     Causality, FmuError, FmuModel, Logger, SampleHold, VarType, Variability, Variable,
 };
 use std::path::Path;
 
-use limbic_controller_fmu::variables::FIXED_BASE;
+use limbic_fmi::layout::FIXED_BASE;
 
 /// Observation i at reference i, action j right after the observations (as the controller lays
 /// out its task blocks); the plant's own variables at fixed references above any task's blocks.
@@ -30,8 +30,8 @@ pub fn observation_vr(i: usize) -> u32 {
     i as u32
 }
 
-pub fn action_vr(task: &TaskConfig, j: usize) -> u32 {
-    (task.observation.len() + j) as u32
+pub fn action_vr(observations: usize, j: usize) -> u32 {
+    (observations + j) as u32
 }
 
 pub const TOUCHED_LIMIT: u32 = FIXED_BASE + 100;
@@ -51,7 +51,7 @@ pub fn plant_guid(task_text: &str) -> String {
 
 /// The plant FMU's variables: the observation as outputs (named as the controller's inputs),
 /// the action as inputs.
-pub fn plant_variables(task: &TaskConfig) -> Vec<Variable> {
+pub fn plant_variables(task: &PlantTask) -> Vec<Variable> {
     use Causality::*;
     use VarType::*;
     use Variability::*;
@@ -78,7 +78,7 @@ pub fn plant_variables(task: &TaskConfig) -> Vec<Variable> {
     for (j, a) in task.action.iter().enumerate() {
         let name = format!("action.{}", a.name);
         let what = format!("{} in [{}, {}] (clamped)", a.description, a.min, a.max);
-        let vr = action_vr(task, j);
+        let vr = action_vr(task.state_dim(), j);
         v.push(
             Variable::new(name, vr, Real, (Input, Continuous), what)
                 .unit(a.unit.as_deref())
@@ -101,7 +101,7 @@ pub fn plant_variables(task: &TaskConfig) -> Vec<Variable> {
 }
 
 pub struct CartPolePlantFmu {
-    task: TaskConfig,
+    task: PlantTask,
     guid: String,
     variables: Vec<Variable>,
     plant: CartPole,
@@ -122,12 +122,16 @@ pub struct CartPolePlantFmu {
 }
 
 impl CartPolePlantFmu {
-    pub fn new(task: TaskConfig, task_text: &str) -> Result<Self, FmuError> {
+    pub fn new(task: PlantTask, task_text: &str) -> Result<Self, FmuError> {
+        Self::with_guid(task, plant_guid(task_text))
+    }
+
+    fn with_guid(task: PlantTask, guid: String) -> Result<Self, FmuError> {
         let plant = CartPole::new(task.clone()).map_err(|e| FmuError::new(e.to_string()))?;
         let mut observation = vec![0.0; task.state_dim()];
         plant.observe(&mut observation);
         Ok(CartPolePlantFmu {
-            guid: plant_guid(task_text),
+            guid,
             variables: plant_variables(&task),
             action: vec![0.0; task.action_dim()],
             seeds: episode_seeds(0),
@@ -153,10 +157,10 @@ impl CartPolePlantFmu {
 impl FmuModel for CartPolePlantFmu {
     fn instantiate(resources: Option<&Path>, guid: &str, _log: &Logger) -> Result<Self, FmuError> {
         let dir = resources.ok_or_else(|| FmuError::new("no fmuResourceLocation"))?;
-        let path = dir.join(limbic_controller_fmu::TASK_FILE);
+        let path = dir.join(limbic_fmi::layout::TASK_FILE);
         let text = std::fs::read_to_string(&path)
             .map_err(|e| FmuError::new(format!("cannot read {}: {e}", path.display())))?;
-        let task = TaskConfig::from_json(&text, &path.display().to_string())
+        let task = PlantTask::from_json(&text, &path.display().to_string())
             .map_err(|e| FmuError::new(e.to_string()))?;
         let model = CartPolePlantFmu::new(task, &text)?;
         if model.guid != guid {
@@ -244,8 +248,7 @@ impl FmuModel for CartPolePlantFmu {
     }
 
     fn reset(&mut self) -> Result<(), FmuError> {
-        let text = limbic_controller_fmu::task_text(&self.task);
-        *self = CartPolePlantFmu::new(self.task.clone(), &text)?;
+        *self = CartPolePlantFmu::with_guid(self.task.clone(), self.guid.clone())?;
         Ok(())
     }
 

@@ -4,9 +4,11 @@
 //! plant FMU's library depends on the plants and the FMI layer only (no command line, no
 //! archives, no dynamic loading, no libtorch, and without the `bullet` feature no C++).
 //!
-//! A plant is driven through [`Plant`]: reset it with a seed, read its observation, step it
-//! with an action. Its variables, action box, reward and episode length are those of its task
-//! configuration, which the controller reads too.
+//! A plant is driven through [`Simulation`]: reset it with a seed, read its observation, step
+//! it with an action. Its variables, action box and episode length are those of its task file,
+//! which the controller reads too; it reads that file as a [`PlantTask`] (`limbic-conventions`),
+//! so that this crate — and the plant FMU's library — carries nothing of the controller. The
+//! harness adds the controller's view (the reward) in its `plant::Plant`.
 
 pub mod cartpole;
 pub mod cartpole_analytic;
@@ -18,13 +20,13 @@ pub use cartpole::CartPole;
 pub use cartpole_params::CartPoleParams;
 pub use jaco::JacoArm;
 
-use limbic::task::TaskConfig;
+pub use limbic_conventions::PlantTask;
 use thiserror::Error;
 
 #[derive(Debug, Error)]
 pub enum PlantError {
     #[error(transparent)]
-    Config(#[from] limbic::ConfigError),
+    Config(#[from] limbic_conventions::ConfigError),
     #[error("action has {got} components, the plant takes {expected}")]
     ActionSize { expected: usize, got: usize },
     #[error("action component {index} is {value}: actions must be finite")]
@@ -35,27 +37,12 @@ pub enum PlantError {
     Engine(String),
 }
 
-/// The plant that simulates `task`, chosen by its `plant.engine`.
-pub fn plant_for(task: TaskConfig) -> Result<Box<dyn Plant>, PlantError> {
-    let engine = task
-        .plant
-        .get("engine")
-        .and_then(|e| e.as_str())
-        .unwrap_or("");
-    match engine {
-        "rapier2d-f64" => Ok(Box::new(CartPole::new(task)?)),
-        "bullet-float64" => Ok(Box::new(JacoArm::new(task)?)),
-        other => Err(PlantError::Config(limbic::ConfigError::Invalid {
-            file: task.source.clone(),
-            field: "plant.engine".into(),
-            message: format!("no plant for engine {other:?}"),
-        })),
-    }
-}
-
-pub trait Plant {
-    /// The task this plant belongs to: observation and action specs, reward, episode length.
-    fn task(&self) -> &TaskConfig;
+/// A simulated plant, driven by the harness (whose `plant::Plant` adds the controller's view of
+/// the task: its reward) and by the plant FMU.
+pub trait Simulation {
+    /// The task this plant belongs to: its control period, episode length, observation and
+    /// action specs, and physics.
+    fn task(&self) -> &PlantTask;
 
     /// Start a new episode; the initial state is drawn from the plant's initial-state
     /// distribution by a generator seeded with `seed`.
@@ -72,24 +59,11 @@ pub trait Plant {
         1
     }
 
-    fn observation_dim(&self) -> usize {
-        self.task().state_dim()
-    }
-
-    fn action_dim(&self) -> usize {
-        self.task().action_dim()
-    }
-
     /// Whether the last step touched a hard limit (the rail's end, a joint stop). There the
     /// dynamics are not smooth — an impact changes velocities within one control period — and
     /// reports separate those transitions from the rest.
     fn touched_limit(&self) -> bool {
         false
-    }
-
-    /// The task's reward r(x, u) (eq 12 with READING-NOTES §1's sign).
-    fn reward(&self, obs: &[f64], action: &[f64]) -> f64 {
-        self.task().reward.reward(obs, action)
     }
 
     /// Change the plant's physics: `patch` replaces fields of the task's `plant` section (the
@@ -103,30 +77,43 @@ pub trait Plant {
 
 /// `task` with `patch` applied to its `plant` section.
 pub fn patched_task(
-    task: &TaskConfig,
+    task: &PlantTask,
     patch: &serde_json::Map<String, serde_json::Value>,
-) -> Result<TaskConfig, PlantError> {
+) -> Result<PlantTask, PlantError> {
     let mut t = task.clone();
-    let Some(plant) = t.plant.as_object_mut() else {
+    patch_plant_section(&mut t.plant, &task.source, patch)?;
+    Ok(t)
+}
+
+/// Replace fields of a task file's `plant` section (of the file `source`) by `patch`'s: a
+/// field the section does not have is refused, and then nothing is changed.
+pub fn patch_plant_section(
+    section: &mut serde_json::Value,
+    source: &str,
+    patch: &serde_json::Map<String, serde_json::Value>,
+) -> Result<(), PlantError> {
+    let Some(plant) = section.as_object_mut() else {
         return Err(PlantError::Engine(
             "the task's plant section is not an object".into(),
         ));
     };
-    for (k, v) in patch {
-        if !plant.contains_key(k) {
-            return Err(PlantError::Config(limbic::ConfigError::Invalid {
-                file: task.source.clone(),
+    if let Some(k) = patch.keys().find(|k| !plant.contains_key(*k)) {
+        return Err(PlantError::Config(
+            limbic_conventions::ConfigError::Invalid {
+                file: source.to_string(),
                 field: format!("plant.{k}"),
                 message: "a plant change names a field the plant does not have".into(),
-            }));
-        }
+            },
+        ));
+    }
+    for (k, v) in patch {
         plant.insert(k.clone(), v.clone());
     }
-    Ok(t)
+    Ok(())
 }
 
 /// Check an action and clamp it into the task's box; used by every plant's `step`.
-pub fn clamp_action(task: &TaskConfig, action: &[f64], out: &mut [f64]) -> Result<(), PlantError> {
+pub fn clamp_action(task: &PlantTask, action: &[f64], out: &mut [f64]) -> Result<(), PlantError> {
     if action.len() != task.action_dim() {
         return Err(PlantError::ActionSize {
             expected: task.action_dim(),

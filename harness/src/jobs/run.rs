@@ -10,7 +10,6 @@ use crate::plant::Plant;
 use crate::plot::{Figure, Panel, BLUE, GREY, ORANGE, RED};
 use limbic::agent::{AgentError, Method};
 use limbic::persist::write_atomic;
-use limbic::Rng;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::time::Instant;
@@ -226,7 +225,7 @@ fn run_windows(
             )?)
         }
     };
-    let mut seeds = Rng::seed_from_u64(options.seed ^ 0x005E_ED0F_E915_0DE5);
+    let mut seeds = crate::plant_fmu::episode_seeds(options.seed);
     let (d, steps) = (task.state_dim(), task.episode_steps);
     let start = Instant::now();
     let mut episodes = Vec::with_capacity(options.episodes);

@@ -20,12 +20,12 @@ pub use bullet::{ArmReading, BulletArm, BulletError};
 pub use kinematics::Kinematics;
 pub use model::{JacoParams, JOINTS};
 
-use super::{clamp_action, Plant, PlantError};
-use limbic::task::TaskConfig;
-use limbic::Rng;
+use super::{clamp_action, PlantError, Simulation};
+use limbic_conventions::PlantTask;
+use limbic_conventions::Rng;
 
 pub struct JacoArm {
-    task: TaskConfig,
+    task: PlantTask,
     params: JacoParams,
     kinematics: Kinematics,
     arm: BulletArm,
@@ -46,10 +46,10 @@ impl From<BulletError> for PlantError {
 const LIMIT_MARGIN: f64 = 1e-3;
 
 impl JacoArm {
-    pub fn new(task: TaskConfig) -> Result<Self, PlantError> {
+    pub fn new(task: PlantTask) -> Result<Self, PlantError> {
         let params = JacoParams::from_task(&task)?;
         if task.state_dim() != 21 || task.action_dim() != JOINTS {
-            return Err(PlantError::Config(limbic::ConfigError::Invalid {
+            return Err(PlantError::Config(limbic_conventions::ConfigError::Invalid {
                 file: task.source.clone(),
                 field: "observation".into(),
                 message: format!(
@@ -132,8 +132,8 @@ impl JacoArm {
     }
 }
 
-impl Plant for JacoArm {
-    fn task(&self) -> &TaskConfig {
+impl Simulation for JacoArm {
+    fn task(&self) -> &PlantTask {
         &self.task
     }
 

@@ -2,8 +2,8 @@
 //! for where every number comes from), and what follows from it — the Denavit–Hartenberg table
 //! and the joint frames Bullet's multibody is built from.
 
-use limbic::config::{parse_value, Check};
-use limbic::ConfigError;
+use limbic_conventions::config::{parse_value, Check};
+use limbic_conventions::ConfigError;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -103,13 +103,13 @@ pub struct JointFrame {
 }
 
 impl JacoParams {
-    pub fn from_task(task: &limbic::task::TaskConfig) -> Result<Self, ConfigError> {
+    pub fn from_task(task: &limbic_conventions::PlantTask) -> Result<Self, ConfigError> {
         let p: JacoParams = parse_value(&task.plant, &task.source, "plant")?;
         p.validate(&Check::new(&task.source).section("plant"), task)?;
         Ok(p)
     }
 
-    fn validate(&self, c: &Check, task: &limbic::task::TaskConfig) -> Result<(), ConfigError> {
+    fn validate(&self, c: &Check, task: &limbic_conventions::PlantTask) -> Result<(), ConfigError> {
         if self.engine != "bullet-float64" {
             return Err(c.fail(
                 "engine",

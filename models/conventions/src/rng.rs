@@ -117,25 +117,6 @@ impl Rng {
     }
 }
 
-impl crate::persist::Snapshot for Rng {
-    fn save(&self, w: &mut crate::persist::Writer) {
-        for &v in &self.s {
-            w.u64(v);
-        }
-        w.opt_f64(self.spare_normal);
-    }
-    fn restore(
-        &mut self,
-        r: &mut crate::persist::Reader<'_>,
-    ) -> Result<(), crate::error::PersistError> {
-        let s = [r.u64()?, r.u64()?, r.u64()?, r.u64()?];
-        let spare = r.opt_f64()?;
-        *self = Rng::from_state(s, spare)
-            .ok_or_else(|| crate::error::PersistError::Corrupt("generator state".into()))?;
-        Ok(())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,7 +4,7 @@
 //! missing fields are rejected, and after parsing each struct checks its ranges through a
 //! [`Check`]er that knows the file name and the dotted path of the field being checked.
 
-use crate::error::ConfigError;
+use crate::ConfigError;
 use serde::de::DeserializeOwned;
 use std::path::Path;
 
