@@ -14,7 +14,8 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CRATES = [d for d in ["src", "fmu/src", "fmu/fmi/src", "fmu/controller/src", "harness/src",
-                      "harness/plants/src", "harness/plant-fmu/src", "torch/src"]
+                      "harness/plants/src", "harness/plant-fmu/src", "models/conventions/src",
+                      "torch/src"]
           if os.path.isdir(os.path.join(ROOT, d))]
 
 
