@@ -12,7 +12,7 @@
 //! decisions left (a restored agent takes over at the same decision); dropping the agent waits
 //! for the worker, so that no thread outlives the library that runs it.
 
-use super::EpisodeLearning;
+use super::outcomes::EpisodeLearning;
 use crate::actor_critic::ActorCritic;
 use crate::dynamics::{Ensemble, ReplayBuffer};
 use crate::error::{DataError, PersistError};

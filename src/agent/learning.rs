@@ -34,7 +34,7 @@ impl Agent {
         backend: &mut dyn TrainingBackend,
     ) -> Result<EpisodeLearning, AgentError> {
         let t = Instant::now();
-        self.plan_len = 0;
+        self.planner.forget_plan();
         let ers = match self.emotion.as_mut() {
             Some(em) => Some(em.end_episode(self.episode_return, self.task.control_dt)),
             None => None,
@@ -55,7 +55,7 @@ impl Agent {
     ) -> Result<Option<EpisodeLearning>, AgentError> {
         match self.config.learn_every_steps {
             Some(n) if self.steps_since_learning >= n => {
-                self.plan_len = 0;
+                self.planner.forget_plan();
                 Ok(Some(self.learn_with(backend)?))
             }
             _ => Ok(None),
@@ -161,7 +161,7 @@ impl Agent {
         let old_ensemble = std::mem::replace(&mut self.ensemble, learned.ensemble);
         let old_actor_critic = std::mem::replace(&mut self.actor_critic, learned.actor_critic);
         self.spare = Some(Box::new((old_ensemble, old_actor_critic, learned.replay)));
-        self.plan_len = 0;
+        self.planner.forget_plan();
         self.last_learning = Some(learned.stats);
         Ok(())
     }

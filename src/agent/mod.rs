@@ -9,7 +9,9 @@ mod control_loop;
 mod delay;
 mod inputs;
 mod learning;
+mod outcomes;
 pub mod outliers;
+mod planner;
 mod planning;
 mod snapshot;
 mod weights;
@@ -20,84 +22,20 @@ pub use background::LearningMode;
 use background::Pending;
 pub use budget::{DecisionBudget, DecisionCosts};
 pub use control_loop::{Completed, ControlLoop, DecisionMode, LoopError};
-use planning::planning_dynamics;
+pub use outcomes::{AgentError, Decision, EpisodeLearning};
+use planner::{planning_dynamics, Planner};
 
-use crate::actor_critic::{ActorCritic, TrainStats};
+use crate::actor_critic::ActorCritic;
 use crate::config::Check;
-use crate::control::{ControlError, Ilqr, IlqrTimings};
-use crate::dynamics::{Ensemble, EpochStats, ReplayBuffer};
+use crate::dynamics::{Ensemble, ReplayBuffer};
 use crate::emotion::errors::state_prediction_error_against;
 use crate::emotion::modulation::state_prediction_error;
+use crate::emotion::EmotionModulator;
 use crate::emotion::Variant;
-use crate::emotion::{EmotionModulator, EmotionReading};
-use crate::error::{check_finite, check_len, ConfigError, DataError};
-use crate::gac::GuideWorkspace;
+use crate::error::{check_finite, check_len, DataError};
 use crate::rng::Rng;
 use crate::task::TaskConfig;
 use outliers::{prediction_z, OutlierGate};
-use serde::Serialize;
-use thiserror::Error;
-
-#[derive(Debug, Error)]
-pub enum AgentError {
-    #[error(transparent)]
-    Config(#[from] ConfigError),
-    #[error(transparent)]
-    Data(#[from] DataError),
-    #[error(transparent)]
-    Control(#[from] ControlError),
-    #[error("horizon {horizon} exceeds controller.max_horizon {max}")]
-    Horizon { horizon: usize, max: usize },
-}
-
-/// One decision and what it cost.
-#[derive(Debug, Clone, Default, Serialize)]
-pub struct Decision {
-    pub action: Vec<f64>,
-    pub horizon: usize,
-    pub iterations: usize,
-    /// Wall time of the decision, seconds.
-    pub seconds: f64,
-    pub timings: IlqrTimings,
-    /// Time spent on the critic's terminal value / the H = 0 guide policy, seconds.
-    pub guide_seconds: f64,
-    /// The emotion that set the horizon (`Method::Emotion` only).
-    pub emotion: Option<EmotionReading>,
-    /// Planning stopped early to keep the decision budget.
-    pub budget_stopped: bool,
-    /// Line-search trials of the planner.
-    pub trials: usize,
-}
-
-impl Decision {
-    /// A fresh decision of `m` zero action components at horizon `h`, keeping the action's
-    /// allocation.
-    fn reset(&mut self, m: usize, horizon: usize) {
-        let mut action = std::mem::take(&mut self.action);
-        action.clear();
-        action.resize(m, 0.0);
-        *self = Decision {
-            action,
-            horizon,
-            ..Decision::default()
-        };
-    }
-}
-
-/// What learning did at the end of an episode.
-#[derive(Debug, Clone, Default, Serialize)]
-pub struct EpisodeLearning {
-    pub model_epochs: Vec<EpochStats>,
-    pub actor_critic: TrainStats,
-    /// The episodic reinforcing signal tanh((R − R̄)/scale) (`Method::Emotion` only).
-    pub ers: Option<f64>,
-    /// Wall time of the learning (background: of the worker's training, reported when the
-    /// networks take over), seconds.
-    pub seconds: f64,
-    /// The training runs in the background: the statistics above come with the takeover
-    /// ([`Agent::last_learning`]).
-    pub background: bool,
-}
 
 pub struct Agent {
     task: TaskConfig,
@@ -112,31 +50,15 @@ pub struct Agent {
     pub gate: OutlierGate,
     pub ensemble: Ensemble,
     pub actor_critic: ActorCritic,
-    ilqr: Ilqr,
-    guide: GuideWorkspace,
+    /// Algorithm 1's planner and what it keeps between decisions (warm start, budget).
+    planner: Planner,
     pub replay: ReplayBuffer,
     pub emotion: Option<EmotionModulator>,
     episode_return: f64,
     pred_mean: Vec<f64>,
     pred_var: Vec<f64>,
     rng: Rng,
-    /// The previous decision's plan, shifted to warm-start the next one.
-    plan: Vec<f64>,
-    /// How many controls at the front of `plan` are a valid warm start (0: none). A longer
-    /// horizon than that extends the plan with the actor, never with stale controls.
-    plan_len: usize,
     episodes_learned: usize,
-    /// Scratch for planning (kept so that decisions do not allocate beyond their result).
-    state: Vec<f64>,
-    next_state: Vec<f64>,
-    last_control: Vec<f64>,
-    u_hat: Vec<f64>,
-    budget: DecisionBudget,
-    decision_costs: DecisionCosts,
-    /// The warm start and the actor's own plan, compared by the anytime planner.
-    candidates: Vec<f64>,
-    /// The controls the last planned decision found (before the shift for the next one).
-    solved_plan: Vec<f64>,
     /// The state predicted through a pending action (`act_after`).
     ahead: Vec<f64>,
     /// An observation clamped into its declared ranges (`inputs`), and a transition's two.
@@ -203,23 +125,17 @@ impl Agent {
             episode_return: 0.0,
             pred_mean: vec![0.0; n],
             pred_var: vec![0.0; n],
-            ilqr: Ilqr::new(config.ilqr.clone(), n, m),
-            guide: GuideWorkspace::new(n, m),
+            planner: Planner::new(
+                config.ilqr.clone(),
+                (n, m),
+                config.max_horizon,
+                DecisionBudget {
+                    seconds: config.decision_budget_us.map(|us| us * 1e-6),
+                    max_iterations: config.max_iterations_per_decision,
+                },
+            ),
             replay: ReplayBuffer::new(n, m, config.replay_capacity),
-            plan: vec![0.0; config.max_horizon * m],
-            plan_len: 0,
             episodes_learned: 0,
-            state: vec![0.0; n],
-            next_state: vec![0.0; n],
-            last_control: vec![0.0; m],
-            u_hat: vec![0.0; m],
-            budget: DecisionBudget {
-                seconds: config.decision_budget_us.map(|us| us * 1e-6),
-                max_iterations: config.max_iterations_per_decision,
-            },
-            decision_costs: DecisionCosts::default(),
-            candidates: vec![0.0; 2 * config.max_horizon * m],
-            solved_plan: Vec::with_capacity(config.max_horizon * m),
             ahead: vec![0.0; n],
             admitted: vec![0.0; n],
             admitted_next: vec![0.0; n],
@@ -255,8 +171,8 @@ impl Agent {
     pub fn set_planning_precision(&mut self, precision: Precision) {
         if precision != self.config.planning_precision {
             // Phase costs measured on the other path no longer predict anything.
-            self.ilqr.costs = Default::default();
-            self.decision_costs = DecisionCosts::default();
+            self.planner.ilqr.costs = Default::default();
+            self.planner.decision_costs = DecisionCosts::default();
         }
         self.config.planning_precision = precision;
         self.actor_critic.set_inference_precision(precision);
@@ -264,16 +180,16 @@ impl Agent {
 
     /// The decision budget (an FMU parameter that may change between steps).
     pub fn set_decision_budget(&mut self, budget: DecisionBudget) {
-        self.budget = budget;
+        self.planner.budget = budget;
     }
 
     pub fn decision_budget(&self) -> DecisionBudget {
-        self.budget
+        self.planner.budget
     }
 
     /// The H controls of the last planned decision (H ≥ 1), as the planner returned them.
     pub fn last_plan(&self) -> &[f64] {
-        &self.solved_plan
+        &self.planner.solved_plan
     }
 
     pub fn planning_precision(&self) -> Precision {
@@ -286,7 +202,7 @@ impl Agent {
 
     /// Forget the warm start (call at an episode boundary).
     pub fn start_episode(&mut self) {
-        self.plan_len = 0;
+        self.planner.forget_plan();
         self.episode_return = 0.0;
         self.gate.start_episode();
     }

@@ -22,11 +22,11 @@ impl Snapshot for Agent {
         if let Some(em) = &self.emotion {
             em.save(w);
         }
-        self.guide.save(w);
-        self.ilqr.save(w);
+        self.planner.guide.save(w);
+        self.planner.ilqr.save(w);
         w.f64(self.episode_return);
-        w.f64s(&self.plan);
-        w.u64(self.plan_len as u64);
+        w.f64s(&self.planner.plan);
+        w.u64(self.planner.plan_len as u64);
         w.u64(self.episodes_learned as u64);
         self.gate.save(w);
         w.u64(self.steps_since_learning as u64);
@@ -53,12 +53,12 @@ impl Snapshot for Agent {
             (false, None) => {}
             _ => return Err(PersistError::Corrupt("emotion network presence".into())),
         }
-        self.guide.restore(r)?;
-        self.ilqr.restore(r)?;
+        self.planner.guide.restore(r)?;
+        self.planner.ilqr.restore(r)?;
         self.episode_return = r.f64()?;
-        r.f64s_into("plan", &mut self.plan)?;
-        self.plan_len = r.usize()?;
-        if self.plan_len > self.config.max_horizon {
+        r.f64s_into("plan", &mut self.planner.plan)?;
+        self.planner.plan_len = r.usize()?;
+        if self.planner.plan_len > self.config.max_horizon {
             return Err(PersistError::Corrupt("warm-start length".into()));
         }
         self.episodes_learned = r.usize()?;

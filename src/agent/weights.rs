@@ -55,7 +55,7 @@ impl Agent {
         if let Some(s) = state {
             ac.state_norm = s;
         }
-        self.plan_len = 0;
+        self.planner.forget_plan();
         if !w.networks.is_empty() {
             self.episodes_learned = self.episodes_learned.max(self.config.warmup_episodes);
         }

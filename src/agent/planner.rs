@@ -1,0 +1,330 @@
+//! The H-step planner (Algorithm 1) and what it keeps from one decision to the next: iLQR's
+//! workspace, the guide's (eqs 14–19), the warm start, the decision budget and the costs it has
+//! measured. It owns no network: the agent lends it the model and the actor-critic for each
+//! decision ([`Models`]), so that learning replaces them without the planner knowing.
+
+use super::budget::{DecisionBudget, DecisionCosts};
+use super::outcomes::{AgentError, Decision};
+use crate::actor_critic::ActorCritic;
+use crate::control::{Dynamics, Ilqr, IlqrConfig, SolveLimits, Terminal};
+use crate::controller::Precision;
+use crate::dynamics::Ensemble;
+use crate::gac::{CriticTerminal, GuideWorkspace};
+use crate::reward::QuadraticReward;
+use std::time::Instant;
+
+/// What one decision plans with, lent by the agent.
+pub(super) struct Models<'a> {
+    pub ensemble: &'a mut Ensemble,
+    pub actor_critic: &'a mut ActorCritic,
+    /// The running reward of eq (12) and its discount.
+    pub reward: &'a QuadraticReward,
+    pub discount: f64,
+    /// The model's arithmetic while planning.
+    pub precision: Precision,
+    /// The critic's value at the horizon (MB, emotion: eqs 17–19), or only the running reward
+    /// (the iLQR baseline).
+    pub critic_terminal: bool,
+    /// The action box.
+    pub lower: &'a [f64],
+    pub upper: &'a [f64],
+}
+
+/// The model the planner rolls out and linearises: the f32 planning copy (rebuilt here if a
+/// fit changed the ensemble) or the f64 ensemble itself.
+pub(super) fn planning_dynamics(
+    ensemble: &mut Ensemble,
+    precision: Precision,
+) -> &mut dyn Dynamics {
+    match precision {
+        Precision::F32 => ensemble.planning_model(),
+        Precision::F64 => ensemble,
+    }
+}
+
+pub(super) struct Planner {
+    pub ilqr: Ilqr,
+    pub guide: GuideWorkspace,
+    /// The previous decision's plan, shifted to warm-start the next one.
+    pub plan: Vec<f64>,
+    /// How many controls at the front of `plan` are a valid warm start (0: none). A longer
+    /// horizon than that extends the plan with the actor, never with stale controls.
+    pub plan_len: usize,
+    pub budget: DecisionBudget,
+    pub decision_costs: DecisionCosts,
+    /// The controls the last planned decision found (before the shift for the next one).
+    pub solved_plan: Vec<f64>,
+    /// The warm start and the actor's own plan, compared by the anytime planner.
+    candidates: Vec<f64>,
+    /// Scratch, so that decisions do not allocate beyond their result.
+    state: Vec<f64>,
+    next_state: Vec<f64>,
+    last_control: Vec<f64>,
+    u_hat: Vec<f64>,
+}
+
+impl Planner {
+    /// A planner for n states and m actions, horizons up to `max_horizon`.
+    pub fn new(
+        config: IlqrConfig,
+        (n, m): (usize, usize),
+        max_horizon: usize,
+        budget: DecisionBudget,
+    ) -> Self {
+        Planner {
+            ilqr: Ilqr::new(config, n, m),
+            guide: GuideWorkspace::new(n, m),
+            plan: vec![0.0; max_horizon * m],
+            plan_len: 0,
+            budget,
+            decision_costs: DecisionCosts::default(),
+            solved_plan: Vec::with_capacity(max_horizon * m),
+            candidates: vec![0.0; 2 * max_horizon * m],
+            state: vec![0.0; n],
+            next_state: vec![0.0; n],
+            last_control: vec![0.0; m],
+            u_hat: vec![0.0; m],
+        }
+    }
+
+    /// Forget the warm start: the next decision does not start where the last plan left off
+    /// (an episode's start, new networks).
+    pub fn forget_plan(&mut self) {
+        self.plan_len = 0;
+    }
+
+    /// The decision at x with horizon h ≥ 0 (h ≤ the planner's maximum): at h = 0 the guide
+    /// policy of the model-free GAC, else iLQR from the warm start (or the actor's rollout)
+    /// with the critic's terminal value, within the decision budget.
+    pub fn decide(
+        &mut self,
+        models: &mut Models<'_>,
+        x: &[f64],
+        h: usize,
+        d: &mut Decision,
+    ) -> Result<(), AgentError> {
+        let t = Instant::now();
+        let m = models.lower.len();
+        d.reset(m, h);
+        if h == 0 {
+            self.guide.guide_action(
+                models.actor_critic,
+                x,
+                models.lower,
+                models.upper,
+                &mut d.action,
+            );
+            d.guide_seconds = t.elapsed().as_secs_f64();
+            // The plan did not act this step: it no longer starts at the next state.
+            self.plan_len = 0;
+        } else {
+            let anytime = self.budget.is_active();
+            self.ilqr.limits = SolveLimits {
+                deadline: self
+                    .budget
+                    .seconds
+                    .map(|b| t + std::time::Duration::from_secs_f64(b)),
+                max_iterations: self.budget.max_iterations,
+            };
+            if anytime {
+                if !self.anytime_start(models, x, h, t)? {
+                    // Not even the candidates fit the budget: the actor decides alone.
+                    models.actor_critic.policy(x, &mut d.action);
+                    d.horizon = 0;
+                    d.budget_stopped = true;
+                    self.plan_len = 0;
+                    d.seconds = t.elapsed().as_secs_f64();
+                    return Ok(());
+                }
+            } else {
+                self.plan_nominal(models, x, h);
+            }
+            let model = planning_dynamics(models.ensemble, models.precision);
+            let mut critic = CriticTerminal {
+                ac: models.actor_critic,
+                ws: &mut self.guide,
+                lower: models.lower,
+                upper: models.upper,
+                u_hat: &mut self.u_hat,
+            };
+            let mut terminal = if models.critic_terminal {
+                Terminal::Value(&mut critic)
+            } else {
+                Terminal::RunningReward
+            };
+            let us = &mut self.plan[..h * m];
+            let stats = self.ilqr.solve(
+                model,
+                models.reward,
+                models.discount,
+                &mut terminal,
+                x,
+                models.lower,
+                models.upper,
+                us,
+            )?;
+            d.budget_stopped = stats.budget_stopped;
+            d.trials = stats.trials;
+            self.solved_plan.clear();
+            self.solved_plan.extend_from_slice(us);
+            d.action.copy_from_slice(&us[..m]);
+            d.iterations = stats.iterations;
+            d.timings = stats.timings;
+            d.guide_seconds = stats.timings.terminal;
+            // Shift the plan for the next step; the last control comes from the actor at the
+            // plan's terminal state.
+            us.copy_within(m.., 0);
+            let n = self.state.len();
+            self.state.copy_from_slice(&self.ilqr.states(h)[h * n..]);
+            models
+                .actor_critic
+                .policy(&self.state, &mut self.last_control);
+            self.plan[(h - 1) * m..h * m].copy_from_slice(&self.last_control);
+            self.plan_len = h;
+        }
+        d.seconds = t.elapsed().as_secs_f64();
+        self.decision_costs.observe(h, d.seconds);
+        Ok(())
+    }
+
+    /// The anytime planner's start: the warm start (its valid prefix, extended by the actor)
+    /// and the actor's own plan rolled out side by side and priced under the model; the better
+    /// one goes into `plan` and is adopted as the solve's start, so that whatever the solve
+    /// returns is never worse than the actor's plan. (Without a valid warm start the two are
+    /// the same plan.) Returns false, having done nothing, when the budget left at `t + now`
+    /// would not cover it.
+    fn anytime_start(
+        &mut self,
+        models: &mut Models<'_>,
+        x: &[f64],
+        h: usize,
+        t: Instant,
+    ) -> Result<bool, AgentError> {
+        let m = models.lower.len();
+        let hm = h * m;
+        let valid = self.plan_len.min(h);
+        let policy_from: &[usize] = if valid > 0 { &[valid, 0] } else { &[0] };
+        let batch = policy_from.len();
+        let predicted = self.decision_costs.predicted_start(h, batch);
+        if let Some(b) = self.budget.seconds {
+            if predicted > b - t.elapsed().as_secs_f64() {
+                self.decision_costs.skipped_start(batch);
+                return Ok(false);
+            }
+        }
+        let t_start = Instant::now();
+        self.candidates[..hm].copy_from_slice(&self.plan[..hm]);
+        let model = planning_dynamics(models.ensemble, models.precision);
+        let ac = &mut *models.actor_critic;
+        self.ilqr.rollout_candidates(
+            model,
+            x,
+            &mut self.candidates[..batch * hm],
+            policy_from,
+            &mut |s: &[f64], u: &mut [f64]| ac.policy(s, u),
+        )?;
+        let mut critic = CriticTerminal {
+            ac: models.actor_critic,
+            ws: &mut self.guide,
+            lower: models.lower,
+            upper: models.upper,
+            u_hat: &mut self.u_hat,
+        };
+        let mut terminal = if models.critic_terminal {
+            Terminal::Value(&mut critic)
+        } else {
+            Terminal::RunningReward
+        };
+        let mut costs = [0.0; 2];
+        self.ilqr.cost_candidates(
+            models.reward,
+            models.discount,
+            &mut terminal,
+            &self.candidates[..batch * hm],
+            &mut costs[..batch],
+        );
+        let best = if batch == 2 && costs[1] < costs[0] {
+            1
+        } else {
+            0
+        };
+        self.plan[..hm].copy_from_slice(&self.candidates[best * hm..(best + 1) * hm]);
+        self.ilqr.adopt(best, x, &self.plan[..hm], costs[best]);
+        self.decision_costs
+            .observe_start(h, batch, t_start.elapsed().as_secs_f64());
+        Ok(true)
+    }
+
+    /// The nominal controls: the previous plan shifted, or (Algorithm 1's first loop) the
+    /// actor rolled through the learned model — for the whole horizon, or for the part beyond
+    /// the previous plan when the emotion lengthened the horizon.
+    fn plan_nominal(&mut self, models: &mut Models<'_>, x: &[f64], h: usize) {
+        let m = models.lower.len();
+        let valid = self.plan_len.min(h);
+        if valid == h {
+            return;
+        }
+        self.state.copy_from_slice(x);
+        let model = planning_dynamics(models.ensemble, models.precision);
+        for k in 0..h {
+            let (lo, hi) = (k * m, (k + 1) * m);
+            if k >= valid {
+                models
+                    .actor_critic
+                    .policy(&self.state, &mut self.plan[lo..hi]);
+            }
+            model.step(&self.state, &self.plan[lo..hi], &mut self.next_state);
+            self.state.copy_from_slice(&self.next_state);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Agent, Method};
+    use super::*;
+    use crate::task::TaskConfig;
+
+    /// A horizon longer than the warm start keeps the valid prefix and extends it with the
+    /// actor rolled through the model from the prefix's end — never with leftover controls.
+    #[test]
+    fn a_longer_horizon_extends_the_warm_start_with_the_actor() {
+        let task = TaskConfig::from_json(
+            include_str!("../../models/cartpole.json"),
+            "models/cartpole.json",
+        )
+        .unwrap();
+        let mut agent = Agent::new(&task, Method::Emotion, 3).unwrap();
+        let x = [0.1, 0.0, 0.3, -0.9, 0.43];
+        let m = task.action_dim();
+        let (planner, mut models) = agent.planner_and_models();
+        planner.plan.fill(f64::NAN);
+        planner.plan[..2 * m].copy_from_slice(&[0.25, -0.5]);
+        planner.plan_len = 2;
+        planner.plan_nominal(&mut models, &x, 5);
+        assert_eq!(&planner.plan[..2], &[0.25, -0.5], "the valid prefix stays");
+        // The independent computation: roll the prefix, then the actor, through the model.
+        let mut s = x.to_vec();
+        let mut next = vec![0.0; 5];
+        let mut u = vec![0.0; m];
+        for k in 0..5 {
+            if k < 2 {
+                u.copy_from_slice(&planner.plan[k * m..(k + 1) * m]);
+            } else {
+                models.actor_critic.policy(&s, &mut u);
+                assert_eq!(&planner.plan[k * m..(k + 1) * m], &u[..], "step {k}");
+            }
+            planning_dynamics(models.ensemble, models.precision).step(&s, &u, &mut next);
+            s.copy_from_slice(&next);
+        }
+        assert!(
+            planner.plan[5 * m..].iter().all(|v| v.is_nan()),
+            "beyond H untouched"
+        );
+        // A shorter horizon uses the prefix as it is.
+        planner.plan_len = 5;
+        let before = planner.plan[..3].to_vec();
+        planner.plan_nominal(&mut models, &x, 3);
+        assert_eq!(planner.plan[..3], before[..]);
+    }
+}
