@@ -123,6 +123,14 @@ pub struct ControllerConfig {
     /// over (null: at the next learning's start, e.g. the next episode's end).
     #[serde(default)]
     pub takeover_steps: Option<usize>,
+    /// Background learning: start the episode-end learning this many transitions before the
+    /// episode's declared end (`episode_steps`), on the data so far, and take over at the
+    /// episode's end — so that the next episode acts with the new networks from its first
+    /// decision, as with blocking learning, and the master waits at the end only if the worker
+    /// needs longer than those steps. The last transitions go into the next learning. An
+    /// episode that ends before then learns at its end (`takeover_steps`). Null: at the end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub learning_lead_steps: Option<usize>,
     /// Learn every this many stored transitions as well as at episode ends (null: at episode
     /// ends only): for tasks that never end an episode.
     #[serde(default)]
@@ -187,6 +195,9 @@ impl ControllerConfig {
         }
         if let Some(n) = self.learn_every_steps {
             c.count("learn_every_steps", n, 1, 1 << 40)?;
+        }
+        if let Some(n) = self.learning_lead_steps {
+            c.count("learning_lead_steps", n, 1, 1 << 40)?;
         }
         if let Some(z) = self.outlier_z {
             c.in_range("outlier_z", z, 1.0, 1e12)?;

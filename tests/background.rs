@@ -160,3 +160,88 @@ fn learn_every_steps_learns_without_episode_ends() {
         assert_eq!(agent.replay.len(), 130);
     }
 }
+
+/// `learning_lead_steps`: the episode-end learning starts that many transitions before the
+/// declared end (`episode_steps` = 30 here), on the data so far, and its networks take over at
+/// the end, so the next episode acts with them from its first decision; the run repeats bit
+/// for bit, and a state saved while it runs continues as the run does.
+#[test]
+fn a_lead_learning_starts_before_the_episodes_end_and_takes_over_at_it() {
+    let mut task = small_task();
+    task.controller.learning = LearningMode::Background;
+    task.controller.learning_lead_steps = Some(10);
+    let episode = |agent: &mut Agent, x: &mut Vec<f64>, pause_at: Option<usize>| {
+        let mut bits = Vec::new();
+        for t in 0..30 {
+            let d = agent.act(x, true).unwrap();
+            let next = world(x, d.action[0]);
+            agent.record(x, &d.action, &next, 0).unwrap();
+            let started = agent.learn_if_due_natively().unwrap().is_some();
+            // The 20th transition of 30 starts it; nothing takes over before the end.
+            assert_eq!(started, t == 19, "transition {}", t + 1);
+            assert_eq!(agent.learning_pending(), t >= 19, "transition {}", t + 1);
+            if pause_at == Some(t) {
+                std::thread::sleep(Duration::from_millis(300));
+            }
+            bits.push(d.action[0].to_bits());
+            *x = next;
+        }
+        bits
+    };
+    let run = |pause_at: Option<usize>| {
+        let mut agent = Agent::new(&task, Method::Mb { horizon: 2 }, 6).unwrap();
+        agent.start_episode();
+        let mut x = vec![0.0, 0.0, 0.0, -1.0, 0.0];
+        let mut bits = episode(&mut agent, &mut x, pause_at);
+        let before = agent.ensemble.member(0).mlp.params().to_vec();
+        let learning = agent.end_episode().unwrap();
+        assert!(learning.background && !agent.learning_pending());
+        assert_eq!(agent.episodes_learned(), 1);
+        assert_ne!(agent.ensemble.member(0).mlp.params(), &before[..]);
+        // The learning saw the 20 transitions before it started.
+        assert_eq!(agent.replay.len(), 30);
+        agent.start_episode();
+        bits.extend(episode(&mut agent, &mut x, None));
+        agent.end_episode().unwrap();
+        assert_eq!(agent.episodes_learned(), 2);
+        (bits, agent)
+    };
+    let (quick, _) = run(None);
+    assert_eq!(quick, run(Some(20)).0, "the takeover depended on the worker's speed");
+
+    // Saved while the lead learning runs, restored into a fresh agent: the same continuation.
+    let mut a = Agent::new(&task, Method::Mb { horizon: 2 }, 6).unwrap();
+    a.start_episode();
+    let mut x = vec![0.0, 0.0, 0.0, -1.0, 0.0];
+    for _ in 0..25 {
+        let d = a.act(&x, true).unwrap();
+        let next = world(&x, d.action[0]);
+        a.record(&x, &d.action, &next, 0).unwrap();
+        a.learn_if_due_natively().unwrap();
+        x = next;
+    }
+    assert!(a.learning_pending());
+    let bytes = save(&a);
+    let mut b = Agent::new(&task, Method::Mb { horizon: 2 }, 999).unwrap();
+    let mut r = Reader::open(&bytes, MAGIC, "test state", 1).unwrap();
+    b.restore(&mut r).unwrap();
+    r.finish().unwrap();
+    let mut xb = x.clone();
+    let continue_ = |agent: &mut Agent, x: &mut Vec<f64>| {
+        let mut bits = Vec::new();
+        for _ in 25..30 {
+            let d = agent.act(x, true).unwrap();
+            let next = world(x, d.action[0]);
+            agent.record(x, &d.action, &next, 0).unwrap();
+            assert!(agent.learn_if_due_natively().unwrap().is_none());
+            bits.push(d.action[0].to_bits());
+            *x = next;
+        }
+        agent.end_episode().unwrap();
+        agent.start_episode();
+        bits.push(agent.act(x, false).unwrap().action[0].to_bits());
+        bits
+    };
+    assert_eq!(continue_(&mut a, &mut x), continue_(&mut b, &mut xb));
+    assert_eq!(save(&a), save(&b));
+}

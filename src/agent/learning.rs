@@ -40,7 +40,17 @@ impl Agent {
             None => None,
         };
         self.episode_return = 0.0;
-        let mut out = self.learn_with(backend)?;
+        let mut out = if self.lead_learning {
+            // Started `learning_lead_steps` before this end: it takes over now.
+            self.take_over()?;
+            self.episodes_learned += 1;
+            EpisodeLearning {
+                background: true,
+                ..EpisodeLearning::default()
+            }
+        } else {
+            self.learn_with(backend, self.config.takeover_steps)?
+        };
         out.ers = ers;
         out.seconds = t.elapsed().as_secs_f64();
         Ok(out)
@@ -53,13 +63,34 @@ impl Agent {
         &mut self,
         backend: &mut dyn TrainingBackend,
     ) -> Result<Option<EpisodeLearning>, AgentError> {
+        if self.lead_is_due(backend) {
+            // The episode-end learning, started early: the networks take over at the end.
+            let learned = self.episodes_learned;
+            let out = self.learn_with(backend, None)?;
+            self.episodes_learned = learned;
+            self.lead_learning = self.pending.is_some();
+            return Ok(Some(out));
+        }
         match self.config.learn_every_steps {
             Some(n) if self.steps_since_learning >= n => {
                 self.planner.forget_plan();
-                Ok(Some(self.learn_with(backend)?))
+                Ok(Some(self.learn_with(backend, self.config.takeover_steps)?))
             }
             _ => Ok(None),
         }
+    }
+
+    /// Whether this transition is `learning_lead_steps` before the episode's declared end
+    /// and a background learning should start now.
+    fn lead_is_due(&self, backend: &dyn TrainingBackend) -> bool {
+        let Some(lead) = self.config.learning_lead_steps else {
+            return false;
+        };
+        self.config.learning == LearningMode::Background
+            && backend.native_precision().is_some()
+            && !self.lead_learning
+            && lead < self.task.episode_steps
+            && self.episode_transitions == self.task.episode_steps - lead
     }
 
     /// The native training this agent's configuration asks for (its precision).
@@ -76,9 +107,12 @@ impl Agent {
 
     /// The ensemble's fit and the actor-critic's updates, here or in the background; a pending
     /// background learning takes over first, so every learning starts from the last one.
+    /// A background learning's networks take over `takeover` decisions after it starts
+    /// (`None`: at the next learning's start or an episode's end).
     fn learn_with(
         &mut self,
         backend: &mut dyn TrainingBackend,
+        takeover: Option<usize>,
     ) -> Result<EpisodeLearning, AgentError> {
         self.take_over()?;
         self.episodes_learned += 1;
@@ -117,7 +151,7 @@ impl Agent {
                 precision,
                 planning_copy,
             };
-            let countdown = self.config.takeover_steps.unwrap_or(usize::MAX);
+            let countdown = takeover.unwrap_or(usize::MAX);
             self.pending = Some(Pending::spawn(job, countdown)?);
             out.background = true;
             return Ok(out);
@@ -157,6 +191,7 @@ impl Agent {
         let Some(p) = self.pending.take() else {
             return Ok(());
         };
+        self.lead_learning = false;
         let learned = p.finish()?;
         let old_ensemble = std::mem::replace(&mut self.ensemble, learned.ensemble);
         let old_actor_critic = std::mem::replace(&mut self.actor_critic, learned.actor_critic);

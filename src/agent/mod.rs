@@ -68,6 +68,10 @@ pub struct Agent {
     pending: Option<Pending>,
     /// Transitions stored since the last learning started (`learn_every_steps`).
     steps_since_learning: usize,
+    /// Transitions completed in this episode (`learning_lead_steps`).
+    episode_transitions: usize,
+    /// The pending background learning started before the episode's end, to take over at it.
+    lead_learning: bool,
     /// What the last learning to take over did.
     last_learning: Option<EpisodeLearning>,
     /// The networks and data snapshot a takeover replaced, kept as the next background
@@ -141,6 +145,8 @@ impl Agent {
             admitted_next: vec![0.0; n],
             pending: None,
             steps_since_learning: 0,
+            episode_transitions: 0,
+            lead_learning: false,
             last_learning: None,
             spare,
             task: task.clone(),
@@ -204,6 +210,7 @@ impl Agent {
     pub fn start_episode(&mut self) {
         self.planner.forget_plan();
         self.episode_return = 0.0;
+        self.episode_transitions = 0;
         self.gate.start_episode();
     }
 
@@ -282,6 +289,7 @@ impl Agent {
         check_len("action", u, self.task.action_dim())?;
         check_finite("action", u)?;
         check_finite("reward", &[r])?;
+        self.episode_transitions += 1;
         if inside {
             return self.observe_admitted(x, u, r, next, episode, store);
         }

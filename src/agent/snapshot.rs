@@ -30,6 +30,8 @@ impl Snapshot for Agent {
         w.u64(self.episodes_learned as u64);
         self.gate.save(w);
         w.u64(self.steps_since_learning as u64);
+        w.u64(self.episode_transitions as u64);
+        w.bool(self.lead_learning);
         super::background::save(&self.pending, w);
     }
 
@@ -64,9 +66,13 @@ impl Snapshot for Agent {
         self.episodes_learned = r.usize()?;
         self.gate.restore(r)?;
         self.steps_since_learning = r.usize()?;
+        self.episode_transitions = r.usize()?;
+        self.lead_learning = r.bool()?;
         // A learning under way is waited for (dropped) before its successor is installed.
         self.pending = None;
         self.pending = super::background::restore(r, &self.ensemble, &self.actor_critic)?;
+        // A lead learning that failed was saved as none: the episode's end learns anew.
+        self.lead_learning &= self.pending.is_some();
         Ok(())
     }
 }

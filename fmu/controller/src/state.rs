@@ -9,7 +9,8 @@ use limbic::persist::{Reader, Snapshot, Writer};
 use limbic_fmi::FmuError;
 
 const MAGIC: &[u8; 8] = b"LMBCFMUS";
-const VERSION: u32 = 5;
+/// 6: the agent saves its transitions of the episode and whether a lead learning is pending.
+const VERSION: u32 = 6;
 
 /// A state decoded and checked, ready to swap in.
 pub(super) struct Decoded {
