@@ -8,6 +8,10 @@
 //! previous output over the coming period) `act_after` for the state after the pending action,
 //! and the transition is then recorded with the action really applied. At an episode's end the
 //! last transition is completed, learning runs, and the next episode starts.
+//!
+//! Each observation is checked once (length, finiteness, declared range: `Agent::admit`), when
+//! it completes the transition; the decision at that instant and the transition it starts use
+//! that check.
 
 use super::{Agent, AgentError, Decision, EpisodeLearning, TrainingBackend};
 use thiserror::Error;
@@ -19,6 +23,9 @@ pub enum LoopError {
     /// Learning (at an episode's end or every `learn_every_steps`) failed.
     #[error("learning failed: {0}")]
     Learning(AgentError),
+    /// `decide` with no observation: `complete` gives each instant's observation first.
+    #[error("a decision needs this instant's observation: complete the transition first")]
+    NoObservation,
 }
 
 /// How the controller decides at this instant.
@@ -46,6 +53,12 @@ pub struct Completed {
 pub struct ControlLoop {
     /// The last decision's observation and the action applied after it.
     pending: Option<(Vec<f64>, Vec<f64>)>,
+    /// Whether the pending observation lay inside its ranges (None: restored, checked again).
+    pending_inside: Option<bool>,
+    /// This instant's observation, checked by `complete`, and whether it lies inside its
+    /// ranges (None: no observation since the last decision).
+    current: Vec<f64>,
+    current_inside: Option<bool>,
     /// A completed transition's buffers, for the next pending one.
     spare: Option<(Vec<f64>, Vec<f64>)>,
     /// The action the plant applies over the coming period (a copy of the previous output).
@@ -67,6 +80,8 @@ impl ControlLoop {
     /// Restore [`ControlLoop::pending`] (an FMU state), or forget it (a new agent).
     pub fn set_pending(&mut self, pending: Option<(Vec<f64>, Vec<f64>)>) {
         self.pending = pending;
+        self.pending_inside = None;
+        self.current_inside = None;
     }
 
     /// The action the plant applies over the coming period with `action_delay = 1` (the last
@@ -75,10 +90,11 @@ impl ControlLoop {
         &self.applied
     }
 
-    /// Complete the pending transition with the observation `next`; its reward is `reward`
-    /// if given (an FMU's reward input), else the task's r(x, u). With `learning` it is stored
-    /// and `learn_every_steps` learning runs if due (through `trainer`); without, it only
-    /// feeds the emotion's errors and the episode's return.
+    /// This instant's observation `next`: checked, kept for [`ControlLoop::decide`], and the
+    /// completion of the pending transition (if any); its reward is `reward` if given (an
+    /// FMU's reward input), else the task's r(x, u). With `learning` it is stored and
+    /// `learn_every_steps` learning runs if due (through `trainer`); without, it only feeds the
+    /// emotion's errors and the episode's return.
     pub fn complete(
         &mut self,
         agent: &mut Agent,
@@ -88,12 +104,22 @@ impl ControlLoop {
         learning: bool,
         trainer: &mut dyn TrainingBackend,
     ) -> Result<Option<Completed>, LoopError> {
+        self.current_inside = None;
+        let next_inside = agent.admit(next).map_err(AgentError::from)?;
+        self.current.clear();
+        self.current.extend_from_slice(next);
+        self.current_inside = Some(next_inside);
         let Some((x, u)) = self.pending.take() else {
             return Ok(None);
         };
+        let x_inside = match self.pending_inside.take() {
+            Some(inside) => inside,
+            None => agent.admit(&x).map_err(AgentError::from)?,
+        };
         let r = reward.unwrap_or_else(|| agent.task.reward.reward(&x, &u));
         let before = agent.gate.kept_out_total;
-        let stored = agent.observe(&x, &u, r, next, episode, learning);
+        let admitted = (x_inside, next_inside);
+        let stored = agent.observe_with_admission(&x, &u, r, next, admitted, episode, learning);
         self.spare = Some((x, u));
         stored.map_err(AgentError::from)?;
         let learned = if learning {
@@ -108,25 +134,26 @@ impl ControlLoop {
         }))
     }
 
-    /// Decide at `obs` (after [`ControlLoop::complete`]); `last_output` is the action output
-    /// at the previous instant (zeros at an episode's start), which a delayed plant applies
-    /// next. The decision's observation and applied action become the pending transition.
+    /// Decide at the observation [`ControlLoop::complete`] was given at this instant;
+    /// `last_output` is the action output at the previous instant (zeros at an episode's
+    /// start), which a delayed plant applies next. The decision's observation and applied
+    /// action become the pending transition.
     pub fn decide(
         &mut self,
         agent: &mut Agent,
-        obs: &[f64],
         last_output: &[f64],
         mode: DecisionMode,
     ) -> Result<&Decision, LoopError> {
+        let inside = self.current_inside.take().ok_or(LoopError::NoObservation)?;
         self.applied.clear();
         self.applied.extend_from_slice(last_output);
-        let d = &mut self.decision;
+        let (obs, d) = (&self.current[..], &mut self.decision);
         if mode.delayed {
-            agent.act_after_into(obs, &self.applied, mode.learning, d)
+            agent.act_after_checked(obs, inside, &self.applied, mode.learning, d)
         } else if mode.learning {
-            agent.act_into(obs, true, d)
+            agent.act_checked(obs, inside, true, d)
         } else {
-            agent.decide_into(obs, d)
+            agent.decide_checked(obs, inside, d)
         }?;
         // The previous transition's buffers hold this one now: no allocation per step.
         let (mut x, mut u) = self.spare.take().unwrap_or_default();
@@ -139,6 +166,7 @@ impl ControlLoop {
             &d.action
         });
         self.pending = Some((x, u));
+        self.pending_inside = Some(inside);
         Ok(&self.decision)
     }
 
@@ -161,6 +189,7 @@ impl ControlLoop {
         };
         agent.start_episode();
         self.pending = None;
+        self.current_inside = None;
         Ok(learned)
     }
 }

@@ -41,6 +41,24 @@ impl Agent {
         self.with_admitted(x, |a, x| a.act_after_admitted(x, pending, explore, d))
     }
 
+    /// [`Agent::act_after_into`] on an observation already checked (`inside` its ranges or
+    /// not).
+    pub(super) fn act_after_checked(
+        &mut self,
+        x: &[f64],
+        inside: bool,
+        pending: &[f64],
+        explore: bool,
+        d: &mut Decision,
+    ) -> Result<(), AgentError> {
+        check_len("pending action", pending, self.task.action_dim())?;
+        check_finite("pending action", pending)?;
+        self.tick_learning()?;
+        self.with_admission(x, inside, |a, x| {
+            a.act_after_admitted(x, pending, explore, d)
+        })
+    }
+
     fn act_after_admitted(
         &mut self,
         x: &[f64],

@@ -57,7 +57,19 @@ impl Agent {
         x: &[f64],
         f: impl FnOnce(&mut Self, &[f64]) -> Result<T, AgentError>,
     ) -> Result<T, AgentError> {
-        if self.admit(x)? {
+        let inside = self.admit(x)?;
+        self.with_admission(x, inside, f)
+    }
+
+    /// [`Agent::with_admitted`] for an observation [`Agent::admit`] has already checked and
+    /// found `inside` its ranges or not (the learning loop checks each observation once).
+    pub(super) fn with_admission<T>(
+        &mut self,
+        x: &[f64],
+        inside: bool,
+        f: impl FnOnce(&mut Self, &[f64]) -> Result<T, AgentError>,
+    ) -> Result<T, AgentError> {
+        if inside {
             return f(self, x);
         }
         let mut clamped = std::mem::take(&mut self.admitted);

@@ -233,6 +233,18 @@ impl Agent {
         self.with_admitted(x, |a, x| a.act_admitted(x, explore, d))
     }
 
+    /// [`Agent::act_into`] on an observation already checked (`inside` its ranges or not).
+    pub(super) fn act_checked(
+        &mut self,
+        x: &[f64],
+        inside: bool,
+        explore: bool,
+        d: &mut Decision,
+    ) -> Result<(), AgentError> {
+        self.tick_learning()?;
+        self.with_admission(x, inside, |a, x| a.act_admitted(x, explore, d))
+    }
+
     /// [`Agent::act_into`] on an observation already admitted (`inputs`).
     fn act_admitted(
         &mut self,
@@ -285,12 +297,28 @@ impl Agent {
         episode: u32,
         store: bool,
     ) -> Result<(), DataError> {
-        let inside = self.admit(x)? & self.admit(next)?;
+        let admitted = (self.admit(x)?, self.admit(next)?);
+        self.observe_with_admission(x, u, r, next, admitted, episode, store)
+    }
+
+    /// [`Agent::observe`] of observations [`Agent::admit`] has already checked: `admitted`
+    /// says whether x and next lie inside their ranges.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn observe_with_admission(
+        &mut self,
+        x: &[f64],
+        u: &[f64],
+        r: f64,
+        next: &[f64],
+        admitted: (bool, bool),
+        episode: u32,
+        store: bool,
+    ) -> Result<(), DataError> {
         check_len("action", u, self.task.action_dim())?;
         check_finite("action", u)?;
         check_finite("reward", &[r])?;
         self.episode_transitions += 1;
-        if inside {
+        if admitted.0 && admitted.1 {
             return self.observe_admitted(x, u, r, next, episode, store);
         }
         if store {

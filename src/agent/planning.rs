@@ -21,6 +21,17 @@ impl Agent {
         self.with_admitted(x, |a, x| a.decide_admitted(x, d))
     }
 
+    /// [`Agent::decide_into`] on an observation already checked (`inside` its ranges or not).
+    pub(super) fn decide_checked(
+        &mut self,
+        x: &[f64],
+        inside: bool,
+        d: &mut Decision,
+    ) -> Result<(), AgentError> {
+        self.tick_learning()?;
+        self.with_admission(x, inside, |a, x| a.decide_admitted(x, d))
+    }
+
     /// [`Agent::decide_into`] on an observation already admitted (`inputs`).
     pub(super) fn decide_admitted(
         &mut self,

@@ -243,7 +243,7 @@ impl ControllerFmu {
         };
         let d = self
             .control
-            .decide(agent, &self.observation, &self.out.action, mode)
+            .decide(agent, &self.out.action, mode)
             .map_err(fail)?;
         self.out.action.copy_from_slice(&d.action);
         // A background learning may have taken over at this decision.

@@ -87,6 +87,7 @@ impl From<LoopError> for JobError {
     fn from(e: LoopError) -> Self {
         match e {
             LoopError::Agent(e) | LoopError::Learning(e) => JobError::Agent(e),
+            e @ LoopError::NoObservation => JobError::Usage(e.to_string()),
         }
     }
 }
@@ -98,9 +99,7 @@ impl LoopController for InProcess {
             learning: true,
             delayed: self.delayed,
         };
-        let d = self
-            .control
-            .decide(&mut self.agent, obs, &self.output, mode)?;
+        let d = self.control.decide(&mut self.agent, &self.output, mode)?;
         self.output.copy_from_slice(&d.action);
         Ok(StepDecision {
             seconds: d.seconds,
