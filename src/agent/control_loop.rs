@@ -149,7 +149,7 @@ impl ControlLoop {
         self.applied.extend_from_slice(last_output);
         let (obs, d) = (&self.current[..], &mut self.decision);
         if mode.delayed {
-            agent.act_after_checked(obs, inside, &self.applied, mode.learning, d)
+            agent.act_after_checked(obs, Some(inside), &self.applied, mode.learning, d)
         } else if mode.learning {
             agent.act_checked(obs, inside, true, d)
         } else {

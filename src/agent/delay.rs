@@ -35,18 +35,15 @@ impl Agent {
         explore: bool,
         d: &mut Decision,
     ) -> Result<(), AgentError> {
-        check_len("pending action", pending, self.task.action_dim())?;
-        check_finite("pending action", pending)?;
-        self.tick_learning()?;
-        self.with_admitted(x, |a, x| a.act_after_admitted(x, pending, explore, d))
+        self.act_after_checked(x, None, pending, explore, d)
     }
 
-    /// [`Agent::act_after_into`] on an observation already checked (`inside` its ranges or
-    /// not).
+    /// [`Agent::act_after_into`], on an observation already checked when `inside` says
+    /// whether it lies inside its ranges (None: check it here).
     pub(super) fn act_after_checked(
         &mut self,
         x: &[f64],
-        inside: bool,
+        inside: Option<bool>,
         pending: &[f64],
         explore: bool,
         d: &mut Decision,
@@ -54,6 +51,10 @@ impl Agent {
         check_len("pending action", pending, self.task.action_dim())?;
         check_finite("pending action", pending)?;
         self.tick_learning()?;
+        let inside = match inside {
+            Some(inside) => inside,
+            None => self.admit(x)?,
+        };
         self.with_admission(x, inside, |a, x| {
             a.act_after_admitted(x, pending, explore, d)
         })

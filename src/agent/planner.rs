@@ -42,9 +42,42 @@ pub(super) fn planning_dynamics(
     }
 }
 
+/// The value at the horizon's end, and the guide's workspace it is computed in.
+pub(super) struct HorizonValue {
+    pub guide: GuideWorkspace,
+    /// Receives û_H, the guide's action at x_H.
+    u_hat: Vec<f64>,
+}
+
+impl HorizonValue {
+    /// Run `f` with the terminal of one solve: the critic's value at x_H under the guide
+    /// policy (eqs 17–19) or, for the iLQR baseline, the running reward alone.
+    fn with<R>(
+        &mut self,
+        critic_terminal: bool,
+        ac: &mut ActorCritic,
+        (lower, upper): (&[f64], &[f64]),
+        f: impl FnOnce(&mut Terminal<'_>) -> R,
+    ) -> R {
+        let mut critic = CriticTerminal {
+            ac,
+            ws: &mut self.guide,
+            lower,
+            upper,
+            u_hat: &mut self.u_hat,
+        };
+        let mut terminal = if critic_terminal {
+            Terminal::Value(&mut critic)
+        } else {
+            Terminal::RunningReward
+        };
+        f(&mut terminal)
+    }
+}
+
 pub(super) struct Planner {
     pub ilqr: Ilqr,
-    pub guide: GuideWorkspace,
+    pub horizon_value: HorizonValue,
     /// The previous decision's plan, shifted to warm-start the next one.
     pub plan: Vec<f64>,
     /// How many controls at the front of `plan` are a valid warm start (0: none). A longer
@@ -60,7 +93,6 @@ pub(super) struct Planner {
     state: Vec<f64>,
     next_state: Vec<f64>,
     last_control: Vec<f64>,
-    u_hat: Vec<f64>,
 }
 
 impl Planner {
@@ -73,7 +105,10 @@ impl Planner {
     ) -> Self {
         Planner {
             ilqr: Ilqr::new(config, n, m),
-            guide: GuideWorkspace::new(n, m),
+            horizon_value: HorizonValue {
+                guide: GuideWorkspace::new(n, m),
+                u_hat: vec![0.0; m],
+            },
             plan: vec![0.0; max_horizon * m],
             plan_len: 0,
             budget,
@@ -83,7 +118,6 @@ impl Planner {
             state: vec![0.0; n],
             next_state: vec![0.0; n],
             last_control: vec![0.0; m],
-            u_hat: vec![0.0; m],
         }
     }
 
@@ -107,7 +141,7 @@ impl Planner {
         let m = models.lower.len();
         d.reset(m, h);
         if h == 0 {
-            self.guide.guide_action(
+            self.horizon_value.guide.guide_action(
                 models.actor_critic,
                 x,
                 models.lower,
@@ -140,28 +174,14 @@ impl Planner {
                 self.plan_nominal(models, x, h);
             }
             let model = planning_dynamics(models.ensemble, models.precision);
-            let mut critic = CriticTerminal {
-                ac: models.actor_critic,
-                ws: &mut self.guide,
-                lower: models.lower,
-                upper: models.upper,
-                u_hat: &mut self.u_hat,
-            };
-            let mut terminal = if models.critic_terminal {
-                Terminal::Value(&mut critic)
-            } else {
-                Terminal::RunningReward
-            };
-            let us = &mut self.plan[..h * m];
-            let stats = self.ilqr.solve(
-                model,
-                models.reward,
-                models.discount,
-                &mut terminal,
-                x,
-                models.lower,
-                models.upper,
-                us,
+            let (reward, discount) = (models.reward, models.discount);
+            let bounds = (models.lower, models.upper);
+            let (ilqr, us) = (&mut self.ilqr, &mut self.plan[..h * m]);
+            let stats = self.horizon_value.with(
+                models.critic_terminal,
+                models.actor_critic,
+                bounds,
+                |terminal| ilqr.solve(model, reward, discount, terminal, x, bounds.0, bounds.1, us),
             )?;
             d.budget_stopped = stats.budget_stopped;
             d.trials = stats.trials;
@@ -223,25 +243,16 @@ impl Planner {
             policy_from,
             &mut |s: &[f64], u: &mut [f64]| ac.policy(s, u),
         )?;
-        let mut critic = CriticTerminal {
-            ac: models.actor_critic,
-            ws: &mut self.guide,
-            lower: models.lower,
-            upper: models.upper,
-            u_hat: &mut self.u_hat,
-        };
-        let mut terminal = if models.critic_terminal {
-            Terminal::Value(&mut critic)
-        } else {
-            Terminal::RunningReward
-        };
         let mut costs = [0.0; 2];
-        self.ilqr.cost_candidates(
-            models.reward,
-            models.discount,
-            &mut terminal,
-            &self.candidates[..batch * hm],
-            &mut costs[..batch],
+        let (reward, discount) = (models.reward, models.discount);
+        let (ilqr, candidates) = (&mut self.ilqr, &self.candidates[..batch * hm]);
+        self.horizon_value.with(
+            models.critic_terminal,
+            models.actor_critic,
+            (models.lower, models.upper),
+            |terminal| {
+                ilqr.cost_candidates(reward, discount, terminal, candidates, &mut costs[..batch])
+            },
         );
         let best = if batch == 2 && costs[1] < costs[0] {
             1

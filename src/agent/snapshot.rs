@@ -22,7 +22,7 @@ impl Snapshot for Agent {
         if let Some(em) = &self.emotion {
             em.save(w);
         }
-        self.planner.guide.save(w);
+        self.planner.horizon_value.guide.save(w);
         self.planner.ilqr.save(w);
         w.f64(self.episode_return);
         w.f64s(&self.planner.plan);
@@ -55,7 +55,7 @@ impl Snapshot for Agent {
             (false, None) => {}
             _ => return Err(PersistError::Corrupt("emotion network presence".into())),
         }
-        self.planner.guide.restore(r)?;
+        self.planner.horizon_value.guide.restore(r)?;
         self.planner.ilqr.restore(r)?;
         self.episode_return = r.f64()?;
         r.f64s_into("plan", &mut self.planner.plan)?;
