@@ -207,7 +207,11 @@ fn a_lead_learning_starts_before_the_episodes_end_and_takes_over_at_it() {
         (bits, agent)
     };
     let (quick, _) = run(None);
-    assert_eq!(quick, run(Some(20)).0, "the takeover depended on the worker's speed");
+    assert_eq!(
+        quick,
+        run(Some(20)).0,
+        "the takeover depended on the worker's speed"
+    );
 
     // Saved while the lead learning runs, restored into a fresh agent: the same continuation.
     let mut a = Agent::new(&task, Method::Mb { horizon: 2 }, 6).unwrap();
