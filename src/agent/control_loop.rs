@@ -189,6 +189,7 @@ impl ControlLoop {
         };
         agent.start_episode();
         self.pending = None;
+        self.pending_inside = None;
         self.current_inside = None;
         Ok(learned)
     }
