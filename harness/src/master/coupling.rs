@@ -84,9 +84,7 @@ pub fn run_coupled_with(
     let (obs_vr, act_vr) = crate::fmu_build::controller_ports(task);
     let (d, m) = (task.state_dim(), task.action_dim());
     let plant_obs: Vec<u32> = (0..d).map(plant_fmu::observation_vr).collect();
-    let plant_act: Vec<u32> = (0..m)
-        .map(|j| plant_fmu::action_vr(task.state_dim(), j))
-        .collect();
+    let plant_act: Vec<u32> = (0..m).map(|j| plant_fmu::action_vr(d, j)).collect();
     let n = steps_per_period.max(1);
     let h = task.control_dt / n as f64;
     let mut judge = SolvedJudge::from_task(task)?;
