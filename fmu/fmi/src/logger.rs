@@ -3,8 +3,7 @@
 //! whenever their category is on, which it is by default even with `loggingOn = false`: a
 //! master that refuses a call must be told why.
 
-use super::types::{CallbackFunctions, ComponentEnvironment, Status};
-use super::types3::LogMessageCallback;
+use super::abi::{CallbackFunctions, ComponentEnvironment, LogMessageCallback, Status};
 use std::ffi::{c_int, c_void, CString};
 
 /// The log categories every limbic FMU declares, with their descriptions.

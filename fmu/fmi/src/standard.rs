@@ -2,8 +2,9 @@
 //! description's writer and the folder of the binary. One place that knows both standards, so
 //! that neither description module needs the other's.
 
-use super::description::{model_description, Description};
-use super::description3::model_description3;
+use super::description::Description;
+use super::fmi2::description::model_description;
+use super::fmi3::description::model_description3;
 use super::machine::Version;
 
 /// The description in the standard `version` asks for.

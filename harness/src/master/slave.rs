@@ -1,89 +1,16 @@
-//! One FMU instance driven safely: every call's status is checked, log messages are collected
-//! (and optionally echoed), and the instance is freed on drop.
+//! One FMI 2.0 instance driven safely: every call's status is checked, log messages are
+//! collected (and optionally echoed: [`super::log_sink`]), and the instance is freed on drop.
+//! What it does as an FMI 3.0 [`Slave3`](super::Slave3) does is shared ([`super::calls`]).
 
+use super::calls::{check_status, restore_state, serialize_state, StateFunctions};
 use super::library::{Fmi2Library, C};
+use super::log_sink::LogSink;
 use limbic_fmi::types::{CallbackFunctions, CO_SIMULATION};
-use std::ffi::{c_char, c_int, c_void, CStr, CString};
-use std::sync::{Arc, Mutex};
-use thiserror::Error;
+use std::ffi::{c_char, c_int, c_void, CString};
+use std::sync::Arc;
 
-#[derive(Debug, Error)]
-pub enum SlaveError {
-    #[error("{call} returned status {status}{}", last_message(.log))]
-    Status {
-        call: &'static str,
-        status: i32,
-        log: Option<String>,
-    },
-    #[error("fmi2Instantiate failed{}", last_message(.0))]
-    Instantiate(Option<String>),
-}
-
-fn last_message(m: &Option<String>) -> String {
-    m.as_ref().map(|m| format!(": {m}")).unwrap_or_default()
-}
-
-/// A message the FMU sent to the logger, after printf formatting.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LogLine {
-    pub status: i32,
-    pub category: String,
-    pub message: String,
-}
-
-/// The most log lines a sink keeps (the newest ones).
-pub const MAX_LOG_LINES: usize = 10_000;
-
-/// Where the logger callback puts messages: the instance's componentEnvironment. `deliver` comes
-/// first: the C shim reads it at
-/// `env` and calls it with the formatted message, so that no Rust function needs an exported
-/// C name (an exported name would leak out of every shared library that links the harness,
-/// such as the plant FMU's).
-#[repr(C)]
-pub struct LogSink {
-    deliver: SinkFn,
-    pub lines: Mutex<Vec<LogLine>>,
-    pub echo: bool,
-}
-
-impl LogSink {
-    pub fn new(echo: bool) -> Box<LogSink> {
-        Box::new(LogSink {
-            deliver: deliver_to_sink,
-            lines: Mutex::new(Vec::new()),
-            echo,
-        })
-    }
-
-    /// Keep a message (and echo it to stderr when asked).
-    pub fn push(&self, instance: &str, line: LogLine) {
-        if self.echo {
-            eprintln!(
-                "[{instance}] {} {}: {}",
-                line.status, line.category, line.message
-            );
-        }
-        if let Ok(mut lines) = self.lines.lock() {
-            // A long run that warns every step must not grow without bound: the older half goes.
-            if lines.len() >= MAX_LOG_LINES {
-                lines.drain(..MAX_LOG_LINES / 2);
-            }
-            lines.push(line);
-        }
-    }
-
-    pub fn all(&self) -> Vec<LogLine> {
-        self.lines.lock().map(|l| l.clone()).unwrap_or_default()
-    }
-
-    pub fn clear(&self) {
-        if let Ok(mut l) = self.lines.lock() {
-            l.clear();
-        }
-    }
-}
-
-type SinkFn = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char);
+pub use super::calls::SlaveError;
+pub use super::log_sink::{LogLine, MAX_LOG_LINES};
 
 extern "C" {
     /// The variadic logger, in `csrc/fmi_logger.c`.
@@ -95,47 +22,6 @@ extern "C" {
         message: *const c_char,
         ...
     );
-}
-
-/// # Safety
-///
-/// `p` is null or a NUL-terminated string.
-pub(super) unsafe fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        String::new()
-    } else {
-        // SAFETY: non-null and NUL-terminated by the caller's contract.
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
-}
-
-/// Called by the C shim with the formatted message.
-///
-/// # Safety
-///
-/// `env` is the `LogSink` this module registered as componentEnvironment (or null); the strings
-/// are NUL-terminated or null.
-unsafe extern "C" fn deliver_to_sink(
-    env: *mut c_void,
-    instance: *const c_char,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    if env.is_null() {
-        return;
-    }
-    // SAFETY: `env` is the boxed LogSink of a live Slave (it outlives its instance).
-    let sink = unsafe { &*(env as *const LogSink) };
-    // SAFETY: the FMU passes NUL-terminated strings or null (FMI 2.0 §2.1.5).
-    let (category, message) = unsafe { (text(category), text(message)) };
-    let line = LogLine {
-        status,
-        category,
-        message,
-    };
-    // SAFETY: as above.
-    sink.push(&unsafe { text(instance) }, line);
 }
 
 pub struct Slave {
@@ -205,11 +91,7 @@ impl Slave {
 
     /// OK and Warning are success (the FMU has logged the warning); anything else is an error.
     pub fn check(&self, call: &'static str, status: c_int) -> Result<(), SlaveError> {
-        if status == 0 || status == 1 {
-            return Ok(());
-        }
-        let log = self.log().last().map(|l| l.message.clone());
-        Err(SlaveError::Status { call, status, log })
+        check_status(&self.sink, call, status)
     }
 
     /// setupExperiment at t0, enter and exit initialisation.
@@ -305,56 +187,52 @@ impl Slave {
 
     /// The instance's state, serialised (get, size, serialise, free).
     pub fn serialize_state(&mut self) -> Result<Vec<u8>, SlaveError> {
-        let lib = self.lib.clone();
-        let c = self.component;
-        let mut state: *mut c_void = std::ptr::null_mut();
-        // SAFETY: the state pointer is ours until freed below; the buffer has `size` bytes.
-        unsafe {
-            self.check("fmi2GetFMUstate", (lib.get_fmu_state)(c, &mut state))?;
-            let mut size = 0usize;
-            let r = self
-                .check(
-                    "fmi2SerializedFMUstateSize",
-                    (lib.serialized_fmu_state_size)(c, state, &mut size),
-                )
-                .and_then(|_| {
-                    let mut bytes = vec![0u8; size];
-                    self.check(
-                        "fmi2SerializeFMUstate",
-                        (lib.serialize_fmu_state)(
-                            c,
-                            state,
-                            bytes.as_mut_ptr() as *mut c_char,
-                            size,
-                        ),
-                    )
-                    .map(|_| bytes)
-                });
-            self.check("fmi2FreeFMUstate", (lib.free_fmu_state)(c, &mut state))?;
-            r
-        }
+        serialize_state(self)
     }
 
     /// Restore serialised bytes (deserialise, set, free).
     pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), SlaveError> {
-        let lib = self.lib.clone();
-        let c = self.component;
-        let mut state: *mut c_void = std::ptr::null_mut();
-        // SAFETY: as for serialize_state.
+        restore_state(self, bytes)
+    }
+}
+
+impl StateFunctions for Slave {
+    const NAMES: [&'static str; 6] = [
+        "fmi2GetFMUstate",
+        "fmi2SerializedFMUstateSize",
+        "fmi2SerializeFMUstate",
+        "fmi2FreeFMUstate",
+        "fmi2DeSerializeFMUstate",
+        "fmi2SetFMUstate",
+    ];
+    fn check(&self, call: &'static str, status: c_int) -> Result<(), SlaveError> {
+        Slave::check(self, call, status)
+    }
+    unsafe fn get(&self, state: *mut *mut c_void) -> c_int {
+        // SAFETY: the caller's contract; `component` is this live instance.
+        unsafe { (self.lib.get_fmu_state)(self.component, state) }
+    }
+    unsafe fn size(&self, state: *mut c_void, size: *mut usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { (self.lib.serialized_fmu_state_size)(self.component, state, size) }
+    }
+    unsafe fn serialize(&self, state: *mut c_void, bytes: *mut u8, size: usize) -> c_int {
+        // SAFETY: as above (fmi2Byte is a char: a byte is a byte).
+        unsafe { (self.lib.serialize_fmu_state)(self.component, state, bytes as *mut c_char, size) }
+    }
+    unsafe fn deserialize(&self, bytes: *const u8, size: usize, state: *mut *mut c_void) -> c_int {
+        // SAFETY: as above.
         unsafe {
-            self.check(
-                "fmi2DeSerializeFMUstate",
-                (lib.deserialize_fmu_state)(
-                    c,
-                    bytes.as_ptr() as *const c_char,
-                    bytes.len(),
-                    &mut state,
-                ),
-            )?;
-            let r = self.check("fmi2SetFMUstate", (lib.set_fmu_state)(c, state));
-            self.check("fmi2FreeFMUstate", (lib.free_fmu_state)(c, &mut state))?;
-            r
+            (self.lib.deserialize_fmu_state)(self.component, bytes as *const c_char, size, state)
         }
+    }
+    unsafe fn set(&self, state: *mut c_void) -> c_int {
+        // SAFETY: as above.
+        unsafe { (self.lib.set_fmu_state)(self.component, state) }
+    }
+    unsafe fn free(&self, state: *mut *mut c_void) -> c_int {
+        // SAFETY: as above.
+        unsafe { (self.lib.free_fmu_state)(self.component, state) }
     }
 }
 

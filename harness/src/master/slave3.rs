@@ -1,10 +1,12 @@
 //! One FMI 3.0 Co-Simulation instance driven as [`Slave`](super::Slave) drives an FMI 2.0
-//! one: statuses checked, log messages collected, freed on drop. FMI 3.0's log callback is not
-//! variadic, so it is a plain Rust function here (passed by pointer, never exported).
+//! one, with the same shared parts ([`super::calls`], [`super::log_sink`]): statuses checked,
+//! log messages collected, freed on drop. FMI 3.0's log callback is not variadic, so it is a
+//! plain Rust function (passed by pointer, never exported).
 
+use super::calls::{check_status, restore_state, serialize_state, SlaveError, StateFunctions};
 use super::library3::Fmi3Library;
-use super::slave::{text, LogLine, LogSink, SlaveError};
-use std::ffi::{c_char, c_int, c_void, CString};
+use super::log_sink::{log_message, LogLine, LogSink};
+use std::ffi::{c_int, c_void, CString};
 use std::sync::Arc;
 
 pub struct Slave3 {
@@ -16,32 +18,6 @@ pub struct Slave3 {
 
 // SAFETY: an FMI instance may be used from any one thread at a time; `Slave3` is not `Sync`.
 unsafe impl Send for Slave3 {}
-
-/// `fmi3LogMessageCallback`: the environment is the slave's `LogSink`.
-///
-/// # Safety
-///
-/// `env` is null or the `LogSink` of a live `Slave3`; the strings are NUL-terminated or null.
-unsafe extern "C" fn log_message(
-    env: *mut c_void,
-    status: c_int,
-    category: *const c_char,
-    message: *const c_char,
-) {
-    if env.is_null() {
-        return;
-    }
-    // SAFETY: `env` is the boxed LogSink of a live Slave3 (it outlives its instance).
-    let sink = unsafe { &*(env as *const LogSink) };
-    // SAFETY: the FMU passes NUL-terminated strings or null.
-    let (category, message) = unsafe { (text(category), text(message)) };
-    let line = LogLine {
-        status,
-        category,
-        message,
-    };
-    sink.push("fmi3", line);
-}
 
 impl Slave3 {
     /// `fmi3InstantiateCoSimulation` without event mode or intermediate updates.
@@ -102,11 +78,7 @@ impl Slave3 {
 
     /// OK and Warning are success (the FMU has logged the warning); anything else is an error.
     pub fn check(&self, call: &'static str, status: c_int) -> Result<(), SlaveError> {
-        if status == 0 || status == 1 {
-            return Ok(());
-        }
-        let log = self.log().last().map(|l| l.message.clone());
-        Err(SlaveError::Status { call, status, log })
+        check_status(&self.sink, call, status)
     }
 
     /// fmi3EnterInitializationMode at t0 (no stop time), then leave it: Step Mode.
@@ -230,46 +202,50 @@ impl Slave3 {
 
     /// The instance's state, serialised (get, size, serialise, free).
     pub fn serialize_state(&mut self) -> Result<Vec<u8>, SlaveError> {
-        let lib = self.lib.clone();
-        let c = self.instance;
-        let mut state: *mut c_void = std::ptr::null_mut();
-        // SAFETY: the state pointer is ours until freed below; the buffer has `size` bytes.
-        unsafe {
-            self.check("fmi3GetFMUState", (lib.get_fmu_state)(c, &mut state))?;
-            let mut size = 0usize;
-            let r = self
-                .check(
-                    "fmi3SerializedFMUStateSize",
-                    (lib.serialized_fmu_state_size)(c, state, &mut size),
-                )
-                .and_then(|_| {
-                    let mut bytes = vec![0u8; size];
-                    self.check(
-                        "fmi3SerializeFMUState",
-                        (lib.serialize_fmu_state)(c, state, bytes.as_mut_ptr(), size),
-                    )
-                    .map(|_| bytes)
-                });
-            self.check("fmi3FreeFMUState", (lib.free_fmu_state)(c, &mut state))?;
-            r
-        }
+        serialize_state(self)
     }
 
     /// Restore serialised bytes (deserialise, set, free).
     pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), SlaveError> {
-        let lib = self.lib.clone();
-        let c = self.instance;
-        let mut state: *mut c_void = std::ptr::null_mut();
-        // SAFETY: as for serialize_state.
-        unsafe {
-            self.check(
-                "fmi3DeserializeFMUState",
-                (lib.deserialize_fmu_state)(c, bytes.as_ptr(), bytes.len(), &mut state),
-            )?;
-            let r = self.check("fmi3SetFMUState", (lib.set_fmu_state)(c, state));
-            self.check("fmi3FreeFMUState", (lib.free_fmu_state)(c, &mut state))?;
-            r
-        }
+        restore_state(self, bytes)
+    }
+}
+
+impl StateFunctions for Slave3 {
+    const NAMES: [&'static str; 6] = [
+        "fmi3GetFMUState",
+        "fmi3SerializedFMUStateSize",
+        "fmi3SerializeFMUState",
+        "fmi3FreeFMUState",
+        "fmi3DeserializeFMUState",
+        "fmi3SetFMUState",
+    ];
+    fn check(&self, call: &'static str, status: c_int) -> Result<(), SlaveError> {
+        Slave3::check(self, call, status)
+    }
+    unsafe fn get(&self, state: *mut *mut c_void) -> c_int {
+        // SAFETY: the caller's contract; `instance` is this live instance.
+        unsafe { (self.lib.get_fmu_state)(self.instance, state) }
+    }
+    unsafe fn size(&self, state: *mut c_void, size: *mut usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { (self.lib.serialized_fmu_state_size)(self.instance, state, size) }
+    }
+    unsafe fn serialize(&self, state: *mut c_void, bytes: *mut u8, size: usize) -> c_int {
+        // SAFETY: as above.
+        unsafe { (self.lib.serialize_fmu_state)(self.instance, state, bytes, size) }
+    }
+    unsafe fn deserialize(&self, bytes: *const u8, size: usize, state: *mut *mut c_void) -> c_int {
+        // SAFETY: as above.
+        unsafe { (self.lib.deserialize_fmu_state)(self.instance, bytes, size, state) }
+    }
+    unsafe fn set(&self, state: *mut c_void) -> c_int {
+        // SAFETY: as above.
+        unsafe { (self.lib.set_fmu_state)(self.instance, state) }
+    }
+    unsafe fn free(&self, state: *mut *mut c_void) -> c_int {
+        // SAFETY: as above.
+        unsafe { (self.lib.free_fmu_state)(self.instance, state) }
     }
 }
 

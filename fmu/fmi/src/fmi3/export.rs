@@ -1,6 +1,7 @@
 //! [`export_fmi3!`](crate::export_fmi3): the unprefixed `fmi3*` symbols of an FMI 3.0
-//! Co-Simulation FMU for a model, in the crate that builds the shared library (as
-//! [`export_fmi2!`](crate::export_fmi2) for FMI 2.0, and for the same reason). Every function
+//! Co-Simulation FMU for a model, each calling its function in [`super::functions`], in the
+//! crate that builds the shared library (as [`export_fmi2!`](crate::export_fmi2) for FMI 2.0,
+//! and for the same reason: see [`crate`]). Every function
 //! of the standard's common, Co-Simulation and Model Exchange / Scheduled Execution APIs is
 //! exported, so that masters which bind every symbol at load time find them all; those for
 //! features the model description does not declare return `fmi3Error` (or null) and log why.
@@ -9,13 +10,11 @@
 #[macro_export]
 macro_rules! export_fmi3 {
     ($model:ty) => {
-        use $crate::glue as fmi3_glue2;
-        use $crate::glue::fmi3 as fmi3_glue;
-        use $crate::types as fmi3_t2;
-        use $crate::types3 as fmi3_t;
+        use $crate::fmi3::functions as fmi3_glue;
+        use $crate::fmi3::types as fmi3_t;
 
         type Fmi3Vr = fmi3_t::ValueReference;
-        type Fmi3Status = fmi3_t2::Status;
+        type Fmi3Status = fmi3_t::Status;
 
         #[no_mangle]
         pub extern "C" fn fmi3GetVersion() -> fmi3_t::FmiString {
@@ -97,7 +96,7 @@ macro_rules! export_fmi3 {
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3_t::Instance) {
-            fmi3_glue2::free_instance::<$model>(instance)
+            fmi3_glue::free_instance::<$model>(instance)
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3EnterInitializationMode(
@@ -119,15 +118,15 @@ macro_rules! export_fmi3 {
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3_t::Instance) -> Fmi3Status {
-            fmi3_glue2::exit_initialization_mode::<$model>(instance)
+            fmi3_glue::exit_initialization_mode::<$model>(instance)
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3Terminate(instance: fmi3_t::Instance) -> Fmi3Status {
-            fmi3_glue2::terminate::<$model>(instance)
+            fmi3_glue::terminate::<$model>(instance)
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3Reset(instance: fmi3_t::Instance) -> Fmi3Status {
-            fmi3_glue2::reset::<$model>(instance)
+            fmi3_glue::reset::<$model>(instance)
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3GetFloat64(
@@ -428,21 +427,21 @@ macro_rules! export_fmi3 {
             instance: fmi3_t::Instance,
             state: *mut fmi3_t::FmuState,
         ) -> Fmi3Status {
-            fmi3_glue2::get_fmu_state::<$model>(instance, state)
+            fmi3_glue::get_fmu_state::<$model>(instance, state)
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3SetFMUState(
             instance: fmi3_t::Instance,
             state: fmi3_t::FmuState,
         ) -> Fmi3Status {
-            fmi3_glue2::set_fmu_state::<$model>(instance, state)
+            fmi3_glue::set_fmu_state::<$model>(instance, state)
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3FreeFMUState(
             instance: fmi3_t::Instance,
             state: *mut fmi3_t::FmuState,
         ) -> Fmi3Status {
-            fmi3_glue2::free_fmu_state::<$model>(instance, state)
+            fmi3_glue::free_fmu_state::<$model>(instance, state)
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
@@ -450,7 +449,7 @@ macro_rules! export_fmi3 {
             state: fmi3_t::FmuState,
             size: *mut usize,
         ) -> Fmi3Status {
-            fmi3_glue2::serialized_fmu_state_size::<$model>(instance, state, size)
+            fmi3_glue::serialized_fmu_state_size::<$model>(instance, state, size)
         }
         #[no_mangle]
         pub unsafe extern "C" fn fmi3SerializeFMUState(

@@ -1,4 +1,6 @@
-//! The FMU state functions: get, set, free, serialise, deserialise.
+//! The FMU state functions of both standards: get, set, free, serialise, deserialise. The
+//! serialised bytes are taken as `u8` (FMI 3.0's `fmi3Byte`; FMI 2.0's `fmi2Byte` is a `char`,
+//! cast at its call).
 
 use super::*;
 
@@ -157,7 +159,7 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
 pub unsafe fn serialize_fmu_state<M: FmuModel>(
     c: Component,
     state: FmuStatePtr,
-    out: *mut Byte,
+    out: *mut u8,
     size: usize,
 ) -> Status {
     let shown = |v: Version| {
@@ -175,7 +177,7 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
             )));
         }
         // SAFETY: the master's buffer holds `size` ≥ the state's length bytes.
-        let dst = unsafe { slice_mut(out as *mut u8, s.bytes.len(), "serializedState") }?;
+        let dst = unsafe { slice_mut(out, s.bytes.len(), "serializedState") }?;
         dst.copy_from_slice(&s.bytes);
         Ok(Status::Ok)
     })
@@ -183,7 +185,7 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
 
 pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     c: Component,
-    bytes: *const Byte,
+    bytes: *const u8,
     size: usize,
     state: *mut FmuStatePtr,
 ) -> Status {
@@ -197,7 +199,7 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
             return Err(FmuError::new("FMUstate is a null pointer"));
         }
         // SAFETY: the master's serialised state of `size` bytes.
-        let src = unsafe { slice(bytes as *const u8, size, "serializedState") }?;
+        let src = unsafe { slice(bytes, size, "serializedState") }?;
         inst.model.check_state(src)?;
         // SAFETY: `state` is non-null (checked) and the master's writable fmi2FMUstate.
         unsafe { store(state, src.to_vec(), None) }

@@ -1,22 +1,26 @@
-//! The C types of the FMI 2.0 headers (`fmi2TypesPlatform.h`, `fmi2FunctionTypes.h`), as the
-//! ABI sees them: `fmi2Boolean` is a 4-byte int, `fmi2ValueReference` an unsigned int.
+//! What the FMI 2.0 and FMI 3.0 headers give the same C shape, as the shared parts of the layer
+//! (the instance and its checks, the logger) see it: the status values, the opaque pointers of
+//! instances and FMU states, value references (an unsigned int), strings and reals. Each
+//! standard's `types` module re-exports these under its own names beside the types that differ
+//! (Booleans, bytes, constants). The two log callbacks are here too, because the one logger
+//! speaks both.
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
+/// `fmi2Component` / `fmi3Instance`.
 pub type Component = *mut c_void;
+/// `fmi2ComponentEnvironment` / `fmi3InstanceEnvironment`.
 pub type ComponentEnvironment = *mut c_void;
+/// `fmi2FMUstate` / `fmi3FMUState`.
 pub type FmuStatePtr = *mut c_void;
+/// `fmi2ValueReference` / `fmi3ValueReference` (both 32-bit unsigned on every FMI platform).
 pub type ValueReference = c_uint;
+/// `fmi2Real` / `fmi3Float64`.
 pub type Real = f64;
-pub type Integer = c_int;
-pub type Boolean = c_int;
+/// `fmi2String` / `fmi3String`.
 pub type FmiString = *const c_char;
-pub type Byte = c_char;
 
-pub const TRUE: Boolean = 1;
-pub const FALSE: Boolean = 0;
-
-/// `fmi2Status`.
+/// `fmi2Status`; `fmi3Status` has the same values without `Pending`, so this serves both.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Status {
@@ -41,16 +45,6 @@ impl Status {
     }
 }
 
-/// `fmi2Type`.
-pub const MODEL_EXCHANGE: c_int = 0;
-pub const CO_SIMULATION: c_int = 1;
-
-/// `fmi2StatusKind`.
-pub const DO_STEP_STATUS: c_int = 0;
-pub const PENDING_STATUS: c_int = 1;
-pub const LAST_SUCCESSFUL_TIME: c_int = 2;
-pub const TERMINATED: c_int = 3;
-
 /// `fmi2CallbackLogger`: printf-style, so every message limbic sends has its `%` doubled.
 pub type Logger =
     Option<unsafe extern "C" fn(ComponentEnvironment, FmiString, c_int, FmiString, FmiString, ...)>;
@@ -66,3 +60,7 @@ pub struct CallbackFunctions {
     pub step_finished: Option<unsafe extern "C" fn(ComponentEnvironment, c_int)>,
     pub component_environment: ComponentEnvironment,
 }
+
+/// `fmi3LogMessageCallback`: not printf-style (FMI 3.0 §2.3.1).
+pub type LogMessageCallback =
+    Option<unsafe extern "C" fn(ComponentEnvironment, c_int, FmiString, FmiString)>;

@@ -1,29 +1,26 @@
 //! The C types of the FMI 3.0 headers (`fmi3PlatformTypes.h`, `fmi3FunctionTypes.h`) as the
 //! ABI sees them. `fmi3Boolean` is C's `bool` (one byte): it is taken as a `u8` here, so that a
 //! master passing a byte other than 0 or 1 cannot make a Rust `bool` invalid (anything but 0
-//! is true, as in C). `fmi3Status` has the values of `fmi2Status` (without `Pending`), so
-//! [`Status`](super::types::Status) serves both.
+//! is true, as in C). `fmi3Status` has the values of `fmi2Status` (without `Pending`), so one
+//! [`Status`] serves both; what FMI 2.0 shapes the same way comes from [`crate::abi`].
 
-use std::ffi::{c_char, c_int, c_void};
+use std::ffi::c_int;
 
-pub type Instance = *mut c_void;
-pub type InstanceEnvironment = *mut c_void;
-pub type FmuState = *mut c_void;
+pub use crate::abi::{
+    Component as Instance, ComponentEnvironment as InstanceEnvironment, FmiString,
+    FmuStatePtr as FmuState, LogMessageCallback, Status,
+};
+
 pub type ValueReference = u32;
 pub type Float64 = f64;
 pub type Int32 = i32;
 pub type Boolean = u8;
-pub type FmiString = *const c_char;
 pub type Byte = u8;
 pub type Binary = *const u8;
 pub type Clock = u8;
 pub type UInt64 = u64;
 /// `fmi3IntervalQualifier` and `fmi3DependencyKind`: C enums.
 pub type Enum = c_int;
-
-/// `fmi3LogMessageCallback`: not printf-style (FMI 3.0 §2.3.1).
-pub type LogMessageCallback =
-    Option<unsafe extern "C" fn(InstanceEnvironment, c_int, FmiString, FmiString)>;
 
 /// `fmi3IntermediateUpdateCallback` (never called: `providesIntermediateUpdate="false"`).
 pub type IntermediateUpdateCallback = Option<

@@ -1,20 +1,20 @@
 //! The FMI 3.0 `modelDescription.xml` from the same variable table as FMI 2.0's
-//! ([`super::description`]): typed elements (`Float64`, `Int32`, `Boolean`) in place of
+//! ([`crate::fmi2::description`]): typed elements (`Float64`, `Int32`, `Boolean`) in place of
 //! `ScalarVariable`, value references in the model structure in place of indices, the
 //! independent variable `time` the standard requires, and the `instantiationToken` (the FMI 2.0
 //! GUID: the same task gives the same token).
 
-use super::description::{
+use super::types::TIME_VALUE_REFERENCE;
+use crate::description::{
     causality, variability, write_units_categories_experiment, xml_escape as e, Description,
 };
-use super::model::{Causality, VarType, Variable};
-use super::types3::TIME_VALUE_REFERENCE;
+use crate::model::{Causality, VarType, Variable};
 use std::fmt::Write;
 
 /// Value references are unique across all types in FMI 3.0 (FMI 2.0 only asks it per type),
 /// and `time` has its own.
 pub fn check_variables3(variables: &[Variable]) -> Result<(), String> {
-    super::description::check_variables(variables)?;
+    crate::description::check_variables(variables)?;
     let mut seen = std::collections::BTreeMap::new();
     for v in variables {
         if v.value_reference == TIME_VALUE_REFERENCE {

@@ -1,24 +1,27 @@
-//! The FMI 2.0 functions, generic over the model. Each one: checks the instance pointer, runs
-//! inside `catch_unwind` (a panic is logged and becomes `fmi2Fatal`), checks the call against
-//! the state machine, checks every pointer and value reference, then dispatches to the model.
-//! All state lives in the instance but the registry of live addresses (a short lock per
-//! call), so instances on different threads share nothing else.
+//! One FMU instance and the checks every call on it makes, whichever standard the call comes
+//! through: each function checks the instance pointer, runs inside `catch_unwind` (a panic is
+//! logged and becomes `fmi2Fatal`/`fmi3Fatal`), checks the call against the state machine,
+//! checks every pointer and value reference, then dispatches to the model. The functions that
+//! mean the same in both standards (free, reset, terminate, leaving initialisation, debug
+//! logging, the FMU state) are here; [`crate::fmi2::functions`] and [`crate::fmi3::functions`]
+//! add those whose arguments differ. All state lives in the instance but the registry of live
+//! addresses (a short lock per call), so instances on different threads share nothing else.
 //!
 //! # Safety
 //!
-//! Every function takes its pointers as FMI 2.0 defines them: an instance from
-//! `fmi2Instantiate` (looked up in a registry of live instances before it is read through:
-//! null, freed and foreign pointers are refused, and so is a second call on an instance while
-//! one runs), arrays of the stated length, NUL-terminated strings. What a master cannot be
-//! checked on (an array shorter than it says) is the standard's contract with the master.
+//! Every function takes its pointers as the standards define them: an instance from
+//! `fmi2Instantiate` or `fmi3InstantiateCoSimulation` (looked up in a registry of live
+//! instances before it is read through: null, freed and foreign pointers are refused, and so is
+//! a second call on an instance while one runs), arrays of the stated length, NUL-terminated
+//! strings. What a master cannot be checked on (an array shorter than it says) is the
+//! standard's contract with the master.
 #![allow(clippy::missing_safety_doc)]
 
 use super::logger::{Category, Logger};
 use super::machine::{Call, State, Version};
 use super::model::{FmuError, FmuModel, VarType, Variable};
-use super::resources::resource_path;
-use super::types::*;
-use std::ffi::{c_int, CStr};
+use super::abi::{Component, FmiString, FmuStatePtr, Real, Status, ValueReference};
+use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 const INSTANCE_MAGIC: u64 = 0x4C4D_4243_494E_5354; // "LMBCINST"
@@ -28,12 +31,12 @@ pub struct Instance<M> {
     magic: u64,
     /// The standard the instance was made through (names in log messages; FMI 3.0's `time`).
     version: Version,
-    state: State,
-    log: Logger,
-    model: M,
+    pub(crate) state: State,
+    pub(crate) log: Logger,
+    pub(crate) model: M,
     /// Variable index by value reference, per type (value references are small integers).
     by_vr: [Vec<Option<u16>>; 4],
-    last_successful_time: f64,
+    pub(crate) last_successful_time: f64,
     /// Where the next DoStep must start: the end of the last step (None before the first step,
     /// after a restored FMU state and after a reset: the next step may start anywhere, e.g. at
     /// the time a restored state was taken).
@@ -45,7 +48,7 @@ fn type_index(t: VarType) -> usize {
 }
 
 impl<M: FmuModel> Instance<M> {
-    fn variable(&self, ty: VarType, vr: ValueReference) -> Result<&Variable, FmuError> {
+    pub(crate) fn variable(&self, ty: VarType, vr: ValueReference) -> Result<&Variable, FmuError> {
         self.by_vr[type_index(ty)]
             .get(vr as usize)
             .copied()
@@ -54,7 +57,7 @@ impl<M: FmuModel> Instance<M> {
             .ok_or_else(|| FmuError::new(format!("unknown {ty:?} value reference {vr}")))
     }
 
-    fn settable(&self, ty: VarType, vr: ValueReference) -> Result<&Variable, FmuError> {
+    pub(crate) fn settable(&self, ty: VarType, vr: ValueReference) -> Result<&Variable, FmuError> {
         let v = self.variable(ty, vr)?;
         if !v.settable_in(self.state) {
             return Err(FmuError::new(format!(
@@ -123,7 +126,7 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 /// registry decides whether it is an instance, and claims it for the call. `shown` writes the
 /// call with its arguments for `logFmiCalls` (only evaluated when that category is on; it is
 /// told the instance's standard, which names some functions differently).
-fn with<M: FmuModel>(
+pub(crate) fn with<M: FmuModel>(
     c: Component,
     call: Call,
     shown: impl FnOnce(Version) -> String,
@@ -168,7 +171,7 @@ fn with<M: FmuModel>(
 /// # Safety
 ///
 /// As for [`slice`].
-unsafe fn shown_array<T: std::fmt::Debug>(ptr: *const T, n: usize) -> String {
+pub(crate) unsafe fn shown_array<T: std::fmt::Debug>(ptr: *const T, n: usize) -> String {
     const MOST: usize = 16;
     if ptr.is_null() {
         return "null".into();
@@ -185,8 +188,8 @@ unsafe fn shown_array<T: std::fmt::Debug>(ptr: *const T, n: usize) -> String {
 /// # Safety
 ///
 /// A non-null `ptr` points to `n` initialised elements that stay valid and unchanged for `'a`
-/// (FMI 2.0 §2.1.7: the master's arrays have the stated length).
-unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], FmuError> {
+/// (FMI 2.0 §2.1.7, FMI 3.0 §2.2.3: the master's arrays have the stated length).
+pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], FmuError> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -202,7 +205,7 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], F
 /// # Safety
 ///
 /// As for [`slice`], and nothing else reads or writes the array during `'a`.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], FmuError> {
+pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], FmuError> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -218,7 +221,7 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut 
 /// # Safety
 ///
 /// A non-null `p` points to a NUL-terminated string that stays valid for `'a`.
-unsafe fn c_str<'a>(p: FmiString, what: &str) -> Result<&'a str, FmuError> {
+pub(crate) unsafe fn c_str<'a>(p: FmiString, what: &str) -> Result<&'a str, FmuError> {
     if p.is_null() {
         return Err(FmuError::new(format!("{what} is a null pointer")));
     }
@@ -228,15 +231,12 @@ unsafe fn c_str<'a>(p: FmiString, what: &str) -> Result<&'a str, FmuError> {
         .map_err(|_| FmuError::new(format!("{what} is not UTF-8")))
 }
 
-pub mod fmi3;
 mod fmu_state;
 mod lifecycle;
 mod lock;
 mod registry;
-mod status;
 mod values;
 
 pub use fmu_state::*;
 pub use lifecycle::*;
-pub use status::*;
-pub use values::*;
+pub(crate) use values::{same_count, set_values};

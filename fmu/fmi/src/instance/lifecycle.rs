@@ -1,68 +1,12 @@
-//! Instantiation, the initialisation and termination calls, and the step.
+//! The life of an instance that both standards share: registering it, freeing it, debug
+//! logging, the experiment's times and the step (each standard's own calls check their
+//! arguments, then come here), leaving initialisation, terminating and resetting.
 
 use super::*;
-
-pub fn get_types_platform() -> FmiString {
-    c"default".as_ptr()
-}
-
-pub fn get_version() -> FmiString {
-    c"2.0".as_ptr()
-}
-
-/// `fmi2Instantiate`: null on any failure, logged through the master's logger when it gave one.
-pub unsafe fn instantiate<M: FmuModel>(
-    name: FmiString,
-    fmu_type: c_int,
-    guid: FmiString,
-    resource_location: FmiString,
-    functions: *const CallbackFunctions,
-    _visible: Boolean,
-    logging_on: Boolean,
-) -> Component {
-    if functions.is_null() {
-        return std::ptr::null_mut();
-    }
-    // SAFETY: non-null (checked): the master's callback table, read once.
-    let callbacks = unsafe { *functions };
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: the master's NUL-terminated strings (null refused by c_str), here and below.
-        let name_str = unsafe { c_str(name, "instanceName") };
-        let log = Logger::new(
-            Some(callbacks),
-            name_str.as_deref().unwrap_or("(unnamed)"),
-            logging_on != FALSE,
-        );
-        let built = (|| {
-            name_str.map_err(|e| FmuError::new(e.message.clone()))?;
-            if fmu_type != CO_SIMULATION {
-                return Err(FmuError::new(format!(
-                    "fmuType {fmu_type}: this FMU supports Co-Simulation (1) only"
-                )));
-            }
-            let guid = unsafe { c_str(guid, "fmuGUID") }?;
-            let resources = if resource_location.is_null() {
-                None
-            } else {
-                let uri = unsafe { c_str(resource_location, "fmuResourceLocation") }?;
-                Some(resource_path(uri).map_err(FmuError::new)?)
-            };
-            let model = M::instantiate(resources.as_deref(), guid, &log)?;
-            Ok(model)
-        })();
-        match built {
-            Ok(model) => register(Version::Fmi2, model, log),
-            Err(e) => {
-                log.error(&format!("fmi2Instantiate: {}", e.message));
-                std::ptr::null_mut()
-            }
-        }
-    }));
-    result.unwrap_or(std::ptr::null_mut())
-}
+use std::ffi::c_int;
 
 /// A new instance of `model` in the registry of live instances, as the master's handle.
-pub(super) fn register<M: FmuModel>(version: Version, model: M, log: Logger) -> Component {
+pub(crate) fn register<M: FmuModel>(version: Version, model: M, log: Logger) -> Component {
     let mut by_vr: [Vec<Option<u16>>; 4] = Default::default();
     for (i, v) in model.variables().iter().enumerate() {
         let table = &mut by_vr[type_index(v.ty)];
@@ -110,9 +54,11 @@ pub fn free_instance<M: FmuModel>(c: Component) {
     let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
 }
 
+/// `fmi2SetDebugLogging` and `fmi3SetDebugLogging`; `on` is the master's flag as FMI 2.0's int
+/// (anything but 0 is true), so that the call log shows what the master passed.
 pub unsafe fn set_debug_logging<M: FmuModel>(
     c: Component,
-    on: Boolean,
+    on: c_int,
     n: usize,
     categories: *const FmiString,
 ) -> Status {
@@ -135,7 +81,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
             // SAFETY: each category name is the master's NUL-terminated string.
             names.push(unsafe { c_str(p, "category") }?.to_string());
         }
-        let unknown = inst.log.set(on != FALSE, &names);
+        let unknown = inst.log.set(on != 0, &names);
         if unknown.is_empty() {
             Ok(Status::Ok)
         } else {
@@ -144,31 +90,10 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     })
 }
 
-pub fn setup_experiment<M: FmuModel>(
-    c: Component,
-    tolerance_defined: Boolean,
-    tolerance: Real,
-    start_time: Real,
-    stop_time_defined: Boolean,
-    stop_time: Real,
-) -> Status {
-    let shown = |_: Version| {
-        format!(
-            "fmi2SetupExperiment(toleranceDefined={tolerance_defined}, tolerance={tolerance}, \
-             startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time})"
-        )
-    };
-    with::<M>(c, Call::SetupExperiment, shown, |inst| {
-        let stop = (stop_time_defined != FALSE).then_some(stop_time);
-        inst.setup(start_time, stop)?;
-        Ok(Status::Ok)
-    })
-}
-
 impl<M: FmuModel> Instance<M> {
     /// The experiment's start and stop time (`fmi2SetupExperiment`, part of FMI 3.0's
     /// `fmi3EnterInitializationMode`).
-    pub(super) fn setup(&mut self, start_time: Real, stop: Option<Real>) -> Result<(), FmuError> {
+    pub(crate) fn setup(&mut self, start_time: Real, stop: Option<Real>) -> Result<(), FmuError> {
         if !start_time.is_finite() || stop.is_some_and(|s| s.is_nan() || s < start_time) {
             return Err(FmuError::new(format!(
                 "startTime {start_time} / stopTime {stop:?} are not a time interval"
@@ -181,7 +106,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// One communication step from `time` (both standards' DoStep after its own checks).
-    pub(super) fn step(&mut self, time: Real, step: Real) -> Result<(), FmuError> {
+    pub(crate) fn step(&mut self, time: Real, step: Real) -> Result<(), FmuError> {
         if !time.is_finite() || !step.is_finite() || step <= 0.0 {
             return Err(FmuError::new(format!(
                 "currentCommunicationPoint {time}, communicationStepSize {step}: need finite \
@@ -203,14 +128,6 @@ impl<M: FmuModel> Instance<M> {
         self.expected_time = Some(time + step);
         Ok(())
     }
-}
-
-pub fn enter_initialization_mode<M: FmuModel>(c: Component) -> Status {
-    let shown = |_: Version| "fmi2EnterInitializationMode()".to_string();
-    with::<M>(c, Call::EnterInitializationMode, shown, |inst| {
-        inst.state = State::InitializationMode;
-        Ok(Status::Ok)
-    })
 }
 
 pub fn exit_initialization_mode<M: FmuModel>(c: Component) -> Status {
@@ -241,15 +158,3 @@ pub fn reset<M: FmuModel>(c: Component) -> Status {
     })
 }
 
-pub fn do_step<M: FmuModel>(c: Component, time: Real, step: Real, no_set_prior: Boolean) -> Status {
-    let shown = |_: Version| {
-        format!(
-            "fmi2DoStep(currentCommunicationPoint={time}, communicationStepSize={step}, \
-             noSetFMUStatePriorToCurrentPoint={no_set_prior})"
-        )
-    };
-    with::<M>(c, Call::DoStep, shown, |inst| {
-        inst.step(time, step)?;
-        Ok(Status::Ok)
-    })
-}

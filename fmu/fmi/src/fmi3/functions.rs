@@ -1,18 +1,33 @@
-//! The FMI 3.0 Co-Simulation functions over the same instances, state machine and checks as
-//! FMI 2.0: where the two standards' functions mean the same (free, reset, terminate, leaving
-//! initialisation, the FMU state functions) the FMI 3.0 symbol calls the FMI 2.0 glue; here
-//! are the ones whose arguments differ (instantiation with a native resource path and a plain
-//! log callback, `nValues`, one-byte Booleans, the step's output flags, the independent
-//! variable `time`) and the answer for the features limbic does not offer.
+//! Every FMI 3.0 Co-Simulation function, generic over the model, over the same instances,
+//! state machine and checks as FMI 2.0 ([`crate::instance`]): where the two standards'
+//! functions mean the same (free, reset, terminate, leaving initialisation, the FMU state
+//! functions) they are the shared ones, re-exported; here are the ones whose arguments differ
+//! (instantiation with a native resource path and a plain log callback, `nValues`, one-byte
+//! Booleans, the step's output flags, the independent variable `time`) and the answer for the
+//! features limbic does not offer.
 //!
 //! # Safety
 //!
-//! As for the FMI 2.0 functions ([`super`]): pointers as FMI 3.0 defines them, arrays of the
-//! stated lengths, NUL-terminated strings.
+//! As for [`crate::instance`]: pointers as FMI 3.0 defines them, arrays of the stated lengths,
+//! NUL-terminated strings.
+#![allow(clippy::missing_safety_doc)]
 
-use super::*;
-use crate::types3::{self as t3, Boolean as Bool3, TIME_VALUE_REFERENCE};
+use super::types::{self as t3, Boolean as Bool3, TIME_VALUE_REFERENCE};
+use crate::abi::{Component, FmiString, FmuStatePtr, Real, Status, ValueReference};
+use crate::instance::{
+    c_str, register, same_count, set_values, shown_array, slice, slice_mut, with, Instance,
+};
+use crate::logger::Logger;
+use crate::machine::{Call, State, Version};
+use crate::model::{FmuError, FmuModel, VarType};
+use std::ffi::c_int;
+use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
+
+pub use crate::instance::{
+    exit_initialization_mode, free_fmu_state, free_instance, get_fmu_state, reset,
+    serialized_fmu_state_size, set_fmu_state, terminate,
+};
 
 pub fn get_version() -> FmiString {
     c"3.0".as_ptr()
@@ -98,7 +113,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     categories: *const FmiString,
 ) -> Status {
     // SAFETY: the master's arguments, passed on unchanged.
-    unsafe { super::set_debug_logging::<M>(c, Boolean::from(on != 0), n, categories) }
+    unsafe { crate::instance::set_debug_logging::<M>(c, c_int::from(on != 0), n, categories) }
 }
 
 /// `fmi3EnterInitializationMode`: FMI 2.0's `fmi2SetupExperiment` and
@@ -374,15 +389,15 @@ pub fn unsupported<M: FmuModel>(c: Component, function: &'static str, why: &str)
     })
 }
 
-/// The FMU state functions take the FMI 2.0 glue; FMI 3.0's `fmi3Byte` is unsigned.
+/// The FMU state functions are shared; `fmi3Byte` is the shared functions' `u8`.
 pub unsafe fn serialize_fmu_state<M: FmuModel>(
     c: Component,
     state: FmuStatePtr,
     out: *mut t3::Byte,
     size: usize,
 ) -> Status {
-    // SAFETY: the master's buffer, passed on unchanged (a byte is a byte).
-    unsafe { super::serialize_fmu_state::<M>(c, state, out as *mut Byte, size) }
+    // SAFETY: the master's buffer, passed on unchanged.
+    unsafe { crate::instance::serialize_fmu_state::<M>(c, state, out, size) }
 }
 
 pub unsafe fn deserialize_fmu_state<M: FmuModel>(
@@ -391,6 +406,6 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     size: usize,
     state: *mut FmuStatePtr,
 ) -> Status {
-    // SAFETY: the master's buffer, passed on unchanged (a byte is a byte).
-    unsafe { super::deserialize_fmu_state::<M>(c, bytes as *const Byte, size, state) }
+    // SAFETY: the master's buffer, passed on unchanged.
+    unsafe { crate::instance::deserialize_fmu_state::<M>(c, bytes, size, state) }
 }
