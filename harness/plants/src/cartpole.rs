@@ -16,6 +16,9 @@ use limbic_conventions::PlantTask;
 use limbic_conventions::Rng;
 use rapier2d_f64::prelude::*;
 
+/// The engine name a task file gives this plant.
+pub const ENGINE: &str = "rapier2d-f64";
+
 pub struct CartPole {
     task: PlantTask,
     params: CartPoleParams,
@@ -29,6 +32,7 @@ pub struct CartPole {
 impl CartPole {
     pub fn new(task: PlantTask) -> Result<Self, PlantError> {
         let params = CartPoleParams::from_task(&task)?;
+        params.require_engine(&task, ENGINE)?;
         let start = params.initial_mean;
         let (world, cart, rail_joint, pole_joint) = build_world(&params, &task, start);
         Ok(CartPole {
@@ -77,7 +81,7 @@ impl CartPole {
     }
 }
 
-fn wrap_angle(theta: f64) -> f64 {
+pub(crate) fn wrap_angle(theta: f64) -> f64 {
     let t = theta.rem_euclid(std::f64::consts::TAU);
     if t > std::f64::consts::PI {
         t - std::f64::consts::TAU

@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CartPoleParams {
-    /// Which simulator implements this plant (only "rapier2d-f64").
+    /// Which simulator implements this plant: "rapier2d-f64", or "cartpole-rk4" (the
+    /// closed-form equations with viscous friction, [`crate::cartpole_rk4`]).
     pub engine: String,
     /// kg.
     pub cart_mass: f64,
@@ -22,10 +23,12 @@ pub struct CartPoleParams {
     /// The cart's rail is [−rail_limit, rail_limit] m (a prismatic joint limit).
     pub rail_limit: f64,
     /// rapier multibody joint damping of the cart's and the pole's joint (rapier applies a
-    /// default of 0.1 to angular joints; limbic sets both from here).
+    /// default of 0.1 to angular joints; limbic sets both from here). On "cartpole-rk4":
+    /// viscous friction, N·s/m on the cart and N·m·s/rad on the pole.
     pub cart_damping: f64,
     pub pole_damping: f64,
-    /// Physics steps per control step.
+    /// Physics steps per control step (RK4 steps on "cartpole-rk4"; it has no solver, and
+    /// ignores `solver_iterations`).
     pub substeps: usize,
     pub solver_iterations: usize,
     /// Mean and standard deviation of the initial [x, v, θ, θ̇] (θ = 0 upright, π hanging).
@@ -41,12 +44,14 @@ impl CartPoleParams {
     }
 
     pub fn validate(&self, c: &Check) -> Result<(), ConfigError> {
-        if self.engine != "rapier2d-f64" {
+        if self.engine != super::cartpole::ENGINE && self.engine != super::cartpole_rk4::ENGINE {
             return Err(c.fail(
                 "engine",
                 format!(
-                    "unknown engine {:?} (expected \"rapier2d-f64\")",
-                    self.engine
+                    "unknown engine {:?} (expected {:?} or {:?})",
+                    self.engine,
+                    super::cartpole::ENGINE,
+                    super::cartpole_rk4::ENGINE
                 ),
             ));
         }
@@ -68,6 +73,22 @@ impl CartPoleParams {
             return Err(c.fail("initial_mean[0]", "the cart must start inside the rail"));
         }
         Ok(())
+    }
+
+    /// An error unless the task names `engine` (each plant type simulates one engine: a task
+    /// for the other must not run on this one unnoticed).
+    pub fn require_engine(
+        &self,
+        task: &limbic_conventions::PlantTask,
+        engine: &str,
+    ) -> Result<(), ConfigError> {
+        if self.engine == engine {
+            return Ok(());
+        }
+        Err(Check::new(&task.source).section("plant").fail(
+            "engine",
+            format!("this plant simulates {engine:?}, the task asks for {:?}", self.engine),
+        ))
     }
 
     /// Distance from the pivot to the pole's centre of mass.

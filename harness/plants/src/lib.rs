@@ -1,5 +1,7 @@
 //! Plants: the simulated systems that the harness couples a controller to — the rapier
-//! cart-pole and the Kinova Jaco arm in Bullet (through the C++ shim of `csrc/`, feature
+//! cart-pole, the same cart-pole on its closed-form equations with friction (RK4,
+//! [`cartpole_rk4`]: a second engine for plants the controller was not tuned on), and the
+//! Kinova Jaco arm in Bullet (through the C++ shim of `csrc/`, feature
 //! `bullet`) — and the cart-pole as an FMU model ([`fmu`]). A crate of its own so that the
 //! plant FMU's library depends on the plants and the FMI layer only (no command line, no
 //! archives, no dynamic loading, no libtorch, and without the `bullet` feature no C++).
@@ -13,10 +15,12 @@
 pub mod cartpole;
 pub mod cartpole_analytic;
 mod cartpole_params;
+pub mod cartpole_rk4;
 pub mod fmu;
 pub mod jaco;
 
 pub use cartpole::CartPole;
+pub use cartpole_rk4::CartPoleRk4;
 pub use cartpole_params::CartPoleParams;
 pub use jaco::JacoArm;
 
