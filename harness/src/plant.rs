@@ -13,6 +13,10 @@ pub use limbic_plants::{
 /// The rapier cart-pole (`plant.engine` = "rapier2d-f64").
 pub type CartPole = Simulated<limbic_plants::CartPole>;
 
+/// The cart-pole on its closed-form equations with friction, RK4 (`plant.engine` =
+/// "cartpole-rk4").
+pub type CartPoleRk4 = Simulated<limbic_plants::CartPoleRk4>;
+
 /// The Kinova Jaco arm in Bullet, and what its tests and experiments use of it.
 pub mod jaco {
     pub use limbic_plants::jaco::*;
@@ -32,6 +36,7 @@ pub fn plant_for(task: TaskConfig) -> Result<Box<dyn Plant>, PlantError> {
         .unwrap_or("");
     match engine {
         "rapier2d-f64" => Ok(Box::new(CartPole::new(task)?)),
+        limbic_plants::cartpole_rk4::ENGINE => Ok(Box::new(CartPoleRk4::new(task)?)),
         "bullet-float64" => Ok(Box::new(JacoArm::new(task)?)),
         other => Err(PlantError::Config(limbic::ConfigError::Invalid {
             file: task.source.clone(),
@@ -99,6 +104,13 @@ pub struct Simulated<S> {
 impl Simulated<limbic_plants::CartPole> {
     pub fn new(task: TaskConfig) -> Result<Self, PlantError> {
         let simulation = limbic_plants::CartPole::new((&task).into())?;
+        Ok(Simulated { simulation, task })
+    }
+}
+
+impl Simulated<limbic_plants::CartPoleRk4> {
+    pub fn new(task: TaskConfig) -> Result<Self, PlantError> {
+        let simulation = limbic_plants::CartPoleRk4::new((&task).into())?;
         Ok(Simulated { simulation, task })
     }
 }

@@ -358,6 +358,8 @@ fn run_windows(
             "episodes": options.episodes,
             "plant_change": options.plant_change,
             "continuing": continuing,
+            "plant": task.plant,
+            "observation": task.observation,
         }),
         first_solved_episode: episodes.iter().find(|e| e.solved).map(|e| e.index),
         episodes,

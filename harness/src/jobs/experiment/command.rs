@@ -92,6 +92,13 @@ pub fn run(task: &TaskConfig, a: &ExperimentArgs) -> Result<(), JobError> {
                 a.out.display()
             );
         }
+        FigureOutcome::Variants(r) => {
+            print!("{}", super::variants::table(&r));
+            println!(
+                "wrote {0}/{stem}.svg, {stem}.json, {stem}.md and one folder per variant",
+                a.out.display()
+            );
+        }
         FigureOutcome::Traces(shown) => println!(
             "wrote {}/{stem}.svg (episodes {shown:?} of the seed-0 emotion run)",
             a.out.display()

@@ -39,6 +39,51 @@ pub enum FigureSpec {
         at_episode: usize,
         plant: serde_json::Map<String, serde_json::Value>,
     },
+    /// The generality experiment: every method on every variant of the task (a variant is a
+    /// set of `--set` overrides: plant parameters, declared ranges, another engine), one
+    /// configuration for all of them; per variant the returns figure's summary, and one table
+    /// and figure over all. `wirings` add emotion-modulated rows with settings of their own
+    /// (the paper's wiring beside the task's), each in a folder of its own.
+    Variants {
+        caption: String,
+        methods: Vec<Method>,
+        #[serde(default)]
+        wirings: Vec<Wiring>,
+        variants: Vec<TaskVariant>,
+    },
+}
+
+/// One variant of the task in the generality experiment.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskVariant {
+    /// A short name: the variant's folder under the experiment's `--out`.
+    pub name: String,
+    pub description: String,
+    /// `--set` paths and their values (JSON), applied to the task file in order.
+    pub set: serde_json::Map<String, serde_json::Value>,
+}
+
+/// An emotion-modulated row with settings of its own (e.g. `controller.emotion.variant`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Wiring {
+    pub name: String,
+    pub set: serde_json::Map<String, serde_json::Value>,
+}
+
+/// `task` with `set` applied as `--set` overrides would be (the result passes the task
+/// file's checks, or the error says which variant broke them).
+pub fn task_with(
+    task: &TaskConfig,
+    set: &serde_json::Map<String, serde_json::Value>,
+    what: &str,
+) -> Result<TaskConfig, ConfigError> {
+    let mut value = serde_json::to_value(task).expect("a task serialises");
+    for (path, v) in set {
+        crate::tasks::apply_set(&mut value, &format!("{path}={v}"), &task.source)?;
+    }
+    TaskConfig::from_json(&value.to_string(), &format!("{} ({what})", task.source))
 }
 
 /// The figure `number` of `task`, or an error listing the ones it defines.
@@ -85,7 +130,8 @@ pub fn figure_spec(task: &TaskConfig, key: &str) -> Result<FigureSpec, ConfigErr
     match &spec {
         FigureSpec::Returns { methods, .. }
         | FigureSpec::Trajectories { methods, .. }
-        | FigureSpec::Change { methods, .. } => {
+        | FigureSpec::Change { methods, .. }
+        | FigureSpec::Variants { methods, .. } => {
             if methods.is_empty() {
                 return Err(fail("lists no methods".into()));
             }
@@ -112,6 +158,32 @@ pub fn figure_spec(task: &TaskConfig, key: &str) -> Result<FigureSpec, ConfigErr
             .find(|k| !section.is_some_and(|s| s.contains_key(*k)))
         {
             return Err(fail(format!("the plant has no parameter {k:?} to change")));
+        }
+    }
+    if let FigureSpec::Variants {
+        variants, wirings, ..
+    } = &spec
+    {
+        let mut names = std::collections::BTreeSet::new();
+        for v in variants {
+            let safe = !v.name.is_empty()
+                && v.name
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+            if !safe || !names.insert(v.name.clone()) {
+                return Err(fail(format!(
+                    "variant names must be unique, non-empty and of letters, digits, _ and - \
+                     (a folder each): {:?}",
+                    v.name
+                )));
+            }
+            task_with(task, &v.set, &format!("variant {}", v.name))?;
+        }
+        if variants.is_empty() {
+            return Err(fail("lists no variants".into()));
+        }
+        for w in wirings {
+            task_with(task, &w.set, &format!("wiring {}", w.name))?;
         }
     }
     if let FigureSpec::Trajectories { position, .. } = &spec {

@@ -15,6 +15,7 @@ pub mod figures;
 pub mod returns;
 pub mod traces;
 pub mod trajectories;
+pub mod variants;
 
 pub use fear::run_fear_conditioning;
 pub use figures::{figure_keys, figure_spec, file_stem, FigureSpec};
@@ -51,7 +52,13 @@ fn previous_run(dir: &Path, task: &TaskConfig, options: &RunOptions) -> Option<R
         && dynamics == task.dynamics
         && r.configuration["method"] == serde_json::to_value(options.method).ok()?
         && *r.configuration.get("plant_change").unwrap_or(&null)
-            == serde_json::to_value(&options.plant_change).ok()?;
+            == serde_json::to_value(&options.plant_change).ok()?
+        // Reports from before the plant and the declared ranges were recorded ran the task's
+        // own; newer ones must have run this task's.
+        && r.configuration.get("plant").is_none_or(|p| *p == task.plant)
+        && r.configuration
+            .get("observation")
+            .is_none_or(|o| *o == serde_json::to_value(&task.observation).unwrap_or_default());
     same.then_some(r)
 }
 
@@ -122,16 +129,47 @@ fn run_all_with(
     out: &Path,
     change: Option<&PlantChange>,
 ) -> Result<Vec<RunReport>, JobError> {
-    let queue = Mutex::new(jobs.iter().copied().enumerate());
+    let jobs: Vec<Job> = jobs
+        .iter()
+        .map(|&(method, seed)| Job {
+            task,
+            method,
+            seed,
+            out,
+            tag: String::new(),
+        })
+        .collect();
+    run_jobs(&jobs, episodes, threads, change)
+}
+
+/// One run of an experiment: `method` with `seed` on `task`, in its folder under `out`
+/// ([`run_dir`]); `tag` prefixes its progress line (a variant's name).
+pub(crate) struct Job<'a> {
+    pub task: &'a TaskConfig,
+    pub method: Method,
+    pub seed: u64,
+    pub out: &'a Path,
+    pub tag: String,
+}
+
+/// Run (or reuse) every job on `threads` threads; results in job order.
+pub(crate) fn run_jobs(
+    jobs: &[Job],
+    episodes: usize,
+    threads: usize,
+    change: Option<&PlantChange>,
+) -> Result<Vec<RunReport>, JobError> {
+    let queue = Mutex::new(jobs.iter().enumerate());
     let results: Mutex<Vec<(usize, RunReport)>> = Mutex::new(Vec::new());
     let failure: Mutex<Option<JobError>> = Mutex::new(None);
     std::thread::scope(|scope| {
         for _ in 0..threads.max(1) {
             scope.spawn(|| loop {
-                let Some((k, (method, seed))) = queue.lock().expect("queue").next() else {
+                let Some((k, job)) = queue.lock().expect("queue").next() else {
                     break;
                 };
-                let (dir, options) = planned_run(out, method, seed, episodes, change);
+                let (method, seed, task) = (job.method, job.seed, job.task);
+                let (dir, options) = planned_run(job.out, method, seed, episodes, change);
                 let outcome = match previous_run(&dir, task, &options) {
                     Some(r) => Ok(r),
                     None => crate::plant::plant_for(task.clone())
@@ -142,7 +180,8 @@ fn run_all_with(
                     Ok(r) => {
                         let last = r.episodes.last();
                         println!(
-                            "{:<18} seed {seed}: first solved {:>4}, final return {:>8.1}{}, decision median {:>8.0} µs",
+                            "{}{:<18} seed {seed}: first solved {:>4}, final return {:>8.1}{}, decision median {:>8.0} µs",
+                            job.tag,
                             label(&method),
                             r.first_solved_episode.map_or("—".to_string(), |e| (e + 1).to_string()),
                             last.map_or(f64::NAN, |e| e.total_reward),
@@ -181,6 +220,9 @@ pub struct PlannedRun {
     pub done: bool,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub plant_change: Option<PlantChange>,
+    /// `--set` overrides of this run beyond the command line's (a variant's, a wiring's).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sets: Vec<String>,
     /// The `limbic` arguments that make this run (after `with_command`).
     pub args: Vec<String>,
 }
@@ -189,7 +231,7 @@ impl PlannedRun {
     /// Fill in the `limbic run` arguments for the task as given on the command line.
     pub fn with_command(mut self, task: &str, sets: &[String]) -> Self {
         let mut a: Vec<String> = vec!["run".into(), "--task".into(), task.into()];
-        for s in sets {
+        for s in sets.iter().chain(&self.sets) {
             a.extend(["--set".into(), s.clone()]);
         }
         let method = match self.method.as_str() {
@@ -229,14 +271,14 @@ pub fn plan(
     episodes: usize,
     out: &Path,
 ) -> Result<Vec<PlannedRun>, JobError> {
+    let for_seeds = |methods: &[Method]| -> Vec<(Method, u64)> {
+        methods
+            .iter()
+            .flat_map(|&m| (0..seeds as u64).map(move |s| (m, s)))
+            .collect()
+    };
     let (jobs, change): (Vec<(Method, u64)>, Option<PlantChange>) = match figure_spec(task, key)? {
-        FigureSpec::Returns { methods, .. } => (
-            methods
-                .iter()
-                .flat_map(|&m| (0..seeds as u64).map(move |s| (m, s)))
-                .collect(),
-            None,
-        ),
+        FigureSpec::Returns { methods, .. } => (for_seeds(&methods), None),
         FigureSpec::EmotionTraces { .. } => (vec![(Method::Emotion, 0)], None),
         FigureSpec::Trajectories { methods, .. } => {
             (methods.iter().map(|&m| (m, 0)).collect(), None)
@@ -247,32 +289,46 @@ pub fn plan(
             plant,
             ..
         } => (
-            methods
-                .iter()
-                .flat_map(|&m| (0..seeds as u64).map(move |s| (m, s)))
-                .collect(),
+            for_seeds(&methods),
             Some(PlantChange {
                 episode: at_episode,
                 plant,
             }),
         ),
+        FigureSpec::Variants {
+            methods,
+            wirings,
+            variants,
+            ..
+        } => return variants::plan(task, &methods, &wirings, &variants, (seeds, episodes), out),
     };
     Ok(jobs
         .into_iter()
-        .map(|(method, seed)| {
-            let (dir, options) = planned_run(out, method, seed, episodes, change.as_ref());
-            PlannedRun {
-                method: method.name().to_string(),
-                horizon: method.horizon(),
-                seed,
-                episodes,
-                done: previous_run(&dir, task, &options).is_some(),
-                dir,
-                plant_change: change.clone(),
-                args: Vec::new(),
-            }
-        })
+        .map(|(method, seed)| planned(task, method, seed, episodes, out, change.as_ref()))
         .collect())
+}
+
+/// The plan's entry for one run of `method` and `seed` on `task` under `out`.
+pub(crate) fn planned(
+    task: &TaskConfig,
+    method: Method,
+    seed: u64,
+    episodes: usize,
+    out: &Path,
+    change: Option<&PlantChange>,
+) -> PlannedRun {
+    let (dir, options) = planned_run(out, method, seed, episodes, change);
+    PlannedRun {
+        method: method.name().to_string(),
+        horizon: method.horizon(),
+        seed,
+        episodes,
+        done: previous_run(&dir, task, &options).is_some(),
+        dir,
+        plant_change: change.cloned(),
+        sets: Vec::new(),
+        args: Vec::new(),
+    }
 }
 
 /// What `limbic experiment --figure N` made, for the command line to report.
@@ -283,6 +339,7 @@ pub enum FigureOutcome {
     /// Per method, the final distance of the point to the goal, m.
     Trajectories(Vec<(String, f64)>),
     Change(change::ChangeReport),
+    Variants(variants::VariantsReport),
 }
 
 /// Run figure `number` of `task` into `out` (`seeds` applies to return figures; the others
@@ -366,6 +423,24 @@ pub fn run_figure(
             );
             change::write(&report, out)?;
             Ok(FigureOutcome::Change(report))
+        }
+        FigureSpec::Variants {
+            caption,
+            methods,
+            wirings,
+            variants: list,
+        } => {
+            let report = variants::run(
+                task,
+                number,
+                &caption,
+                &methods,
+                &wirings,
+                &list,
+                (seeds, episodes, threads),
+                out,
+            )?;
+            Ok(FigureOutcome::Variants(report))
         }
     }
 }

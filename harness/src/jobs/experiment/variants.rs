@@ -1,0 +1,258 @@
+//! The generality experiment (`kind: "variants"`): the same methods, with one configuration,
+//! on variants of the task that nobody tuned for — other masses, lengths, rails, forces,
+//! friction, another physics engine. Per variant the runs live in `OUT/<variant>/` (a wiring's
+//! emotion runs in `OUT/<variant>/wiring_<name>/`), each variant gets the returns figure's
+//! summary, and one table and one figure compare them all.
+
+use super::super::{io_error, JobError};
+use super::figures::{task_with, TaskVariant, Wiring};
+use super::returns::{self, ExperimentReport, MethodSummary};
+use super::{label, run_jobs, Job};
+use crate::jobs::run::RunReport;
+use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
+use limbic::agent::Method;
+use limbic::persist::write_atomic;
+use limbic::task::TaskConfig;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// One variant's rows.
+#[derive(Debug, Clone, Serialize)]
+pub struct VariantReport {
+    pub name: String,
+    pub description: String,
+    pub set: serde_json::Map<String, serde_json::Value>,
+    pub summary: ExperimentReport,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct VariantsReport {
+    pub figure: String,
+    pub caption: String,
+    pub task: String,
+    pub seeds: usize,
+    pub episodes: usize,
+    pub variants: Vec<VariantReport>,
+}
+
+/// The rows of one variant: each method on the variant's task, then each wiring's emotion
+/// runs on the variant with the wiring's settings.
+struct Rows {
+    tasks: Vec<TaskConfig>,
+    /// Per row: the index into `tasks`, the method, its label and the folder its runs live in.
+    rows: Vec<(usize, Method, String, PathBuf)>,
+}
+
+fn rows(
+    task: &TaskConfig,
+    methods: &[Method],
+    wirings: &[Wiring],
+    variant: &TaskVariant,
+    out: &Path,
+) -> Result<Rows, JobError> {
+    let what = format!("variant {}", variant.name);
+    let base = task_with(task, &variant.set, &what)?;
+    let dir = out.join(&variant.name);
+    let mut rows: Vec<(usize, Method, String, PathBuf)> = methods
+        .iter()
+        .map(|m| (0, *m, label(m), dir.clone()))
+        .collect();
+    let mut tasks = vec![base];
+    for w in wirings {
+        let wired = task_with(&tasks[0], &w.set, &format!("{what}, wiring {}", w.name))?;
+        tasks.push(wired);
+        rows.push((
+            tasks.len() - 1,
+            Method::Emotion,
+            format!("emotion-modulated ({} wiring)", w.name),
+            dir.join(format!("wiring_{}", w.name)),
+        ));
+    }
+    Ok(Rows { tasks, rows })
+}
+
+/// The experiment's runs for `limbic experiment --plan`, in the order [`run`] makes them.
+pub fn plan(
+    task: &TaskConfig,
+    methods: &[Method],
+    wirings: &[Wiring],
+    variants: &[TaskVariant],
+    (seeds, episodes): (usize, usize),
+    out: &Path,
+) -> Result<Vec<super::PlannedRun>, JobError> {
+    let mut planned = Vec::new();
+    for v in variants {
+        let r = rows(task, methods, wirings, v, out)?;
+        let as_sets = |set: &serde_json::Map<String, serde_json::Value>| -> Vec<String> {
+            set.iter().map(|(k, x)| format!("{k}={x}")).collect()
+        };
+        for (t, method, _, dir) in &r.rows {
+            let mut sets = as_sets(&v.set);
+            if *t > 0 {
+                sets.extend(as_sets(&wirings[*t - 1].set));
+            }
+            for seed in 0..seeds as u64 {
+                let mut p = super::planned(&r.tasks[*t], *method, seed, episodes, dir, None);
+                p.sets = sets.clone();
+                planned.push(p);
+            }
+        }
+    }
+    Ok(planned)
+}
+
+/// Run (or reuse) every run of the experiment, then summarise and draw it.
+#[allow(clippy::too_many_arguments)]
+pub fn run(
+    task: &TaskConfig,
+    key: &str,
+    caption: &str,
+    methods: &[Method],
+    wirings: &[Wiring],
+    variants: &[TaskVariant],
+    (seeds, episodes, threads): (usize, usize, usize),
+    out: &Path,
+) -> Result<VariantsReport, JobError> {
+    let all: Vec<Rows> = variants
+        .iter()
+        .map(|v| rows(task, methods, wirings, v, out))
+        .collect::<Result<_, _>>()?;
+    let mut jobs = Vec::new();
+    for (v, r) in variants.iter().zip(&all) {
+        for (t, method, _, dir) in &r.rows {
+            for seed in 0..seeds as u64 {
+                jobs.push(Job {
+                    task: &r.tasks[*t],
+                    method: *method,
+                    seed,
+                    out: dir,
+                    tag: format!("{:<16} ", v.name),
+                });
+            }
+        }
+    }
+    let runs = run_jobs(&jobs, episodes, threads, None)?;
+    let mut chunks = runs.chunks(seeds);
+    let mut reports = Vec::new();
+    for (v, r) in variants.iter().zip(&all) {
+        let per_row: Vec<Vec<RunReport>> = r
+            .rows
+            .iter()
+            .map(|_| chunks.next().map(|c| c.to_vec()).unwrap_or_default())
+            .collect();
+        let row_methods: Vec<Method> = r.rows.iter().map(|(_, m, _, _)| *m).collect();
+        let mut summary = returns::summarise(
+            &r.tasks[0],
+            key,
+            &format!("{caption}: {}", v.description),
+            &row_methods,
+            &per_row,
+            episodes,
+        );
+        for (m, (_, _, name, _)) in summary.methods.iter_mut().zip(&r.rows) {
+            m.method = name.clone();
+        }
+        returns::write(&summary, &out.join(&v.name))?;
+        reports.push(VariantReport {
+            name: v.name.clone(),
+            description: v.description.clone(),
+            set: v.set.clone(),
+            summary,
+        });
+    }
+    let report = VariantsReport {
+        figure: key.to_string(),
+        caption: caption.to_string(),
+        task: task.name.clone(),
+        seeds,
+        episodes,
+        variants: reports,
+    };
+    write(&report, out)?;
+    Ok(report)
+}
+
+/// The median of the first solved episodes over seeds, an unsolved seed counting as later
+/// than any episode (None when half or more never solved).
+pub fn median_first_solved(m: &MethodSummary) -> Option<f64> {
+    let mut v: Vec<f64> = m
+        .first_solved
+        .iter()
+        .map(|e| e.map_or(f64::INFINITY, |e| e as f64))
+        .collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let median = if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    };
+    median.is_finite().then_some(median)
+}
+
+/// The Markdown table: a row per variant and method.
+pub fn table(r: &VariantsReport) -> String {
+    let mut s = format!(
+        "| variant | method | first solved per seed | median first solved | mean return, episodes 11–{} | last 5 episodes | mean H | decision median |\n|---|---|---|---:|---:|---:|---:|---:|\n",
+        r.episodes
+    );
+    for v in &r.variants {
+        for m in &v.summary.methods {
+            let solved: Vec<String> = m
+                .first_solved
+                .iter()
+                .map(|e| e.map_or("—".into(), |e| e.to_string()))
+                .collect();
+            s += &format!(
+                "| {} | {} | {} | {} | {:.1} ± {:.1} | {:.1} ± {:.1} | {:.2} | {:.3} ms |\n",
+                v.name,
+                m.method,
+                solved.join(", "),
+                median_first_solved(m).map_or("—".into(), |e| format!("{e:.1}")),
+                m.return_from_11_mean,
+                m.return_from_11_std,
+                m.final_return_mean,
+                m.final_return_std,
+                m.mean_horizon,
+                m.decision_us_median * 1e-3
+            );
+        }
+    }
+    s
+}
+
+fn figure(r: &VariantsReport) -> Figure {
+    let colours = [BLACK, BLUE, GREEN, ORANGE, RED, BLACK, BLUE];
+    let e: Vec<f64> = (1..=r.episodes).map(|k| k as f64).collect();
+    let mut fig = Figure::new(
+        &format!(
+            "{} — {} ({} seeds, mean return per episode)",
+            r.task, r.caption, r.seeds
+        ),
+        3,
+    );
+    for v in &r.variants {
+        let mut p = Panel::new(&v.name, "episode", "return");
+        for (k, (m, c)) in v.summary.methods.iter().zip(colours).enumerate() {
+            // Rows past the palette's five colours are drawn dashed.
+            p = p.line(&m.method, e.clone(), m.return_mean.clone(), c, k >= 5);
+        }
+        fig = fig.panel(p);
+    }
+    fig
+}
+
+/// `<key>.json`, `<key>.svg` and `<key>.md` in `out`.
+pub fn write(report: &VariantsReport, out: &Path) -> Result<(), JobError> {
+    let n = super::file_stem(&report.figure);
+    let json = serde_json::to_string_pretty(report).expect("report serialises");
+    write_atomic(&out.join(format!("{n}.json")), json.as_bytes())?;
+    figure(report)
+        .save(&out.join(format!("{n}.svg")))
+        .map_err(io_error(out))?;
+    write_atomic(&out.join(format!("{n}.md")), table(report).as_bytes())?;
+    Ok(())
+}

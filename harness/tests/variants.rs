@@ -1,0 +1,83 @@
+//! The generality experiment's definition: every variant of the cart-pole's `variants` figure
+//! makes a valid task whose plant runs (the RK4 engine included), the paper's wiring is a row
+//! of its own, and the median first solve counts an unsolved seed as later than any episode.
+
+use limbic_harness::jobs::experiment::figures::{figure_spec, task_with, FigureSpec};
+use limbic_harness::jobs::experiment::returns::MethodSummary;
+use limbic_harness::jobs::experiment::variants::median_first_solved;
+use limbic_harness::plant::plant_for;
+use limbic_harness::tasks;
+
+#[test]
+fn every_variant_makes_a_task_whose_plant_runs() {
+    let task = tasks::load("cartpole").unwrap();
+    let FigureSpec::Variants {
+        variants, wirings, ..
+    } = figure_spec(&task, "variants").unwrap()
+    else {
+        panic!("the cart-pole's variants figure is a variants figure");
+    };
+    assert!(variants.len() >= 8);
+    let mut engines = std::collections::BTreeSet::new();
+    for v in &variants {
+        let t = task_with(&task, &v.set, &v.name).unwrap();
+        assert_ne!(t.plant, task.plant, "{} changes the plant", v.name);
+        engines.insert(t.plant["engine"].as_str().unwrap().to_string());
+        let mut plant = plant_for(t).unwrap();
+        plant.reset(0);
+        for _ in 0..20 {
+            plant.step(&[1.0]).unwrap();
+        }
+        let mut obs = vec![0.0; plant.observation_dim()];
+        plant.observe(&mut obs);
+        assert!(obs.iter().all(|x| x.is_finite()), "{}: {obs:?}", v.name);
+    }
+    assert!(engines.contains("rapier2d-f64") && engines.contains("cartpole-rk4"));
+    let paper = wirings.iter().find(|w| w.name == "paper").unwrap();
+    let wired = task_with(&task, &paper.set, "paper").unwrap();
+    assert_ne!(wired.controller.emotion, task.controller.emotion);
+}
+
+#[test]
+fn a_variant_that_breaks_the_task_files_checks_is_refused() {
+    let task = tasks::load("cartpole").unwrap();
+    let mut set = serde_json::Map::new();
+    set.insert("plant.pole_mass".into(), serde_json::json!(-1.0));
+    // The controller's task accepts it (the plant section is the plant's); the plant refuses.
+    let t = task_with(&task, &set, "negative pole").unwrap();
+    assert!(plant_for(t).is_err());
+    let mut set = serde_json::Map::new();
+    set.insert("plant.no_such_field".into(), serde_json::json!(1.0));
+    let t = task_with(&task, &set, "unknown field").unwrap();
+    assert!(plant_for(t).is_err());
+}
+
+fn summary(first_solved: Vec<Option<usize>>) -> MethodSummary {
+    MethodSummary {
+        method: "m".into(),
+        horizon: 0,
+        first_solved,
+        final_return_mean: 0.0,
+        final_return_std: 0.0,
+        return_from_11_mean: 0.0,
+        return_from_11_std: 0.0,
+        mean_horizon: 0.0,
+        decision_us_median: 0.0,
+        decision_us_p99: 0.0,
+        return_mean: Vec::new(),
+        return_std: Vec::new(),
+        final_distance: None,
+        distance_mean: Vec::new(),
+    }
+}
+
+#[test]
+fn the_median_first_solve_counts_an_unsolved_seed_as_later_than_any() {
+    assert_eq!(median_first_solved(&summary(vec![Some(9), None, Some(4)])), Some(9.0));
+    assert_eq!(median_first_solved(&summary(vec![Some(9), None, None])), None);
+    assert_eq!(
+        median_first_solved(&summary(vec![Some(3), Some(8), Some(5), Some(6)])),
+        Some(5.5)
+    );
+    assert_eq!(median_first_solved(&summary(vec![])), None);
+}
