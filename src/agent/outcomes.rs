@@ -38,6 +38,12 @@ pub struct Decision {
     pub budget_stopped: bool,
     /// Line-search trials of the planner.
     pub trials: usize,
+    /// The planner's cost of the controls it started from and of the plan it found (H > 0;
+    /// NaN at H = 0).
+    #[serde(skip)]
+    pub start_cost: f64,
+    #[serde(skip)]
+    pub cost: f64,
 }
 
 impl Decision {
@@ -50,6 +56,8 @@ impl Decision {
         *self = Decision {
             action,
             horizon,
+            start_cost: f64::NAN,
+            cost: f64::NAN,
             ..Decision::default()
         };
     }

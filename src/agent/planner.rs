@@ -185,6 +185,8 @@ impl Planner {
             )?;
             d.budget_stopped = stats.budget_stopped;
             d.trials = stats.trials;
+            d.start_cost = stats.initial_cost;
+            d.cost = stats.cost;
             self.solved_plan.clear();
             self.solved_plan.extend_from_slice(us);
             d.action.copy_from_slice(&us[..m]);

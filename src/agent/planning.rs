@@ -41,16 +41,26 @@ impl Agent {
         match self.emotion.as_mut() {
             Some(em) => {
                 let reading = em.step(self.task.control_dt);
+                // A probe of the value of deliberation plans at H_max from the habit's own
+                // rollout (no warm start), and acts on that plan.
+                let probe = em.deliberation_probe_due();
+                let wanted = if probe {
+                    em.config.h_max
+                } else {
+                    reading.horizon
+                };
                 // A wall-clock budget caps the horizon the emotion asks for by what fits.
                 let h = match self.planner.budget.seconds {
-                    Some(b) => reading.horizon.min(
-                        self.planner
-                            .decision_costs
-                            .longest_fitting(b, reading.horizon),
-                    ),
-                    None => reading.horizon,
+                    Some(b) => wanted.min(self.planner.decision_costs.longest_fitting(b, wanted)),
+                    None => wanted,
                 };
+                if probe {
+                    self.planner.forget_plan();
+                }
                 self.decide_with_horizon_admitted(x, h, d)?;
+                if let (true, Some(em)) = (probe && h > 0, self.emotion.as_mut()) {
+                    em.observe_deliberation(d.start_cost, d.cost);
+                }
                 d.emotion = Some(reading);
                 Ok(())
             }

@@ -9,7 +9,9 @@
 //! pathway LA → BA → CeM; surprise drives E_ILv, whose ITCv inhibits CeM and lowers e; an
 //! episode below the baseline (ERS < 0, on the scale of the returns' own spread) adds tonic
 //! E_ILv through the next episode (`ers_gain`). Calm and success let e rise and the habit
-//! (H = 0) take over.
+//! (H = 0) take over. Optionally (`deliberation_every`), a probe now and then compares the
+//! habit with what planning finds ([`deliberation_value`]) and a habit that planning beats
+//! keeps E_ILv up: the errors alone cannot tell a consistently poor habit from a good one.
 //!
 //! **`paper`** (its exact wiring, for comparison):
 //! * **SPE (eq 45)** = KL(p(x̂) ‖ p(x)) between the ensemble's moment-matched prediction
@@ -68,6 +70,32 @@ pub struct EmotionConfig {
     /// Tonic E_ILv through the next episode per unit of negative ERS (variant `limbic`).
     #[serde(default)]
     pub ers_gain: f64,
+    /// The value of deliberation (variant `limbic`; 0: off). Every `deliberation_every`
+    /// decisions the controller plans at H_max from the habit's own rollout, and what the plan
+    /// gains over that rollout in the model, ΔJ = J(habit) − J(plan) ≥ 0, tells the emotion
+    /// whether the habit is good enough here: [`deliberation_value`] squashes it against
+    /// `deliberation_scale` times the running mean of |J(habit)|, and `deliberation_gain`
+    /// times that value is tonic E_ILv until the next probe. A habit that is consistently poor
+    /// produces usual errors and usual returns; only this compares it with what planning
+    /// would do.
+    #[serde(default)]
+    pub deliberation_every: usize,
+    #[serde(default = "default_deliberation_scale")]
+    pub deliberation_scale: f64,
+    #[serde(default)]
+    pub deliberation_gain: f64,
+}
+
+fn default_deliberation_scale() -> f64 {
+    0.05
+}
+
+/// The value of deliberation in [0, 1): tanh(ΔJ / (scale · |J|‾)), with ΔJ = J(habit) −
+/// J(plan) (a plan never costs more than its start, but a budget-stopped one may not have
+/// gained: then 0) and |J|‾ the running mean magnitude of the habit's cost.
+pub fn deliberation_value(habit_cost: f64, plan_cost: f64, scale: f64, mean_cost: f64) -> f64 {
+    let gain = (habit_cost - plan_cost).max(0.0);
+    (gain / (scale * mean_cost).max(1e-12)).tanh()
 }
 
 fn default_window() -> usize {
@@ -95,6 +123,9 @@ impl EmotionConfig {
         c.in_range("surprise_slope", self.surprise_slope, 1e-3, 1e3)?;
         c.in_range("surprise_offset", self.surprise_offset, -10.0, 10.0)?;
         c.in_range("ers_gain", self.ers_gain, 0.0, 1e6)?;
+        c.count("deliberation_every", self.deliberation_every, 0, 1_000_000)?;
+        c.in_range("deliberation_scale", self.deliberation_scale, 1e-6, 1e6)?;
+        c.in_range("deliberation_gain", self.deliberation_gain, 0.0, 1e6)?;
         let a = c.section("amygdala");
         a.count("cells", self.amygdala.cells, 1, 10_000)?;
         a.count("inputs", self.amygdala.inputs, 1, 1)?;
@@ -138,6 +169,10 @@ pub struct EmotionModulator {
     pub last_ers: f64,
     /// Running mean absolute deviation of the returns about R̄ (variant `limbic`).
     pub return_deviation: Option<f64>,
+    /// The value of deliberation of the last probe, and the running mean of |J(habit)|
+    /// (None before the first probe).
+    pub deliberation: f64,
+    pub habit_cost_magnitude: Option<f64>,
 }
 
 /// KL(N(μ̂, diag σ̂²) ‖ N(x, σ_o² I)).
@@ -171,7 +206,38 @@ impl EmotionModulator {
             rpe_stats: RunningLog::default(),
             last_ers: 0.0,
             return_deviation: None,
+            deliberation: 0.0,
+            habit_cost_magnitude: None,
         }
+    }
+
+    /// Whether the decision of the step just taken ([`EmotionModulator::step`]) is a probe of
+    /// the value of deliberation: the episode's first, then every `deliberation_every`-th.
+    pub fn deliberation_probe_due(&self) -> bool {
+        let every = self.config.deliberation_every;
+        self.config.variant == Variant::Limbic
+            && every > 0
+            && (self.steps_this_episode.saturating_sub(1)) % every == 0
+    }
+
+    /// A probe's costs: the habit's rollout planned from (`habit_cost`, the plan's start) and
+    /// the plan found (`plan_cost`).
+    pub fn observe_deliberation(&mut self, habit_cost: f64, plan_cost: f64) {
+        if !(habit_cost.is_finite() && plan_cost.is_finite()) {
+            return;
+        }
+        let rate = self.config.baseline_rate;
+        let magnitude = match self.habit_cost_magnitude {
+            None => habit_cost.abs(),
+            Some(m) => (1.0 - rate) * m + rate * habit_cost.abs(),
+        };
+        self.habit_cost_magnitude = Some(magnitude);
+        self.deliberation = deliberation_value(
+            habit_cost,
+            plan_cost,
+            self.config.deliberation_scale,
+            magnitude,
+        );
     }
 
     /// Remember the prediction errors of the transition just observed (raw SPE and RPE).
@@ -208,7 +274,9 @@ impl EmotionModulator {
                 // (LA → BA → CeM); surprise and a failed last episode drive the top-down
                 // inhibition (ITCv) that lowers e and lengthens the horizon.
                 let surprise = spe.max(rpe);
-                let e_ilv = cfg.rpe_gain * surprise + cfg.ers_gain * (-self.last_ers).max(0.0);
+                let e_ilv = cfg.rpe_gain * surprise
+                    + cfg.ers_gain * (-self.last_ers).max(0.0)
+                    + cfg.deliberation_gain * self.deliberation;
                 (spe, rpe, 1.0 - surprise, e_ilv)
             }
         }
@@ -306,6 +374,8 @@ impl Snapshot for EmotionModulator {
         self.rpe_stats.save(w);
         w.f64(self.last_ers);
         w.opt_f64(self.return_deviation);
+        w.f64(self.deliberation);
+        w.opt_f64(self.habit_cost_magnitude);
     }
     fn restore(
         &mut self,
@@ -322,6 +392,8 @@ impl Snapshot for EmotionModulator {
         self.rpe_stats.restore(r)?;
         self.last_ers = r.f64()?;
         self.return_deviation = r.opt_f64()?;
+        self.deliberation = r.f64()?;
+        self.habit_cost_magnitude = r.opt_f64()?;
         Ok(())
     }
 }

@@ -1,0 +1,71 @@
+//! The value of deliberation (`emotion.deliberation_every`): its closed form, that a probe
+//! plans at H_max from the habit's own rollout at the episode's first step and every N-th after,
+//! that the planner's start is then the habit (a probe's plan never costs more), and that it
+//! is part of the saved state. With the probe off nothing changes (the seeded tests of the
+//! default configuration hold that).
+
+use limbic::agent::{Agent, Method};
+use limbic::emotion::modulation::deliberation_value;
+use limbic::persist::Snapshot;
+use limbic::task::TaskConfig;
+
+fn task(every: usize) -> TaskConfig {
+    let mut t = TaskConfig::from_json(
+        include_str!("../models/cartpole.json"),
+        "models/cartpole.json",
+    )
+    .unwrap();
+    t.controller.emotion.deliberation_every = every;
+    t.controller.emotion.deliberation_gain = 15.0;
+    t
+}
+
+#[test]
+fn the_value_of_deliberation_is_the_squashed_relative_gain() {
+    // ΔJ = 3, scale · |J|‾ = 0.05 · 40 = 2: tanh(1.5).
+    let v = deliberation_value(-10.0, -13.0, 0.05, 40.0);
+    assert!((v - 1.5f64.tanh()).abs() < 1e-15);
+    // No gain (or a plan that came out worse, as a budget-stopped one may) is worth nothing.
+    assert_eq!(deliberation_value(-10.0, -10.0, 0.05, 40.0), 0.0);
+    assert_eq!(deliberation_value(-10.0, -9.0, 0.05, 40.0), 0.0);
+    assert!(deliberation_value(-10.0, -1e9, 0.05, 40.0) < 1.0 + 1e-15);
+}
+
+#[test]
+fn a_probe_plans_at_h_max_every_n_steps_and_never_costs_more_than_the_habit() {
+    let t = task(5);
+    let h_max = t.controller.emotion.h_max;
+    let mut agent = Agent::new(&t, Method::Emotion, 3).unwrap();
+    let mut x = [0.05, 0.0, 0.1, -0.99, 0.1];
+    for step in 0..16 {
+        let d = agent.decide(&x).unwrap();
+        if step % 5 == 0 {
+            assert_eq!(d.horizon, h_max, "step {step} is a probe");
+            assert!(d.cost <= d.start_cost, "{} > {}", d.cost, d.start_cost);
+            let em = agent.emotion.as_ref().unwrap();
+            assert!((0.0..1.0).contains(&em.deliberation));
+            assert!(em.habit_cost_magnitude.is_some());
+        }
+        x[0] += 0.01;
+        x[2] = (x[2] + 0.2) % 3.0;
+    }
+    // Saved and restored with the rest of the emotion.
+    let em = agent.emotion.clone().unwrap();
+    let mut w = limbic::persist::Writer::new();
+    em.save(&mut w);
+    let bytes = w.seal(b"LMBCTEST", 1);
+    let mut fresh = Agent::new(&t, Method::Emotion, 4).unwrap().emotion.unwrap();
+    let mut r = limbic::persist::Reader::open(&bytes, b"LMBCTEST", "test", 1).unwrap();
+    fresh.restore(&mut r).unwrap();
+    assert_eq!(fresh.deliberation.to_bits(), em.deliberation.to_bits());
+    assert_eq!(fresh.habit_cost_magnitude, em.habit_cost_magnitude);
+}
+
+#[test]
+fn the_paper_wiring_takes_no_probe() {
+    let mut t = task(5);
+    t.controller.emotion.variant = limbic::emotion::errors::Variant::Paper;
+    let mut agent = Agent::new(&t, Method::Emotion, 3).unwrap();
+    agent.decide(&[0.05, 0.0, 0.1, -0.99, 0.1]).unwrap();
+    assert!(agent.emotion.as_ref().unwrap().habit_cost_magnitude.is_none());
+}
