@@ -67,5 +67,10 @@ fn the_paper_wiring_takes_no_probe() {
     t.controller.emotion.variant = limbic::emotion::errors::Variant::Paper;
     let mut agent = Agent::new(&t, Method::Emotion, 3).unwrap();
     agent.decide(&[0.05, 0.0, 0.1, -0.99, 0.1]).unwrap();
-    assert!(agent.emotion.as_ref().unwrap().habit_cost_magnitude.is_none());
+    assert!(agent
+        .emotion
+        .as_ref()
+        .unwrap()
+        .habit_cost_magnitude
+        .is_none());
 }

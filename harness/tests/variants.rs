@@ -73,8 +73,14 @@ fn summary(first_solved: Vec<Option<usize>>) -> MethodSummary {
 
 #[test]
 fn the_median_first_solve_counts_an_unsolved_seed_as_later_than_any() {
-    assert_eq!(median_first_solved(&summary(vec![Some(9), None, Some(4)])), Some(9.0));
-    assert_eq!(median_first_solved(&summary(vec![Some(9), None, None])), None);
+    assert_eq!(
+        median_first_solved(&summary(vec![Some(9), None, Some(4)])),
+        Some(9.0)
+    );
+    assert_eq!(
+        median_first_solved(&summary(vec![Some(9), None, None])),
+        None
+    );
     assert_eq!(
         median_first_solved(&summary(vec![Some(3), Some(8), Some(5), Some(6)])),
         Some(5.5)

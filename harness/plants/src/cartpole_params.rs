@@ -87,7 +87,10 @@ impl CartPoleParams {
         }
         Err(Check::new(&task.source).section("plant").fail(
             "engine",
-            format!("this plant simulates {engine:?}, the task asks for {:?}", self.engine),
+            format!(
+                "this plant simulates {engine:?}, the task asks for {:?}",
+                self.engine
+            ),
         ))
     }
 

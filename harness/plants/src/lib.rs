@@ -20,8 +20,8 @@ pub mod fmu;
 pub mod jaco;
 
 pub use cartpole::CartPole;
-pub use cartpole_rk4::CartPoleRk4;
 pub use cartpole_params::CartPoleParams;
+pub use cartpole_rk4::CartPoleRk4;
 pub use jaco::JacoArm;
 
 pub use limbic_conventions::PlantTask;

@@ -65,7 +65,10 @@ fn friction_takes_the_energy_its_work_says() {
     }
     let lost = e0 - energy(p.params(), p.state());
     assert!(work > 0.05, "the friction does measurable work: {work}");
-    assert!((lost - work).abs() < 1e-4 * work, "lost {lost}, friction's work {work}");
+    assert!(
+        (lost - work).abs() < 1e-4 * work,
+        "lost {lost}, friction's work {work}"
+    );
 }
 
 #[test]

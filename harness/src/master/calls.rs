@@ -56,8 +56,7 @@ pub(super) trait StateFunctions {
     /// # Safety
     ///
     /// As for [`StateFunctions::get`]; `bytes` holds `size` bytes.
-    unsafe fn deserialize(&self, bytes: *const u8, size: usize, state: *mut *mut c_void)
-        -> c_int;
+    unsafe fn deserialize(&self, bytes: *const u8, size: usize, state: *mut *mut c_void) -> c_int;
     /// # Safety
     ///
     /// As for [`StateFunctions::get`].
@@ -76,13 +75,11 @@ pub(super) fn serialize_state<S: StateFunctions>(s: &S) -> Result<Vec<u8>, Slave
     unsafe {
         s.check(get, s.get(&mut state))?;
         let mut size = 0usize;
-        let r = s
-            .check(size_name, s.size(state, &mut size))
-            .and_then(|_| {
-                let mut bytes = vec![0u8; size];
-                s.check(serialize, s.serialize(state, bytes.as_mut_ptr(), size))
-                    .map(|_| bytes)
-            });
+        let r = s.check(size_name, s.size(state, &mut size)).and_then(|_| {
+            let mut bytes = vec![0u8; size];
+            s.check(serialize, s.serialize(state, bytes.as_mut_ptr(), size))
+                .map(|_| bytes)
+        });
         s.check(free, s.free(&mut state))?;
         r
     }

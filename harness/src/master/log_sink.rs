@@ -66,8 +66,7 @@ impl LogSink {
 }
 
 /// FMI 2.0's callback as the C shim calls it (`csrc/fmi_logger.c`), with the message formatted.
-type SinkFn =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char);
+type SinkFn = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char);
 
 /// # Safety
 ///

@@ -10,9 +10,7 @@
 #![allow(clippy::missing_safety_doc)]
 
 use super::types::*;
-use crate::instance::{
-    c_str, register, set_values, shown_array, slice, slice_mut, with, Instance,
-};
+use crate::instance::{c_str, register, set_values, shown_array, slice, slice_mut, with, Instance};
 use crate::logger::{Category, Logger};
 use crate::machine::{Call, State, Version};
 use crate::model::{FmuError, FmuModel, VarType};
@@ -32,7 +30,6 @@ pub fn get_types_platform() -> FmiString {
 pub fn get_version() -> FmiString {
     c"2.0".as_ptr()
 }
-
 
 /// `fmi2Instantiate`: null on any failure, logged through the master's logger when it gave one.
 pub unsafe fn instantiate<M: FmuModel>(
@@ -85,7 +82,6 @@ pub unsafe fn instantiate<M: FmuModel>(
     result.unwrap_or(std::ptr::null_mut())
 }
 
-
 pub fn setup_experiment<M: FmuModel>(
     c: Component,
     tolerance_defined: Boolean,
@@ -107,7 +103,6 @@ pub fn setup_experiment<M: FmuModel>(
     })
 }
 
-
 pub fn enter_initialization_mode<M: FmuModel>(c: Component) -> Status {
     let shown = |_: Version| "fmi2EnterInitializationMode()".to_string();
     with::<M>(c, Call::EnterInitializationMode, shown, |inst| {
@@ -115,7 +110,6 @@ pub fn enter_initialization_mode<M: FmuModel>(c: Component) -> Status {
         Ok(Status::Ok)
     })
 }
-
 
 pub fn do_step<M: FmuModel>(c: Component, time: Real, step: Real, no_set_prior: Boolean) -> Status {
     let shown = |_: Version| {
@@ -209,7 +203,6 @@ pub unsafe fn get_string<M: FmuModel>(
         }
     })
 }
-
 
 pub unsafe fn set_real<M: FmuModel>(
     c: Component,

@@ -157,4 +157,3 @@ pub fn reset<M: FmuModel>(c: Component) -> Status {
         Ok(Status::Ok)
     })
 }
-

@@ -17,10 +17,10 @@
 //! standard's contract with the master.
 #![allow(clippy::missing_safety_doc)]
 
+use super::abi::{Component, FmiString, FmuStatePtr, Real, Status, ValueReference};
 use super::logger::{Category, Logger};
 use super::machine::{Call, State, Version};
 use super::model::{FmuError, FmuModel, VarType, Variable};
-use super::abi::{Component, FmiString, FmuStatePtr, Real, Status, ValueReference};
 use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -189,7 +189,11 @@ pub(crate) unsafe fn shown_array<T: std::fmt::Debug>(ptr: *const T, n: usize) ->
 ///
 /// A non-null `ptr` points to `n` initialised elements that stay valid and unchanged for `'a`
 /// (FMI 2.0 §2.1.7, FMI 3.0 §2.2.3: the master's arrays have the stated length).
-pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], FmuError> {
+pub(crate) unsafe fn slice<'a, T>(
+    ptr: *const T,
+    n: usize,
+    what: &str,
+) -> Result<&'a [T], FmuError> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -205,7 +209,11 @@ pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result
 /// # Safety
 ///
 /// As for [`slice`], and nothing else reads or writes the array during `'a`.
-pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], FmuError> {
+pub(crate) unsafe fn slice_mut<'a, T>(
+    ptr: *mut T,
+    n: usize,
+    what: &str,
+) -> Result<&'a mut [T], FmuError> {
     if n == 0 {
         return Ok(&mut []);
     }
