@@ -74,7 +74,8 @@ pub struct EmotionConfig {
     /// decisions the controller plans at H_max from the habit's own rollout, and what the plan
     /// gains over that rollout in the model, ΔJ = J(habit) − J(plan) ≥ 0, tells the emotion
     /// whether the habit is good enough here: [`deliberation_value`] squashes it against
-    /// `deliberation_scale` times the running mean of |J(habit)|, and `deliberation_gain`
+    /// `deliberation_scale` times the running mean of |J(habit)| (over the errors' `window`
+    /// of steps), and `deliberation_gain`
     /// times that value is tonic E_ILv until the next probe. A habit that is consistently poor
     /// produces usual errors and usual returns; only this compares it with what planning
     /// would do.
@@ -226,7 +227,11 @@ impl EmotionModulator {
         if !(habit_cost.is_finite() && plan_cost.is_finite()) {
             return;
         }
-        let rate = self.config.baseline_rate;
+        // Averaged over the errors' window (in probes), so that the scale is what is at stake
+        // in the task over several episodes, not just in the states of the last few probes:
+        // once the habit balances, its small gains there count as small.
+        let every = self.config.deliberation_every.max(1) as f64;
+        let rate = (every / self.config.window as f64).min(1.0);
         let magnitude = match self.habit_cost_magnitude {
             None => habit_cost.abs(),
             Some(m) => (1.0 - rate) * m + rate * habit_cost.abs(),
