@@ -218,7 +218,10 @@ impl EmotionModulator {
         let every = self.config.deliberation_every;
         self.config.variant == Variant::Limbic
             && every > 0
-            && (self.steps_this_episode.saturating_sub(1)) % every == 0
+            && self
+                .steps_this_episode
+                .saturating_sub(1)
+                .is_multiple_of(every)
     }
 
     /// A probe's costs: the habit's rollout planned from (`habit_cost`, the plan's start) and

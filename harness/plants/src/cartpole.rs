@@ -11,13 +11,14 @@
 //! (we read joint coordinates and joint velocities, not body velocities); forces persist (we
 //! reset them before applying each action); bodies can fall asleep when still (sleeping is off).
 
+use super::cartpole_analytic::wrap_angle;
 use super::{clamp_action, CartPoleParams, PlantError, Simulation};
 use limbic_conventions::PlantTask;
 use limbic_conventions::Rng;
 use rapier2d_f64::prelude::*;
 
 /// The engine name a task file gives this plant.
-pub const ENGINE: &str = "rapier2d-f64";
+pub const ENGINE: &str = super::cartpole_params::ENGINE_RAPIER;
 
 pub struct CartPole {
     task: PlantTask,
@@ -78,15 +79,6 @@ impl CartPole {
     pub fn observation_of(state: [f64; 4]) -> [f64; 5] {
         let [x, v, theta, omega] = state;
         [x, v, omega, theta.cos(), theta.sin()]
-    }
-}
-
-pub(crate) fn wrap_angle(theta: f64) -> f64 {
-    let t = theta.rem_euclid(std::f64::consts::TAU);
-    if t > std::f64::consts::PI {
-        t - std::f64::consts::TAU
-    } else {
-        t
     }
 }
 

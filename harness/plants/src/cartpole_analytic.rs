@@ -66,3 +66,13 @@ pub fn energy(p: &CartPoleParams, s: [f64; 4]) -> f64 {
         + 0.5 * j * omega * omega
         + m * p.gravity * h * theta.cos()
 }
+
+/// θ wrapped to (−π, π].
+pub fn wrap_angle(theta: f64) -> f64 {
+    let t = theta.rem_euclid(std::f64::consts::TAU);
+    if t > std::f64::consts::PI {
+        t - std::f64::consts::TAU
+    } else {
+        t
+    }
+}

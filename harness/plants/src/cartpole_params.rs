@@ -4,6 +4,11 @@ use limbic_conventions::config::{parse_value, Check};
 use limbic_conventions::ConfigError;
 use serde::{Deserialize, Serialize};
 
+/// The engine names a task file gives the cart-pole: rapier ([`crate::CartPole`]) and the
+/// closed-form equations with friction ([`crate::CartPoleRk4`]).
+pub const ENGINE_RAPIER: &str = "rapier2d-f64";
+pub const ENGINE_RK4: &str = "cartpole-rk4";
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CartPoleParams {
@@ -44,14 +49,12 @@ impl CartPoleParams {
     }
 
     pub fn validate(&self, c: &Check) -> Result<(), ConfigError> {
-        if self.engine != super::cartpole::ENGINE && self.engine != super::cartpole_rk4::ENGINE {
+        if self.engine != ENGINE_RAPIER && self.engine != ENGINE_RK4 {
             return Err(c.fail(
                 "engine",
                 format!(
                     "unknown engine {:?} (expected {:?} or {:?})",
-                    self.engine,
-                    super::cartpole::ENGINE,
-                    super::cartpole_rk4::ENGINE
+                    self.engine, ENGINE_RAPIER, ENGINE_RK4
                 ),
             ));
         }

@@ -8,12 +8,12 @@
 //! reaches ±`rail_limit` stops there, and the impulse that stops it changes θ̇ as the coupled
 //! mass matrix says (Δθ̇ = m_p h cos θ · Δv / J, the pole's momentum about the pivot kept).
 
-use super::cartpole_analytic::derivative;
+use super::cartpole_analytic::{derivative, wrap_angle};
 use super::{clamp_action, CartPoleParams, PlantError, Simulation};
 use limbic_conventions::{PlantTask, Rng};
 
 /// The engine name a task file gives this plant.
-pub const ENGINE: &str = "cartpole-rk4";
+pub const ENGINE: &str = super::cartpole_params::ENGINE_RK4;
 
 pub struct CartPoleRk4 {
     task: PlantTask,
@@ -42,7 +42,7 @@ impl CartPoleRk4 {
     /// The physical state [x, v, θ, θ̇] (θ wrapped to (−π, π]).
     pub fn state(&self) -> [f64; 4] {
         let [x, v, theta, omega] = self.state;
-        [x, v, super::cartpole::wrap_angle(theta), omega]
+        [x, v, wrap_angle(theta), omega]
     }
 
     pub fn set_state(&mut self, state: [f64; 4]) {
