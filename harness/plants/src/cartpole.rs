@@ -14,7 +14,6 @@
 use super::cartpole_analytic::wrap_angle;
 use super::{clamp_action, CartPoleParams, PlantError, Simulation};
 use limbic_conventions::PlantTask;
-use limbic_conventions::Rng;
 use rapier2d_f64::prelude::*;
 
 /// The engine name a task file gives this plant.
@@ -168,14 +167,7 @@ impl Simulation for CartPole {
     }
 
     fn reset(&mut self, seed: u64) {
-        let mut rng = Rng::seed_from_u64(seed);
-        let mut s = [0.0; 4];
-        for (i, s) in s.iter_mut().enumerate() {
-            *s = self.params.initial_mean[i] + self.params.initial_std[i] * rng.normal();
-        }
-        let limit = self.params.rail_limit;
-        s[0] = s[0].clamp(-limit, limit);
-        self.set_state(s);
+        self.set_state(self.params.initial_state(seed));
     }
 
     fn observe(&self, obs: &mut [f64]) {

@@ -97,6 +97,18 @@ impl CartPoleParams {
         ))
     }
 
+    /// An episode's initial [x, v, θ, θ̇]: N(initial_mean, initial_std²) drawn by a generator
+    /// seeded with `seed`, the cart kept on the rail.
+    pub fn initial_state(&self, seed: u64) -> [f64; 4] {
+        let mut rng = limbic_conventions::Rng::seed_from_u64(seed);
+        let mut s = [0.0; 4];
+        for (i, s) in s.iter_mut().enumerate() {
+            *s = self.initial_mean[i] + self.initial_std[i] * rng.normal();
+        }
+        s[0] = s[0].clamp(-self.rail_limit, self.rail_limit);
+        s
+    }
+
     /// Distance from the pivot to the pole's centre of mass.
     pub fn com_distance(&self) -> f64 {
         0.5 * self.pole_length

@@ -10,7 +10,7 @@
 
 use super::cartpole_analytic::{derivative, wrap_angle};
 use super::{clamp_action, CartPoleParams, PlantError, Simulation};
-use limbic_conventions::{PlantTask, Rng};
+use limbic_conventions::PlantTask;
 
 /// The engine name a task file gives this plant.
 pub const ENGINE: &str = super::cartpole_params::ENGINE_RK4;
@@ -119,19 +119,11 @@ impl Simulation for CartPoleRk4 {
     }
 
     fn reset(&mut self, seed: u64) {
-        let mut rng = Rng::seed_from_u64(seed);
-        let mut s = [0.0; 4];
-        for (i, s) in s.iter_mut().enumerate() {
-            *s = self.params.initial_mean[i] + self.params.initial_std[i] * rng.normal();
-        }
-        let limit = self.params.rail_limit;
-        s[0] = s[0].clamp(-limit, limit);
-        self.set_state(s);
+        self.set_state(self.params.initial_state(seed));
     }
 
     fn observe(&self, obs: &mut [f64]) {
-        let [x, v, theta, omega] = self.state();
-        obs.copy_from_slice(&[x, v, omega, theta.cos(), theta.sin()]);
+        obs.copy_from_slice(&super::CartPole::observation_of(self.state()));
     }
 
     fn step(&mut self, action: &[f64]) -> Result<(), PlantError> {

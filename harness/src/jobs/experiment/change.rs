@@ -7,12 +7,11 @@
 //! change marked, and a table: episodes to solve again after the change, the mean H of the 5
 //! episodes before and after it, the mean return of the 5 after, and the decision time.
 
-use super::super::{io_error, JobError};
-use super::{file_stem, label};
+use super::super::JobError;
+use super::label;
 use crate::jobs::run::RunReport;
 use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
 use limbic::agent::Method;
-use limbic::persist::write_atomic;
 use serde::Serialize;
 use std::path::Path;
 
@@ -151,14 +150,7 @@ pub fn summarise(
 
 /// `<key>.json`, `<key>.svg` and `<key>.md` in `out`.
 pub fn write(report: &ChangeReport, out: &Path) -> Result<(), JobError> {
-    let stem = file_stem(&report.figure);
-    let json = serde_json::to_string_pretty(report).expect("report serialises");
-    write_atomic(&out.join(format!("{stem}.json")), json.as_bytes())?;
-    figure(report)
-        .save(&out.join(format!("{stem}.svg")))
-        .map_err(io_error(out))?;
-    write_atomic(&out.join(format!("{stem}.md")), table(report).as_bytes())?;
-    Ok(())
+    super::returns::write_files(out, &report.figure, report, figure(report), &table(report))
 }
 
 fn figure(r: &ChangeReport) -> Figure {

@@ -163,13 +163,25 @@ pub fn summarise(
 
 /// `figureN.json`, `figureN.svg` and `figureN.md` in `out`.
 pub fn write(report: &ExperimentReport, out: &Path) -> Result<(), JobError> {
-    let n = super::file_stem(&report.figure);
+    write_files(out, &report.figure, report, figure(report), &table(report))
+}
+
+/// A figure's three files in `out`: `<stem>.json` (the report), `<stem>.svg`, `<stem>.md`
+/// (the table), for figure `key`.
+pub(super) fn write_files(
+    out: &Path,
+    key: &str,
+    report: &impl Serialize,
+    drawn: Figure,
+    table: &str,
+) -> Result<(), JobError> {
+    let n = super::file_stem(key);
     let json = serde_json::to_string_pretty(report).expect("report serialises");
     write_atomic(&out.join(format!("{n}.json")), json.as_bytes())?;
-    figure(report)
+    drawn
         .save(&out.join(format!("{n}.svg")))
         .map_err(io_error(out))?;
-    write_atomic(&out.join(format!("{n}.md")), table(report).as_bytes())?;
+    write_atomic(&out.join(format!("{n}.md")), table.as_bytes())?;
     Ok(())
 }
 

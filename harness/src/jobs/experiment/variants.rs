@@ -4,14 +4,13 @@
 //! emotion runs in `OUT/<variant>/wiring_<name>/`), each variant gets the returns figure's
 //! summary, and one table and one figure compare them all.
 
-use super::super::{io_error, JobError};
+use super::super::JobError;
 use super::figures::{task_with, TaskVariant, Wiring};
 use super::returns::{self, ExperimentReport, MethodSummary};
 use super::{label, run_jobs, Job};
 use crate::jobs::run::RunReport;
 use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
 use limbic::agent::Method;
-use limbic::persist::write_atomic;
 use limbic::task::TaskConfig;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -247,12 +246,5 @@ fn figure(r: &VariantsReport) -> Figure {
 
 /// `<key>.json`, `<key>.svg` and `<key>.md` in `out`.
 pub fn write(report: &VariantsReport, out: &Path) -> Result<(), JobError> {
-    let n = super::file_stem(&report.figure);
-    let json = serde_json::to_string_pretty(report).expect("report serialises");
-    write_atomic(&out.join(format!("{n}.json")), json.as_bytes())?;
-    figure(report)
-        .save(&out.join(format!("{n}.svg")))
-        .map_err(io_error(out))?;
-    write_atomic(&out.join(format!("{n}.md")), table(report).as_bytes())?;
-    Ok(())
+    returns::write_files(out, &report.figure, report, figure(report), &table(report))
 }
