@@ -60,7 +60,8 @@ pub struct TaskVariant {
     /// A short name: the variant's folder under the experiment's `--out`.
     pub name: String,
     pub description: String,
-    /// `--set` paths and their values (JSON), applied to the task file in order.
+    /// `--set` paths and their values (JSON). They are applied in the order of their paths
+    /// (a JSON object keeps no order here), so two entries must not set the same field.
     pub set: serde_json::Map<String, serde_json::Value>,
 }
 
