@@ -44,6 +44,10 @@ pub struct Decision {
     pub start_cost: f64,
     #[serde(skip)]
     pub cost: f64,
+    /// How far planning moved the first control from the one it started from, as a share of
+    /// the action box's width (H > 0; NaN at H = 0).
+    #[serde(skip)]
+    pub action_shift: f64,
 }
 
 impl Decision {
@@ -58,6 +62,7 @@ impl Decision {
             horizon,
             start_cost: f64::NAN,
             cost: f64::NAN,
+            action_shift: f64::NAN,
             ..Decision::default()
         };
     }

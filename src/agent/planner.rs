@@ -42,6 +42,17 @@ pub(super) fn planning_dynamics(
     }
 }
 
+/// How far the solve moved the first control from where it started, as the largest share of
+/// the action box's width over the components, in [0, 1].
+fn action_shift(start: &[f64], planned: &[f64], (lower, upper): (&[f64], &[f64])) -> f64 {
+    let mut shift: f64 = 0.0;
+    for i in 0..start.len() {
+        let width = (upper[i] - lower[i]).max(1e-12);
+        shift = shift.max(((planned[i] - start[i]).abs() / width).min(1.0));
+    }
+    shift
+}
+
 /// The value at the horizon's end, and the guide's workspace it is computed in.
 pub(super) struct HorizonValue {
     pub guide: GuideWorkspace,
@@ -93,6 +104,8 @@ pub(super) struct Planner {
     state: Vec<f64>,
     next_state: Vec<f64>,
     last_control: Vec<f64>,
+    /// The first control the solve started from (to measure how far planning moved it).
+    start_action: Vec<f64>,
 }
 
 impl Planner {
@@ -118,6 +131,7 @@ impl Planner {
             state: vec![0.0; n],
             next_state: vec![0.0; n],
             last_control: vec![0.0; m],
+            start_action: vec![0.0; m],
         }
     }
 
@@ -176,6 +190,7 @@ impl Planner {
             let model = planning_dynamics(models.ensemble, models.precision);
             let (reward, discount) = (models.reward, models.discount);
             let bounds = (models.lower, models.upper);
+            self.start_action.copy_from_slice(&self.plan[..m]);
             let (ilqr, us) = (&mut self.ilqr, &mut self.plan[..h * m]);
             let stats = self.horizon_value.with(
                 models.critic_terminal,
@@ -187,6 +202,7 @@ impl Planner {
             d.trials = stats.trials;
             d.start_cost = stats.initial_cost;
             d.cost = stats.cost;
+            d.action_shift = action_shift(&self.start_action, &us[..m], bounds);
             self.solved_plan.clear();
             self.solved_plan.extend_from_slice(us);
             d.action.copy_from_slice(&us[..m]);

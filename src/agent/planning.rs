@@ -4,6 +4,7 @@
 
 use super::planner::{Models, Planner};
 use super::{Agent, AgentError, Decision, Method};
+use crate::emotion::{EmotionReading, Probe};
 
 impl Agent {
     /// The greedy decision at state x, with the method's horizon — for `Method::Emotion`, the
@@ -59,9 +60,17 @@ impl Agent {
                 }
                 self.decide_with_horizon_admitted(x, h, d)?;
                 if let (true, Some(em)) = (probe && h > 0, self.emotion.as_mut()) {
-                    em.observe_deliberation(d.start_cost, d.cost);
+                    em.observe_deliberation(Probe {
+                        habit_cost: d.start_cost,
+                        plan_cost: d.cost,
+                        action_shift: d.action_shift,
+                    });
                 }
-                d.emotion = Some(reading);
+                let deliberation = self.emotion.as_ref().map_or(0.0, |em| em.deliberation);
+                d.emotion = Some(EmotionReading {
+                    deliberation,
+                    ..reading
+                });
                 Ok(())
             }
             None => self.decide_with_horizon_admitted(x, self.method.horizon(), d),

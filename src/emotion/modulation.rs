@@ -10,7 +10,7 @@
 //! episode below the baseline (ERS < 0, on the scale of the returns' own spread) adds tonic
 //! E_ILv through the next episode (`ers_gain`). Calm and success let e rise and the habit
 //! (H = 0) take over. Optionally (`deliberation_every`), a probe now and then compares the
-//! habit with what planning finds ([`deliberation_value`]) and a habit that planning beats
+//! habit with what planning finds ([`super::deliberation`]) and a habit that planning beats
 //! keeps E_ILv up: the errors alone cannot tell a consistently poor habit from a good one.
 //!
 //! **`paper`** (its exact wiring, for comparison):
@@ -32,6 +32,7 @@
 //! k = 5e-3 stays reachable through the configuration.
 
 use super::amygdala::{oja_episode_update, Amygdala, AmygdalaConfig, Coincidences};
+use super::deliberation::{action_value, cost_value, DeliberationMeasure, Probe};
 use super::errors::{squash, RunningLog, Variant};
 use crate::config::Check;
 use crate::error::ConfigError;
@@ -70,33 +71,36 @@ pub struct EmotionConfig {
     /// Tonic E_ILv through the next episode per unit of negative ERS (variant `limbic`).
     #[serde(default)]
     pub ers_gain: f64,
-    /// The value of deliberation (variant `limbic`; 0: off). Every `deliberation_every`
-    /// decisions the controller plans at H_max from the habit's own rollout, and what the plan
-    /// gains over that rollout in the model, ΔJ = J(habit) − J(plan) ≥ 0, tells the emotion
-    /// whether the habit is good enough here: [`deliberation_value`] squashes it against
-    /// `deliberation_scale` times the running mean of |J(habit)| (over the errors' `window`
-    /// of steps), and `deliberation_gain`
-    /// times that value is tonic E_ILv until the next probe. A habit that is consistently poor
-    /// produces usual errors and usual returns; only this compares it with what planning
-    /// would do.
+    /// The value of deliberation (variant `limbic`; 0: off; [`super::deliberation`]). Every
+    /// `deliberation_every` decisions the controller plans at H_max from the habit's own
+    /// rollout; what the plan is worth against that rollout (`deliberation_measure`: the cost
+    /// it gains relative to the running mean of |J(habit)| over the errors' `window`, or how
+    /// far it moves the action taken now), squashed against `deliberation_scale`, tells the
+    /// emotion whether the habit is good enough here, and `deliberation_gain` times that value
+    /// is tonic E_ILv until the next probe.
     #[serde(default)]
     pub deliberation_every: usize,
+    #[serde(default)]
+    pub deliberation_measure: DeliberationMeasure,
     #[serde(default = "default_deliberation_scale")]
     pub deliberation_scale: f64,
+    /// Steps over which the `cost` measure's |J(habit)|‾ averages (None: the errors' `window`).
+    /// A long memory keeps what was at stake while the habit could not balance, so that small
+    /// gains around a balanced pole count as small.
+    #[serde(default)]
+    pub deliberation_window: Option<usize>,
     #[serde(default)]
     pub deliberation_gain: f64,
+    /// The value of deliberation v also bounds the horizon from below until the next probe:
+    /// H ≥ round(`deliberation_floor` · v · H_max) (0: off). Through E_ILv alone the value
+    /// cannot bring planning fully back, because ITCv's hold on CeM is bounded by its learned
+    /// weight; the floor lets a habit that planning clearly beats be planned around at H_max.
+    #[serde(default)]
+    pub deliberation_floor: f64,
 }
 
 fn default_deliberation_scale() -> f64 {
     0.05
-}
-
-/// The value of deliberation in [0, 1): tanh(ΔJ / (scale · |J|‾)), with ΔJ = J(habit) −
-/// J(plan) (a plan never costs more than its start, but a budget-stopped one may not have
-/// gained: then 0) and |J|‾ the running mean magnitude of the habit's cost.
-pub fn deliberation_value(habit_cost: f64, plan_cost: f64, scale: f64, mean_cost: f64) -> f64 {
-    let gain = (habit_cost - plan_cost).max(0.0);
-    (gain / (scale * mean_cost).max(1e-12)).tanh()
 }
 
 fn default_window() -> usize {
@@ -127,6 +131,10 @@ impl EmotionConfig {
         c.count("deliberation_every", self.deliberation_every, 0, 1_000_000)?;
         c.in_range("deliberation_scale", self.deliberation_scale, 1e-6, 1e6)?;
         c.in_range("deliberation_gain", self.deliberation_gain, 0.0, 1e6)?;
+        if let Some(w) = self.deliberation_window {
+            c.count("deliberation_window", w, 1, 100_000_000)?;
+        }
+        c.in_range("deliberation_floor", self.deliberation_floor, 0.0, 1.0)?;
         let a = c.section("amygdala");
         a.count("cells", self.amygdala.cells, 1, 10_000)?;
         a.count("inputs", self.amygdala.inputs, 1, 1)?;
@@ -151,6 +159,8 @@ pub struct EmotionReading {
     /// transition yet this episode).
     pub spe_raw: f64,
     pub rpe_raw: f64,
+    /// The value of deliberation in force after this step's decision (0 without probes).
+    pub deliberation: f64,
 }
 
 #[derive(Debug, Clone)]
@@ -224,28 +234,36 @@ impl EmotionModulator {
                 .is_multiple_of(every)
     }
 
-    /// A probe's costs: the habit's rollout planned from (`habit_cost`, the plan's start) and
-    /// the plan found (`plan_cost`).
-    pub fn observe_deliberation(&mut self, habit_cost: f64, plan_cost: f64) {
-        if !(habit_cost.is_finite() && plan_cost.is_finite()) {
+    /// A probe's outcome: the habit's rollout planned from (its cost is the plan's start),
+    /// the plan found, and how far it moved the action taken now.
+    pub fn observe_deliberation(&mut self, probe: Probe) {
+        let Probe {
+            habit_cost,
+            plan_cost,
+            action_shift,
+        } = probe;
+        if !(habit_cost.is_finite() && plan_cost.is_finite() && action_shift.is_finite()) {
             return;
         }
         // Averaged over the errors' window (in probes), so that the scale is what is at stake
         // in the task over several episodes, not just in the states of the last few probes:
         // once the habit balances, its small gains there count as small.
         let every = self.config.deliberation_every.max(1) as f64;
-        let rate = (every / self.config.window as f64).min(1.0);
+        let window = self
+            .config
+            .deliberation_window
+            .unwrap_or(self.config.window);
+        let rate = (every / window as f64).min(1.0);
         let magnitude = match self.habit_cost_magnitude {
             None => habit_cost.abs(),
             Some(m) => (1.0 - rate) * m + rate * habit_cost.abs(),
         };
         self.habit_cost_magnitude = Some(magnitude);
-        self.deliberation = deliberation_value(
-            habit_cost,
-            plan_cost,
-            self.config.deliberation_scale,
-            magnitude,
-        );
+        let scale = self.config.deliberation_scale;
+        self.deliberation = match self.config.deliberation_measure {
+            DeliberationMeasure::Cost => cost_value(habit_cost, plan_cost, scale, magnitude),
+            DeliberationMeasure::Action => action_value(action_shift, scale),
+        };
     }
 
     /// Remember the prediction errors of the transition just observed (raw SPE and RPE).
@@ -296,6 +314,17 @@ impl EmotionModulator {
         (h_max - self.config.k * e).round().clamp(0.0, h_max) as usize
     }
 
+    /// The horizon the value of deliberation asks for at least (0 without probes).
+    pub fn deliberation_horizon(&self) -> usize {
+        if self.config.variant != Variant::Limbic {
+            return 0;
+        }
+        let h_max = self.config.h_max as f64;
+        (self.config.deliberation_floor * self.deliberation * h_max)
+            .round()
+            .clamp(0.0, h_max) as usize
+    }
+
     /// Drive the network for one control period with the pending errors; returns the reading
     /// whose horizon the controller should use.
     pub fn step(&mut self, control_dt: f64) -> EmotionReading {
@@ -314,9 +343,10 @@ impl EmotionModulator {
             spe,
             rpe,
             emotion,
-            horizon: self.horizon_for(emotion),
+            horizon: self.horizon_for(emotion).max(self.deliberation_horizon()),
             spe_raw,
             rpe_raw,
+            deliberation: self.deliberation,
         }
     }
 
