@@ -1,0 +1,90 @@
+//! A seeded learning test on a cart-pole nobody tuned for: the `held_out` variant of the
+//! cart-pole's `variants` figure (pole 0.45 m and 0.3 kg, cart 0.8 kg, cart damping 0.1), built
+//! from the figure's own definition so that the test and the experiment cannot drift apart.
+
+use limbic::agent::Method;
+use limbic::task::TaskConfig;
+use limbic_harness::jobs::experiment::figures::{figure_spec, task_with, FigureSpec};
+use limbic_harness::jobs::run::{run, Backend, RunOptions};
+use limbic_harness::plant::plant_for;
+use limbic_harness::tasks;
+use std::path::PathBuf;
+
+/// The variant, with the figure's wiring `wiring` applied to its controller (None: the default).
+fn held_out(wiring: Option<&str>) -> TaskConfig {
+    let task = tasks::load("cartpole").unwrap();
+    let FigureSpec::Variants {
+        variants, wirings, ..
+    } = figure_spec(&task, "variants").unwrap()
+    else {
+        panic!("the cart-pole's variants figure is a variants figure");
+    };
+    let v = variants.iter().find(|v| v.name == "held_out").unwrap();
+    let task = task_with(&task, &v.set, &v.name).unwrap();
+    match wiring {
+        None => task,
+        Some(name) => {
+            let w = wirings.iter().find(|w| w.name == name).unwrap();
+            task_with(&task, &w.set, name).unwrap()
+        }
+    }
+}
+
+/// First solved episode (1-based) of `method` on the variant, seed `seed`, in process.
+fn first_solved(
+    task: TaskConfig,
+    method: Method,
+    seed: u64,
+    episodes: usize,
+    name: &str,
+) -> Option<usize> {
+    let mut plant = plant_for(task).unwrap();
+    let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let options = RunOptions {
+        method,
+        episodes,
+        seed,
+        quiet: false,
+        stop_when_solved: true,
+        plant_change: None,
+        backend: Backend::InProcess,
+    };
+    let report = run(plant.as_mut(), &options, &out).unwrap();
+    let first = report.first_solved_episode.map(|e| e + 1);
+    println!("{name}: first solved episode {first:?}");
+    first
+}
+
+/// Six-step MB on the variant. Measured with seed 0 (`limbic experiment --figure variants`,
+/// 30 episodes): first solved at episode 5; the test allows twice that.
+#[test]
+fn mb_with_horizon_6_solves_the_held_out_variant_by_episode_10() {
+    let first = first_solved(
+        held_out(None),
+        Method::Mb { horizon: 6 },
+        0,
+        10,
+        "variant-mb6",
+    );
+    assert!(first.is_some_and(|e| e <= 10), "{first:?}");
+}
+
+/// limbic's emotion (the default configuration) on the variant: it gets there, late. Measured
+/// with seed 0: first solved at episode 17 (seed 1: 26; MB H = 6: 5 and 9), the failure issue 23
+/// is about. Twice 17 is past the experiment's 30 episodes; the test allows 25.
+#[test]
+fn the_default_emotion_solves_the_held_out_variant_by_episode_25() {
+    let first = first_solved(held_out(None), Method::Emotion, 0, 25, "variant-emotion");
+    assert!(first.is_some_and(|e| e <= 25), "{first:?}");
+}
+
+/// The figure's `deliberation` wiring (a probe every 10 decisions, gain 10) on the variant.
+/// Measured with seed 0: first solved at episode 8 (seeds 1 and 2: 8 and 10); the test allows
+/// twice that.
+#[test]
+fn the_value_of_deliberation_solves_the_held_out_variant_by_episode_16() {
+    let task = held_out(Some("deliberation"));
+    assert!(task.controller.emotion.deliberation_every > 0);
+    let first = first_solved(task, Method::Emotion, 0, 16, "variant-deliberation");
+    assert!(first.is_some_and(|e| e <= 16), "{first:?}");
+}
