@@ -98,6 +98,24 @@ fn the_measure_and_the_floor_set_the_horizon() {
 }
 
 #[test]
+fn smoothing_blends_each_probe_into_the_value_in_force() {
+    let mut t = task(10);
+    t.controller.emotion.deliberation_measure = DeliberationMeasure::Action;
+    t.controller.emotion.deliberation_smoothing = 0.25;
+    let mut em = Agent::new(&t, Method::Emotion, 3).unwrap().emotion.unwrap();
+    let shift = |action_shift| Probe {
+        habit_cost: -10.0,
+        plan_cost: -10.0,
+        action_shift,
+    };
+    em.observe_deliberation(shift(0.05)); // v_probe = tanh(1)
+    let first = 0.25 * 1f64.tanh();
+    assert!((em.deliberation - first).abs() < 1e-15);
+    em.observe_deliberation(shift(0.0)); // a probe that found nothing only pulls it down
+    assert!((em.deliberation - 0.75 * first).abs() < 1e-15);
+}
+
+#[test]
 fn the_cost_measures_memory_is_its_own_window() {
     let mut t = task(10);
     t.controller.emotion.deliberation_window = Some(20); // rate 10 / 20 = 0.5

@@ -97,10 +97,19 @@ pub struct EmotionConfig {
     /// weight; the floor lets a habit that planning clearly beats be planned around at H_max.
     #[serde(default)]
     pub deliberation_floor: f64,
+    /// The share ρ of each probe in the value in force, v ← (1 − ρ) v + ρ v_probe (1: the last
+    /// probe alone). Whether the habit is good enough is a property of the regime more than of
+    /// one state, and a single probe whose two solver iterations found nothing would otherwise
+    /// drop planning until the next one.
+    #[serde(default = "default_deliberation_smoothing")]
+    pub deliberation_smoothing: f64,
 }
 
 fn default_deliberation_scale() -> f64 {
     0.05
+}
+fn default_deliberation_smoothing() -> f64 {
+    1.0
 }
 
 fn default_window() -> usize {
@@ -135,6 +144,12 @@ impl EmotionConfig {
             c.count("deliberation_window", w, 1, 100_000_000)?;
         }
         c.in_range("deliberation_floor", self.deliberation_floor, 0.0, 1.0)?;
+        c.in_range(
+            "deliberation_smoothing",
+            self.deliberation_smoothing,
+            1e-6,
+            1.0,
+        )?;
         let a = c.section("amygdala");
         a.count("cells", self.amygdala.cells, 1, 10_000)?;
         a.count("inputs", self.amygdala.inputs, 1, 1)?;
@@ -260,9 +275,15 @@ impl EmotionModulator {
         };
         self.habit_cost_magnitude = Some(magnitude);
         let scale = self.config.deliberation_scale;
-        self.deliberation = match self.config.deliberation_measure {
+        let probed = match self.config.deliberation_measure {
             DeliberationMeasure::Cost => cost_value(habit_cost, plan_cost, scale, magnitude),
             DeliberationMeasure::Action => action_value(action_shift, scale),
+        };
+        let rho = self.config.deliberation_smoothing;
+        self.deliberation = if rho >= 1.0 {
+            probed
+        } else {
+            (1.0 - rho) * self.deliberation + rho * probed
         };
     }
 
