@@ -80,6 +80,7 @@ pub struct EmotionConfig {
     /// is tonic E_ILv until the next probe.
     #[serde(default)]
     pub deliberation_every: usize,
+    /// What a probe's value measures ([`DeliberationMeasure`]: `cost` or `action`).
     #[serde(default)]
     pub deliberation_measure: DeliberationMeasure,
     #[serde(default = "default_deliberation_scale")]
@@ -260,9 +261,9 @@ impl EmotionModulator {
         if !(habit_cost.is_finite() && plan_cost.is_finite() && action_shift.is_finite()) {
             return;
         }
-        // Averaged over the errors' window (in probes), so that the scale is what is at stake
-        // in the task over several episodes, not just in the states of the last few probes:
-        // once the habit balances, its small gains there count as small.
+        // Averaged over the errors' window (or `deliberation_window`; in probes), so that the
+        // scale is what is at stake in the task over several episodes, not just in the states
+        // of the last few probes: once the habit balances, its small gains there count as small.
         let every = self.config.deliberation_every.max(1) as f64;
         let window = self
             .config
