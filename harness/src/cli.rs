@@ -158,6 +158,11 @@ pub enum Command {
         plan: bool,
         #[arg(long, requires = "plan")]
         json: bool,
+        /// Of a variants figure, only this variant (repeatable); its table and figure then cover
+        /// the variants named. The runs' folders are the whole figure's, so a later full run
+        /// with the same --out reuses them.
+        #[arg(long = "variant", value_name = "NAME")]
+        variants: Vec<String>,
     },
     /// Time the ensemble's hot paths on one core against a large matrix product.
     Bench {
@@ -356,6 +361,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             out,
             plan,
             json,
+            variants,
         } => {
             let loaded = tasks::load_with(&task, &set)?;
             crate::jobs::experiment::command::run(
@@ -371,6 +377,7 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
                     out,
                     plan,
                     json,
+                    variants,
                 },
             )
         }

@@ -87,3 +87,26 @@ fn the_median_first_solve_counts_an_unsolved_seed_as_later_than_any() {
     );
     assert_eq!(median_first_solved(&summary(vec![])), None);
 }
+
+#[test]
+fn a_variants_figure_can_be_reduced_to_the_variants_named() {
+    use limbic_harness::jobs::experiment::command::only_variants;
+    let task = tasks::load("cartpole").unwrap();
+    let names = vec!["rk4_friction".to_string(), "held_out".to_string()];
+    let reduced = only_variants(&task, "variants", &names).unwrap();
+    let FigureSpec::Variants { variants, .. } = figure_spec(&reduced, "variants").unwrap() else {
+        panic!("still a variants figure");
+    };
+    // The file's order, not the command line's.
+    let kept: Vec<_> = variants.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(kept, ["held_out", "rk4_friction"]);
+    // The rest of the task is untouched.
+    assert_eq!(reduced.controller, task.controller);
+    assert_eq!(reduced.plant, task.plant);
+    let err = only_variants(&task, "variants", &["no_such".to_string()]).unwrap_err();
+    assert!(err.to_string().contains("held_out"), "{err}");
+    assert!(
+        only_variants(&task, "8", &names).is_err(),
+        "figure 8 has no variants"
+    );
+}

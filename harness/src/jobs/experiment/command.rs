@@ -22,6 +22,40 @@ pub struct ExperimentArgs {
     pub plan: bool,
     /// The plan as JSON.
     pub json: bool,
+    /// Of a variants figure, only these variants (empty: all).
+    pub variants: Vec<String>,
+}
+
+/// `task` with its variants figure `key` reduced to the variants named (in the file's order).
+pub fn only_variants(
+    task: &TaskConfig,
+    key: &str,
+    names: &[String],
+) -> Result<TaskConfig, JobError> {
+    let usage = |m: String| JobError::Usage(m);
+    let mut task = task.clone();
+    let list = task
+        .experiments
+        .get_mut("figures")
+        .and_then(|f| f.get_mut(key))
+        .filter(|f| f.get("kind").and_then(|k| k.as_str()) == Some("variants"))
+        .and_then(|f| f.get_mut("variants"))
+        .and_then(|v| v.as_array_mut())
+        .ok_or_else(|| {
+            usage(format!(
+                "--variant needs a variants figure; {key} is not one"
+            ))
+        })?;
+    let name_of = |v: &serde_json::Value| v.get("name").and_then(|n| n.as_str()).map(String::from);
+    let known: Vec<String> = list.iter().filter_map(name_of).collect();
+    if let Some(unknown) = names.iter().find(|n| !known.contains(n)) {
+        return Err(usage(format!(
+            "figure {key} has no variant {unknown:?} (it has: {})",
+            known.join(", ")
+        )));
+    }
+    list.retain(|v| name_of(v).is_some_and(|n| names.contains(&n)));
+    Ok(task)
 }
 
 /// Run (or plan) the experiment and print its table.
@@ -49,6 +83,13 @@ pub fn run(task: &TaskConfig, a: &ExperimentArgs) -> Result<(), JobError> {
             "--seeds and --episodes must be positive".into(),
         ));
     }
+    let filtered;
+    let task = if a.variants.is_empty() {
+        task
+    } else {
+        filtered = only_variants(task, &number, &a.variants)?;
+        &filtered
+    };
     if a.plan {
         let runs = super::plan(task, &number, a.seeds, a.episodes, &a.out)?;
         let runs: Vec<_> = runs
