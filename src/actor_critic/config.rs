@@ -22,6 +22,14 @@ pub struct ActorCriticConfig {
     /// σ of the guiding policy πθ = N(μθ(x), σ² I) in action units.
     pub guide_std: f64,
     pub gac: GacConfig,
+    /// β of the critic-filtered imitation of the executed action that limbic adds to eq (9)
+    /// ([`super::imitation`]): 0, the default, is the paper's actor.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub imitation: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl ActorCriticConfig {
@@ -47,6 +55,7 @@ impl ActorCriticConfig {
             10_000_000,
         )?;
         c.positive("guide_std", self.guide_std)?;
+        c.in_range("imitation", self.imitation, 0.0, 1e6)?;
         let g = c.section("gac");
         g.in_range("kl_bound", self.gac.kl_bound, 1e-12, 10.0)?;
         g.in_range("entropy_bound", self.gac.entropy_bound, -100.0, 100.0)?;

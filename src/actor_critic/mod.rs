@@ -11,6 +11,7 @@
 //! `train` call); the actor's output is squashed into the action box, u = c + h ⊙ tanh(y).
 
 pub(crate) mod config;
+pub mod imitation;
 mod inference;
 mod networks;
 

@@ -38,6 +38,9 @@ struct Scratch {
     out: Vec<f64>,
     grad: Vec<f64>,
     hess: Vec<f64>,
+    /// Executed actions in normalised units and their Q, for the imitation term.
+    taken: Vec<f64>,
+    q_taken: Vec<f64>,
 }
 
 #[derive(Debug, Clone, Copy, Default, Serialize)]
@@ -449,6 +452,11 @@ fn train_loop(
     s.q.resize(b, 0.0);
     s.out.resize(b * m, 0.0);
     s.jac.resize(b * k, 0.0);
+    let imitation = p.config.imitation;
+    if imitation > 0.0 {
+        s.taken.resize(b * m, 0.0);
+        s.q_taken.resize(b, 0.0);
+    }
     for _ in 0..p.config.updates_per_episode {
         let s = &mut *p.scratch;
         for i in 0..b {
@@ -488,7 +496,16 @@ fn train_loop(
         for i in 0..b {
             s.xn[i * n..(i + 1) * n].copy_from_slice(&s.xu[i * k..i * k + n]);
         }
+        if imitation > 0.0 {
+            // Q(x, a) of the executed actions by the critic just updated, the one that also
+            // rates μθ(x) below ([`super::imitation`]).
+            critic.forward(&s.xu, b, &mut s.q_taken);
+            for i in 0..b {
+                s.taken[i * m..(i + 1) * m].copy_from_slice(&s.xu[i * k + n..(i + 1) * k]);
+            }
+        }
         let (critic, xu, xnu, jac, q) = (&mut *critic, &s.xu, &mut s.xnu, &mut s.jac, &mut s.q);
+        let (taken, q_taken) = (&s.taken, &s.q_taken);
         stats.actor_q -= actor.train_step(&s.xn, b, &mut |out, d| {
             for i in 0..b {
                 xnu[i * k..i * k + n].copy_from_slice(&xu[i * k..i * k + n]);
@@ -504,6 +521,9 @@ fn train_loop(
                     let t = out[i * m + j].tanh();
                     d[i * m + j] = -jac[i * k + n + j] * (1.0 - t * t) / b as f64;
                 }
+            }
+            if imitation > 0.0 {
+                super::imitation::add_gradient(imitation, out, taken, q, q_taken, d);
             }
             -objective
         });
