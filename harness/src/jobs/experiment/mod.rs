@@ -13,6 +13,7 @@ pub mod command;
 pub mod fear;
 pub mod figures;
 pub mod returns;
+pub mod statistics;
 pub mod traces;
 pub mod trajectories;
 pub mod variants;

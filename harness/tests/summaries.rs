@@ -1,0 +1,102 @@
+//! The summaries behind every experiment table (`returns::summarise`, `change::summarise`) on
+//! two hand-made runs whose every headline number is worked out by hand below.
+
+use limbic::agent::Method;
+use limbic::task::TaskConfig;
+use limbic_harness::jobs::experiment::{change, returns};
+use limbic_harness::jobs::run::RunReport;
+use serde_json::json;
+
+/// 12 episodes. Seed A: return −100 + 5e (e = 0..11), H = 2 after the warm-up, decisions
+/// 100 µs (p99 500), first solved at index 3 and solved again at 8. Seed B: return −200 + 10e,
+/// H = 4, 300 µs (p99 800), never solved. Both warm-up episodes carry decision times that
+/// must be ignored.
+fn runs() -> Vec<RunReport> {
+    let run = |slope: f64, start: f64, h: f64, us: f64, p99: f64, solved: &[usize]| {
+        let episodes: Vec<_> = (0..12)
+            .map(|e| {
+                json!({
+                    "index": e, "return": start + slope * e as f64, "solved": solved.contains(&e),
+                    "longest_upright": 0, "mean_horizon": if e == 0 { 0.0 } else { h },
+                    "decision_us_median": if e == 0 { 9_999.0 } else { us },
+                    "decision_us_p99": if e == 0 { 1e6 } else { p99 },
+                    "mean_ilqr_iterations": 0.0, "learning_seconds": 0.0, "critic_loss": 0.0
+                })
+            })
+            .collect();
+        serde_json::from_value(json!({
+            "task": "cartpole", "method": "mb", "horizon": 6, "seed": 0, "configuration": {},
+            "first_solved_episode": solved.first(), "episodes": episodes, "seconds": 1.0
+        }))
+        .unwrap()
+    };
+    vec![
+        run(5.0, -100.0, 2.0, 100.0, 500.0, &[3, 8]),
+        run(10.0, -200.0, 4.0, 300.0, 800.0, &[]),
+    ]
+}
+
+fn close(a: f64, b: f64) {
+    assert!((a - b).abs() < 1e-12, "{a} against {b}");
+}
+
+#[test]
+fn the_returns_summary_matches_the_hand_computation() {
+    let task = TaskConfig::from_json(
+        include_str!("../../models/cartpole.json"),
+        "models/cartpole.json",
+    )
+    .unwrap();
+    let method = Method::Mb { horizon: 6 };
+    let r = returns::summarise(&task, "8", "caption", &[method], &[runs()], 12);
+    let m = &r.methods[0];
+    assert_eq!(m.first_solved, vec![Some(4), None], "1-based");
+    // Last 5 episodes (e = 7..11): A −100 + 5·9 = −55, B −200 + 10·9 = −110; the ± is the
+    // population deviation over seeds (divides by n).
+    close(m.final_return_mean, -82.5);
+    close(m.final_return_std, 27.5);
+    // Episodes 11–12: A (−50 − 45)/2 = −47.5, B (−100 − 90)/2 = −95.
+    close(m.return_from_11_mean, -71.25);
+    close(m.return_from_11_std, 23.75);
+    close(m.mean_horizon, 3.0);
+    // 22 per-episode medians (11 of 100 µs, 11 of 300 µs): the upper median.
+    close(m.decision_us_median, 300.0);
+    close(m.decision_us_p99, 800.0);
+    for e in 0..12 {
+        let e_f = e as f64;
+        close(m.return_mean[e], (-300.0 + 15.0 * e_f) / 2.0);
+        close(m.return_std[e], (100.0 - 5.0 * e_f) / 2.0);
+    }
+    assert!(m.final_distance.is_none(), "no reaching criterion");
+    let table = returns::table(&r);
+    assert!(
+        table.contains("| MB (H = 6) | 4, — | -71.2 ± 23.8 | -82.5 ± 27.5 |"),
+        "{table}"
+    );
+}
+
+#[test]
+fn the_change_summary_matches_the_hand_computation() {
+    let method = Method::Mb { horizon: 6 };
+    let r = change::summarise(
+        "cartpole",
+        "change",
+        "caption",
+        &[method],
+        &[runs()],
+        12,
+        7,
+        &serde_json::Map::new(),
+    );
+    let m = &r.methods[0];
+    // The change takes effect at index 6: A is solved again at index 8, the third episode.
+    assert_eq!(m.resolve_after, vec![Some(3), None]);
+    // Before: indices 1..=5; after: 6..=10.
+    close(m.horizon_before, 3.0);
+    close(m.horizon_after, 3.0);
+    close(m.return_before, (-85.0 - 170.0) / 2.0);
+    close(m.return_after, (-60.0 - 120.0) / 2.0);
+    close(m.decision_us_median, 300.0);
+    close(m.horizon_mean[0], 0.0);
+    close(m.horizon_mean[5], 3.0);
+}
