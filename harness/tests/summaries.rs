@@ -47,8 +47,16 @@ fn the_returns_summary_matches_the_hand_computation() {
         "models/cartpole.json",
     )
     .unwrap();
-    let method = Method::Mb { horizon: 6 };
-    let r = returns::summarise(&task, "8", "caption", &[method], &[runs()], 12);
+    // The same runs 10 better per episode, as a second row against MB H = 6 (the reference).
+    let better: Vec<RunReport> = runs()
+        .into_iter()
+        .map(|mut r| {
+            r.episodes.iter_mut().for_each(|e| e.total_reward += 10.0);
+            r
+        })
+        .collect();
+    let methods = [Method::Mb { horizon: 6 }, Method::Emotion];
+    let r = returns::summarise(&task, "8", "caption", &methods, &[runs(), better], 12);
     let m = &r.methods[0];
     assert_eq!(m.first_solved, vec![Some(4), None], "1-based");
     // Last 5 episodes (e = 7..11): A −100 + 5·9 = −55, B −200 + 10·9 = −110; the ± is the
@@ -68,9 +76,36 @@ fn the_returns_summary_matches_the_hand_computation() {
         close(m.return_std[e], (100.0 - 5.0 * e_f) / 2.0);
     }
     assert!(m.final_distance.is_none(), "no reaching criterion");
+    assert_eq!(m.return_from_11_per_seed, vec![-47.5, -95.0]);
+    // Sample deviation of (−47.5, −95): 47.5/√2.
+    close(m.return_from_11_spread.sample_std, 47.5 / 2f64.sqrt());
+    assert_eq!(r.reference.as_deref(), Some("MB (H = 6)"));
+    assert!(m.versus_reference.is_none(), "the reference row");
+    // The second row: 10 better on both seeds. Welch: t = 10 / √(2 s²/2) with s² = 47.5²/2,
+    // df = 2, whose two-sided p is 1 − t/√(2 + t²). Mann–Whitney: pooled ranks −95 (1),
+    // −85 (2), −47.5 (3), −37.5 (4); U = 2 + 4 − 3 = 3, and 4 of the 6 splits lie at least 1
+    // from the centre 2.
+    let c = r.methods[1].versus_reference.as_ref().unwrap();
+    close(c.difference, 10.0);
+    let w = c.welch.unwrap();
+    let t = 10.0 / (47.5f64 * 47.5 / 2.0).sqrt();
+    close(w.statistic, t);
+    assert!((w.df - 2.0).abs() < 1e-9, "df {}", w.df);
+    assert!((w.p_value - (1.0 - t / (2.0 + t * t).sqrt())).abs() < 1e-9);
+    let u = c.mann_whitney.unwrap();
+    assert_eq!((u.statistic, u.n), (3.0, (2, 2)));
+    close(u.p_value, 4.0 / 6.0);
     let table = returns::table(&r);
     assert!(
-        table.contains("| MB (H = 6) | 4, — | -71.2 ± 23.8 | -82.5 ± 27.5 |"),
+        table.contains("| MB (H = 6) | 4, — | -71.2 ± 23.8 | ["),
+        "{table}"
+    );
+    assert!(
+        table.contains("; 33.6 | reference | -82.5 ± 27.5 |"),
+        "{table}"
+    );
+    assert!(
+        table.contains("| +10.0: p = 0.794 (Welch), 0.667 (U), n = 2/2 |"),
         "{table}"
     );
 }
@@ -87,6 +122,7 @@ fn the_change_summary_matches_the_hand_computation() {
         12,
         7,
         &serde_json::Map::new(),
+        6,
     );
     let m = &r.methods[0];
     // The change takes effect at index 6: A is solved again at index 8, the third episode.
@@ -99,4 +135,7 @@ fn the_change_summary_matches_the_hand_computation() {
     close(m.decision_us_median, 300.0);
     close(m.horizon_mean[0], 0.0);
     close(m.horizon_mean[5], 3.0);
+    assert_eq!(m.return_after_per_seed, vec![-60.0, -120.0]);
+    assert_eq!(r.reference.as_deref(), Some("MB (H = 6)"));
+    assert!(m.versus_reference.is_none(), "the reference row");
 }

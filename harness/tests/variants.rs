@@ -2,6 +2,7 @@
 //! makes a valid task whose plant runs (the RK4 engine included), the paper's wiring is a row
 //! of its own, and the median first solve counts an unsolved seed as later than any episode.
 
+use limbic_harness::jobs::experiment::comparison::SeedSpread;
 use limbic_harness::jobs::experiment::figures::{figure_spec, task_with, FigureSpec};
 use limbic_harness::jobs::experiment::returns::MethodSummary;
 use limbic_harness::jobs::experiment::variants::median_first_solved;
@@ -61,6 +62,14 @@ fn summary(first_solved: Vec<Option<usize>>) -> MethodSummary {
         final_return_std: 0.0,
         return_from_11_mean: 0.0,
         return_from_11_std: 0.0,
+        return_from_11_per_seed: Vec::new(),
+        final_return_per_seed: Vec::new(),
+        return_from_11_spread: SeedSpread {
+            mean: 0.0,
+            sample_std: 0.0,
+            interval_95: (0.0, 0.0),
+        },
+        versus_reference: None,
         mean_horizon: 0.0,
         decision_us_median: 0.0,
         decision_us_p99: 0.0,

@@ -8,6 +8,7 @@
 //! episodes before and after it, the mean return of the 5 after, and the decision time.
 
 use super::super::JobError;
+use super::comparison::{cell, compare, reference_index, spread, Comparison, SeedSpread};
 use super::label;
 use crate::jobs::run::RunReport;
 use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
@@ -27,6 +28,13 @@ pub struct ChangeSummary {
     /// Mean over seeds of the mean return of the 5 episodes before and after the change.
     pub return_before: f64,
     pub return_after: f64,
+    /// Per seed: the mean return of the 5 episodes after the change; its sample deviation and
+    /// 95% bootstrap interval over seeds, and the test against the reference row's (None for
+    /// the reference itself or when the figure has none).
+    pub return_after_per_seed: Vec<f64>,
+    pub return_after_spread: SeedSpread,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub versus_reference: Option<Comparison>,
     /// Median of the per-episode decision medians after the warm-up (µs).
     pub decision_us_median: f64,
     pub return_mean: Vec<f64>,
@@ -44,6 +52,8 @@ pub struct ChangeReport {
     /// The first episode (1-based) with the changed plant, and what changed.
     pub change_episode: usize,
     pub change: serde_json::Map<String, serde_json::Value>,
+    /// The row the others are tested against (MB with the task's `mb_horizon`), if present.
+    pub reference: Option<String>,
     pub methods: Vec<ChangeSummary>,
 }
 
@@ -76,9 +86,10 @@ pub fn summarise(
     episodes: usize,
     change_episode: usize,
     change: &serde_json::Map<String, serde_json::Value>,
+    mb_horizon: usize,
 ) -> ChangeReport {
     let at = change_episode - 1; // 0-based index of the first changed episode
-    let summaries = methods
+    let mut summaries: Vec<ChangeSummary> = methods
         .iter()
         .zip(runs)
         .map(|(m, runs)| {
@@ -108,6 +119,10 @@ pub fn summarise(
             };
             let before = at.saturating_sub(5)..at;
             let after = at..at + 5;
+            let after_per_seed: Vec<f64> = runs
+                .iter()
+                .map(|r| window_mean(r, after.clone(), |e| e.total_reward))
+                .collect();
             let mut medians: Vec<f64> = runs
                 .iter()
                 .flat_map(|r| r.episodes.iter().skip(1).map(|e| e.decision_us_median))
@@ -129,6 +144,9 @@ pub fn summarise(
                 horizon_after: mean_over_seeds(after.clone(), true),
                 return_before: mean_over_seeds(before, false),
                 return_after: mean_over_seeds(after, false),
+                return_after_spread: spread(&after_per_seed),
+                return_after_per_seed: after_per_seed,
+                versus_reference: None,
                 decision_us_median: medians.get(medians.len() / 2).copied().unwrap_or(f64::NAN),
                 return_mean: returns.iter().map(|p| p.0).collect(),
                 return_std: returns.iter().map(|p| p.1).collect(),
@@ -136,7 +154,20 @@ pub fn summarise(
             }
         })
         .collect();
+    let reference = reference_index(methods, mb_horizon);
+    if let Some(k) = reference {
+        let (label, values) = (
+            summaries[k].method.clone(),
+            summaries[k].return_after_per_seed.clone(),
+        );
+        for (i, m) in summaries.iter_mut().enumerate() {
+            if i != k {
+                m.versus_reference = Some(compare(&m.return_after_per_seed, &values, &label));
+            }
+        }
+    }
     ChangeReport {
+        reference: reference.map(|k| summaries[k].method.clone()),
         figure: key.to_string(),
         caption: caption.to_string(),
         task: task.to_string(),
@@ -210,7 +241,7 @@ fn figure(r: &ChangeReport) -> Figure {
 /// The Markdown table of the summary.
 pub fn table(r: &ChangeReport) -> String {
     let mut s = format!(
-        "Plant change at episode {} of {}: {}.\n\n| method | episodes to solve again, per seed | mean H, 5 episodes before → after | mean return, 5 before → after | decision median |\n|---|---|---|---|---:|\n",
+        "Plant change at episode {} of {}: {}.\n\n| method | episodes to solve again, per seed | mean H, 5 episodes before → after | mean return, 5 before → after | after: its 95% interval; sample std | after, against the reference | decision median |\n|---|---|---|---|---|---|---:|\n",
         r.change_episode,
         r.episodes,
         serde_json::Value::Object(r.change.clone())
@@ -221,14 +252,23 @@ pub fn table(r: &ChangeReport) -> String {
             .iter()
             .map(|e| e.map_or("—".into(), |e| e.to_string()))
             .collect();
+        let sp = &m.return_after_spread;
         s += &format!(
-            "| {} | {} | {:.2} → {:.2} | {:.1} → {:.1} | {:.3} ms |\n",
+            "| {} | {} | {:.2} → {:.2} | {:.1} → {:.1} | [{:.1}, {:.1}]; {:.1} | {} | {:.3} ms |\n",
             m.method,
             again.join(", "),
             m.horizon_before,
             m.horizon_after,
             m.return_before,
             m.return_after,
+            sp.interval_95.0,
+            sp.interval_95.1,
+            sp.sample_std,
+            if r.reference.is_some() {
+                cell(m.versus_reference.as_ref())
+            } else {
+                "—".into()
+            },
             m.decision_us_median * 1e-3
         );
     }

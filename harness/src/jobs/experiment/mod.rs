@@ -10,6 +10,7 @@
 
 pub mod change;
 pub mod command;
+pub mod comparison;
 pub mod fear;
 pub mod figures;
 pub mod returns;
@@ -421,6 +422,7 @@ pub fn run_figure(
                 episodes,
                 at_episode,
                 &plant,
+                task.controller.mb_horizon,
             );
             change::write(&report, out)?;
             Ok(FigureOutcome::Change(report))

@@ -3,6 +3,7 @@
 //! final distance) and decision time.
 
 use super::super::{io_error, JobError};
+use super::comparison::{cell, compare, reference_index, spread, Comparison, SeedSpread};
 use super::label;
 use crate::jobs::run::RunReport;
 use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
@@ -25,6 +26,16 @@ pub struct MethodSummary {
     /// run after the first learning; all episodes in runs of 10 or fewer).
     pub return_from_11_mean: f64,
     pub return_from_11_std: f64,
+    /// Per seed: the mean return of episodes 11 to the last, and of the last 5 episodes.
+    pub return_from_11_per_seed: Vec<f64>,
+    pub final_return_per_seed: Vec<f64>,
+    /// The mean return of episodes 11 to the last over seeds: sample deviation and 95%
+    /// bootstrap interval.
+    pub return_from_11_spread: SeedSpread,
+    /// That return against the reference row's (None for the reference itself, or when the
+    /// figure has none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub versus_reference: Option<Comparison>,
     /// Mean over seeds of the mean planning horizon of the episodes after the warm-up.
     pub mean_horizon: f64,
     /// Median over all decisions' per-episode medians, and the largest per-episode p99 (µs).
@@ -47,6 +58,8 @@ pub struct ExperimentReport {
     pub task: String,
     pub seeds: usize,
     pub episodes: usize,
+    /// The row the others are tested against (MB with the task's `mb_horizon`), if present.
+    pub reference: Option<String>,
     pub methods: Vec<MethodSummary>,
 }
 
@@ -142,6 +155,10 @@ pub fn summarise(
             final_return_std: fs,
             return_from_11_mean: m11,
             return_from_11_std: s11,
+            return_from_11_spread: spread(&from_11),
+            return_from_11_per_seed: from_11,
+            final_return_per_seed: finals,
+            versus_reference: None,
             mean_horizon: mean_std(&horizons).0,
             decision_us_median: medians.get(medians.len() / 2).copied().unwrap_or(f64::NAN),
             decision_us_p99: p99,
@@ -151,12 +168,25 @@ pub fn summarise(
             distance_mean,
         });
     }
+    let reference = reference_index(methods, task.controller.mb_horizon);
+    if let Some(k) = reference {
+        let (label, values) = (
+            summaries[k].method.clone(),
+            summaries[k].return_from_11_per_seed.clone(),
+        );
+        for (i, m) in summaries.iter_mut().enumerate() {
+            if i != k {
+                m.versus_reference = Some(compare(&m.return_from_11_per_seed, &values, &label));
+            }
+        }
+    }
     ExperimentReport {
         figure: number.to_string(),
         caption: caption.to_string(),
         task: task.name.clone(),
         seeds: runs.first().map_or(0, |r| r.len()),
         episodes,
+        reference: reference.map(|k| summaries[k].method.clone()),
         methods: summaries,
     }
 }
@@ -243,12 +273,12 @@ fn figure(r: &ExperimentReport) -> Figure {
 pub fn table(r: &ExperimentReport) -> String {
     let reaching = r.methods.iter().any(|m| m.final_distance.is_some());
     let mut s = String::from(
-        "| method | first solved episode per seed | mean return, episodes 11–end | final return (last 5 episodes, mean ± std) |",
+        "| method | first solved episode per seed | mean return, episodes 11–end (mean ± population std) | its 95% interval; sample std | against the reference | final return (last 5 episodes, mean ± std) |",
     );
     if reaching {
         s += " final distance (last 5 episodes) |";
     }
-    s += " mean H | decision median | decision p99 (worst episode) |\n|---|---|---|---|";
+    s += " mean H | decision median | decision p99 (worst episode) |\n|---|---|---|---|---|---|";
     if reaching {
         s += "---|";
     }
@@ -259,12 +289,21 @@ pub fn table(r: &ExperimentReport) -> String {
             .iter()
             .map(|e| e.map_or("—".into(), |e| e.to_string()))
             .collect();
+        let sp = &m.return_from_11_spread;
         s += &format!(
-            "| {} | {} | {:.1} ± {:.1} | {:.1} ± {:.1} |",
+            "| {} | {} | {:.1} ± {:.1} | [{:.1}, {:.1}]; {:.1} | {} | {:.1} ± {:.1} |",
             m.method,
             solved.join(", "),
             m.return_from_11_mean,
             m.return_from_11_std,
+            sp.interval_95.0,
+            sp.interval_95.1,
+            sp.sample_std,
+            if r.reference.is_some() {
+                cell(m.versus_reference.as_ref())
+            } else {
+                "—".into()
+            },
             m.final_return_mean,
             m.final_return_std
         );

@@ -5,6 +5,7 @@
 //! summary, and one table and one figure compare them all.
 
 use super::super::JobError;
+use super::comparison::cell;
 use super::figures::{task_with, TaskVariant, Wiring};
 use super::returns::{self, ExperimentReport, MethodSummary};
 use super::{label, run_jobs, Job};
@@ -195,7 +196,7 @@ pub fn median_first_solved(m: &MethodSummary) -> Option<f64> {
 /// The Markdown table: a row per variant and method.
 pub fn table(r: &VariantsReport) -> String {
     let mut s = format!(
-        "| variant | method | first solved per seed | median first solved | mean return, episodes 11–{} | last 5 episodes | mean H | decision median |\n|---|---|---|---:|---:|---:|---:|---:|\n",
+        "| variant | method | first solved per seed | median first solved | mean return, episodes 11–{} | its 95% interval; sample std | against the reference | last 5 episodes | mean H | decision median |\n|---|---|---|---:|---:|---|---|---:|---:|---:|\n",
         r.episodes
     );
     for v in &r.variants {
@@ -205,14 +206,24 @@ pub fn table(r: &VariantsReport) -> String {
                 .iter()
                 .map(|e| e.map_or("—".into(), |e| e.to_string()))
                 .collect();
+            let sp = &m.return_from_11_spread;
+            let versus = if v.summary.reference.is_some() {
+                cell(m.versus_reference.as_ref())
+            } else {
+                "—".into()
+            };
             s += &format!(
-                "| {} | {} | {} | {} | {:.1} ± {:.1} | {:.1} ± {:.1} | {:.2} | {:.3} ms |\n",
+                "| {} | {} | {} | {} | {:.1} ± {:.1} | [{:.1}, {:.1}]; {:.1} | {} | {:.1} ± {:.1} | {:.2} | {:.3} ms |\n",
                 v.name,
                 m.method,
                 solved.join(", "),
                 median_first_solved(m).map_or("—".into(), |e| format!("{e:.1}")),
                 m.return_from_11_mean,
                 m.return_from_11_std,
+                sp.interval_95.0,
+                sp.interval_95.1,
+                sp.sample_std,
+                versus,
                 m.final_return_mean,
                 m.final_return_std,
                 m.mean_horizon,

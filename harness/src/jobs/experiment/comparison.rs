@@ -1,0 +1,73 @@
+//! Each row of a returns table against the reference row (MB with the task's `mb_horizon`:
+//! H = 6 on the cart-pole, 4 on the Jaco arm), over seeds: the spread of a per-seed quantity
+//! and two-sided tests of the difference ([`super::statistics`]).
+
+use super::statistics::{
+    bootstrap_mean_interval, mann_whitney_u, mean_and_sample_std, welch_t, TestOutcome,
+    BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED,
+};
+use limbic::agent::Method;
+use serde::Serialize;
+
+/// A per-seed quantity's mean, sample standard deviation and 95% bootstrap interval of the
+/// mean.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct SeedSpread {
+    pub mean: f64,
+    pub sample_std: f64,
+    pub interval_95: (f64, f64),
+}
+
+pub fn spread(per_seed: &[f64]) -> SeedSpread {
+    let (mean, sample_std) = mean_and_sample_std(per_seed);
+    SeedSpread {
+        mean,
+        sample_std,
+        interval_95: bootstrap_mean_interval(per_seed, 0.95, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED),
+    }
+}
+
+/// A row's per-seed values against the reference row's.
+#[derive(Debug, Clone, Serialize)]
+pub struct Comparison {
+    /// The reference row's label.
+    pub reference: String,
+    /// This row's mean minus the reference's.
+    pub difference: f64,
+    /// None where the test is undefined (fewer than two seeds, or no spread).
+    pub welch: Option<TestOutcome>,
+    pub mann_whitney: Option<TestOutcome>,
+}
+
+pub fn compare(per_seed: &[f64], reference: &[f64], reference_label: &str) -> Comparison {
+    Comparison {
+        reference: reference_label.to_string(),
+        difference: mean_and_sample_std(per_seed).0 - mean_and_sample_std(reference).0,
+        welch: welch_t(per_seed, reference),
+        mann_whitney: mann_whitney_u(per_seed, reference),
+    }
+}
+
+/// The reference row: the fixed-horizon MB of the task's `mb_horizon`, if the figure has it.
+pub fn reference_index(methods: &[Method], mb_horizon: usize) -> Option<usize> {
+    methods
+        .iter()
+        .position(|m| matches!(m, Method::Mb { horizon } if *horizon == mb_horizon && *horizon > 0))
+}
+
+/// "p = 0.012 (Welch), 0.029 (U), n = 5/5", or "reference", for a table cell.
+pub fn cell(c: Option<&Comparison>) -> String {
+    let Some(c) = c else {
+        return "reference".into();
+    };
+    let p = |t: Option<TestOutcome>| t.map_or("—".into(), |t| format!("{:.3}", t.p_value));
+    let n = c
+        .mann_whitney
+        .map_or(String::new(), |t| format!(", n = {}/{}", t.n.0, t.n.1));
+    format!(
+        "{:+.1}: p = {} (Welch), {} (U){n}",
+        c.difference,
+        p(c.welch),
+        p(c.mann_whitney)
+    )
+}
