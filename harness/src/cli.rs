@@ -163,6 +163,11 @@ pub enum Command {
         /// with the same --out reuses them.
         #[arg(long = "variant", value_name = "NAME")]
         variants: Vec<String>,
+        /// Recompute a figure's tables from its data file alone (`<stem>.data.json`, written
+        /// beside every returns, change and variants table; the ones in docs/figures/) and
+        /// print them. Runs nothing.
+        #[arg(long, value_name = "FILE", conflicts_with_all = ["figure", "plan", "name"])]
+        summarise: Option<PathBuf>,
     },
     /// Time the ensemble's hot paths on one core against a large matrix product.
     Bench {
@@ -362,7 +367,11 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             plan,
             json,
             variants,
+            summarise,
         } => {
+            if let Some(file) = summarise {
+                return crate::jobs::experiment::command::summarise(&file);
+            }
             let loaded = tasks::load_with(&task, &set)?;
             crate::jobs::experiment::command::run(
                 &loaded,

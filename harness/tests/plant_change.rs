@@ -121,9 +121,18 @@ fn a_short_change_experiment_runs_and_reports_the_episodes_after_the_change() {
         assert_eq!(m.resolve_after.len(), 2);
         assert!(m.horizon_before.is_finite() && m.horizon_after.is_finite());
     }
-    for f in ["change.svg", "change.json", "change.md"] {
+    for f in ["change.svg", "change.json", "change.md", "change.data.json"] {
         assert!(out.join(f).exists(), "{f}");
     }
+    // The data file alone recomputes the table (`limbic experiment --summarise`).
+    use limbic_harness::jobs::experiment::data;
+    let d = data::read(&out.join("change.data.json")).unwrap();
+    assert_eq!(
+        data::table(&data::summarise(&d).unwrap()),
+        std::fs::read_to_string(out.join("change.md")).unwrap()
+    );
+    assert_eq!(d.groups[0].rows.len(), 3);
+    assert!(d.groups[0].rows[0].runs[0].configuration.is_null(), "stored once");
     // The runs record the change and live apart from unchanged runs.
     let report: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.join("mb_h6_change/seed0/report.json")).unwrap(),

@@ -3,7 +3,7 @@
 
 use limbic::agent::Method;
 use limbic::task::TaskConfig;
-use limbic_harness::jobs::experiment::{change, returns};
+use limbic_harness::jobs::experiment::{change, data, returns};
 use limbic_harness::jobs::run::RunReport;
 use serde_json::json;
 
@@ -56,7 +56,14 @@ fn the_returns_summary_matches_the_hand_computation() {
         })
         .collect();
     let methods = [Method::Mb { horizon: 6 }, Method::Emotion];
-    let r = returns::summarise(&task, "8", "caption", &methods, &[runs(), better], 12);
+    let r = returns::summarise(
+        (&task).into(),
+        "8",
+        "caption",
+        &methods,
+        &[runs(), better],
+        12,
+    );
     let m = &r.methods[0];
     assert_eq!(m.first_solved, vec![Some(4), None], "1-based");
     // Last 5 episodes (e = 7..11): A −100 + 5·9 = −55, B −200 + 10·9 = −110; the ± is the
@@ -138,4 +145,42 @@ fn the_change_summary_matches_the_hand_computation() {
     assert_eq!(m.return_after_per_seed, vec![-60.0, -120.0]);
     assert_eq!(r.reference.as_deref(), Some("MB (H = 6)"));
     assert!(m.versus_reference.is_none(), "the reference row");
+}
+
+#[test]
+fn a_figures_data_file_recomputes_its_table() {
+    let method = Method::Mb { horizon: 6 };
+    let d = data::FigureData {
+        figure: "8".into(),
+        kind: data::DataKind::Returns,
+        caption: "caption".into(),
+        task: "cartpole".into(),
+        mb_horizon: 6,
+        seeds: 2,
+        episodes: 12,
+        written_by: "test".into(),
+        configuration: serde_json::Value::Null,
+        groups: vec![data::DataGroup::whole(vec![data::DataRow::new(
+            "MB (H = 6)".into(),
+            method,
+            &runs(),
+        )])],
+    };
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("figure_data");
+    std::fs::create_dir_all(&dir).unwrap();
+    data::write(&d, &dir).unwrap();
+    let back = data::read(&dir.join("figure8.data.json")).unwrap();
+    let task = TaskConfig::from_json(
+        include_str!("../../models/cartpole.json"),
+        "models/cartpole.json",
+    )
+    .unwrap();
+    let direct = returns::summarise((&task).into(), "8", "caption", &[method], &[runs()], 12);
+    assert_eq!(
+        data::table(&data::summarise(&back).unwrap()),
+        returns::table(&direct)
+    );
+    std::fs::write(dir.join("broken.json"), "{}").unwrap();
+    let err = data::read(&dir.join("broken.json")).unwrap_err();
+    assert!(err.to_string().contains("not a figure's data file"), "{err}");
 }

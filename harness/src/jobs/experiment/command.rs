@@ -3,7 +3,7 @@
 
 use super::super::JobError;
 use limbic::task::TaskConfig;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// What `limbic experiment` was given besides the loaded task.
 #[derive(Debug, Clone)]
@@ -56,6 +56,13 @@ pub fn only_variants(
     }
     list.retain(|v| name_of(v).is_some_and(|n| names.contains(&n)));
     Ok(task)
+}
+
+/// `--summarise FILE`: the tables of a figure's data file, recomputed.
+pub fn summarise(file: &Path) -> Result<(), JobError> {
+    let d = super::data::read(file)?;
+    print!("{}", super::data::table(&super::data::summarise(&d)?));
+    Ok(())
 }
 
 /// Run (or plan) the experiment and print its table.

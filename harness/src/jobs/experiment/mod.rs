@@ -11,6 +11,7 @@
 pub mod change;
 pub mod command;
 pub mod comparison;
+pub mod data;
 pub mod fear;
 pub mod figures;
 pub mod returns;
@@ -333,6 +334,29 @@ pub(crate) fn planned(
     }
 }
 
+/// A figure's data file ([`data`]) for `task` as run.
+pub(crate) fn figure_data(
+    task: &TaskConfig,
+    number: &str,
+    caption: &str,
+    kind: data::DataKind,
+    (seeds, episodes): (usize, usize),
+    groups: Vec<data::DataGroup>,
+) -> data::FigureData {
+    data::FigureData {
+        figure: number.to_string(),
+        kind,
+        caption: caption.to_string(),
+        task: task.name.clone(),
+        mb_horizon: task.controller.mb_horizon,
+        seeds,
+        episodes,
+        written_by: format!("limbic {}", env!("CARGO_PKG_VERSION")),
+        configuration: serde_json::to_value(task).unwrap_or_default(),
+        groups,
+    }
+}
+
 /// What `limbic experiment --figure N` made, for the command line to report.
 pub enum FigureOutcome {
     Returns(ExperimentReport),
@@ -363,9 +387,32 @@ pub fn run_figure(
                 .collect();
             let runs = run_all(task, &jobs, episodes, threads, out)?;
             let per_method: Vec<Vec<RunReport>> = runs.chunks(seeds).map(|c| c.to_vec()).collect();
-            let report =
-                returns::summarise(task, number, &caption, &methods, &per_method, episodes);
+            let report = returns::summarise(
+                task.into(),
+                number,
+                &caption,
+                &methods,
+                &per_method,
+                episodes,
+            );
             returns::write(&report, out)?;
+            let rows = methods
+                .iter()
+                .zip(&per_method)
+                .map(|(m, runs)| data::DataRow::new(label(m), *m, runs))
+                .collect();
+            let kind = data::DataKind::Returns;
+            data::write(
+                &figure_data(
+                    task,
+                    number,
+                    &caption,
+                    kind,
+                    (seeds, episodes),
+                    vec![data::DataGroup::whole(rows)],
+                ),
+                out,
+            )?;
             Ok(FigureOutcome::Returns(report))
         }
         FigureSpec::EmotionTraces {
@@ -425,6 +472,26 @@ pub fn run_figure(
                 task.controller.mb_horizon,
             );
             change::write(&report, out)?;
+            let rows = methods
+                .iter()
+                .zip(&per_method)
+                .map(|(m, runs)| data::DataRow::new(label(m), *m, runs))
+                .collect();
+            let kind = data::DataKind::Change {
+                at_episode,
+                plant: plant.clone(),
+            };
+            data::write(
+                &figure_data(
+                    task,
+                    number,
+                    &caption,
+                    kind,
+                    (seeds, episodes),
+                    vec![data::DataGroup::whole(rows)],
+                ),
+                out,
+            )?;
             Ok(FigureOutcome::Change(report))
         }
         FigureSpec::Variants {

@@ -51,6 +51,22 @@ pub struct MethodSummary {
     pub distance_mean: Vec<f64>,
 }
 
+/// What a summary needs of its task: the name and the reference row's horizon.
+#[derive(Debug, Clone, Copy)]
+pub struct TaskName<'a> {
+    pub name: &'a str,
+    pub mb_horizon: usize,
+}
+
+impl<'a> From<&'a TaskConfig> for TaskName<'a> {
+    fn from(t: &'a TaskConfig) -> Self {
+        TaskName {
+            name: &t.name,
+            mb_horizon: t.controller.mb_horizon,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct ExperimentReport {
     pub figure: String,
@@ -78,9 +94,10 @@ fn tail_mean(r: &RunReport, f: impl Fn(&crate::jobs::run::EpisodeReport) -> f64)
     tail.iter().map(f).sum::<f64>() / tail.len() as f64
 }
 
-/// `runs[i]` holds the runs (one per seed) of `methods[i]`.
+/// `runs[i]` holds the runs (one per seed) of `methods[i]`; `task` names the task and gives
+/// the reference row's horizon (its `mb_horizon`).
 pub fn summarise(
-    task: &TaskConfig,
+    task: TaskName<'_>,
     number: &str,
     caption: &str,
     methods: &[Method],
@@ -168,7 +185,7 @@ pub fn summarise(
             distance_mean,
         });
     }
-    let reference = reference_index(methods, task.controller.mb_horizon);
+    let reference = reference_index(methods, task.mb_horizon);
     if let Some(k) = reference {
         let (label, values) = (
             summaries[k].method.clone(),
@@ -183,7 +200,7 @@ pub fn summarise(
     ExperimentReport {
         figure: number.to_string(),
         caption: caption.to_string(),
-        task: task.name.clone(),
+        task: task.name.to_string(),
         seeds: runs.first().map_or(0, |r| r.len()),
         episodes,
         reference: reference.map(|k| summaries[k].method.clone()),

@@ -6,6 +6,7 @@
 
 use super::super::JobError;
 use super::comparison::cell;
+use super::data;
 use super::figures::{task_with, TaskVariant, Wiring};
 use super::returns::{self, ExperimentReport, MethodSummary};
 use super::{label, run_jobs, Job};
@@ -134,6 +135,7 @@ pub fn run(
     let runs = run_jobs(&jobs, episodes, threads, None)?;
     let mut chunks = runs.chunks(seeds);
     let mut reports = Vec::new();
+    let mut groups = Vec::new();
     for (v, r) in variants.iter().zip(&all) {
         let per_row: Vec<Vec<RunReport>> = r
             .rows
@@ -142,7 +144,7 @@ pub fn run(
             .collect();
         let row_methods: Vec<Method> = r.rows.iter().map(|(_, m, _, _)| *m).collect();
         let mut summary = returns::summarise(
-            &r.tasks[0],
+            (&r.tasks[0]).into(),
             key,
             &format!("{caption}: {}", v.description),
             &row_methods,
@@ -152,6 +154,17 @@ pub fn run(
         for (m, (_, _, name, _)) in summary.methods.iter_mut().zip(&r.rows) {
             m.method = name.clone();
         }
+        groups.push(data::DataGroup {
+            name: v.name.clone(),
+            description: v.description.clone(),
+            set: v.set.clone(),
+            rows: r
+                .rows
+                .iter()
+                .zip(&per_row)
+                .map(|((_, m, name, _), runs)| data::DataRow::new(name.clone(), *m, runs))
+                .collect(),
+        });
         returns::write(&summary, &out.join(&v.name))?;
         reports.push(VariantReport {
             name: v.name.clone(),
@@ -169,6 +182,15 @@ pub fn run(
         variants: reports,
     };
     write(&report, out)?;
+    let figure_data = super::figure_data(
+        task,
+        key,
+        caption,
+        data::DataKind::Variants,
+        (seeds, episodes),
+        groups,
+    );
+    data::write(&figure_data, out)?;
     Ok(report)
 }
 
