@@ -36,6 +36,8 @@ pub struct Panel {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+    /// Text at data coordinates (x, y): axis names of a projected 3-D view, for instance.
+    pub notes: Vec<(f64, f64, String)>,
 }
 
 #[derive(Debug, Clone)]
@@ -52,6 +54,13 @@ const MARGIN_R: f64 = 16.0;
 const MARGIN_T: f64 = 30.0;
 const MARGIN_B: f64 = 44.0;
 const TITLE_H: f64 = 34.0;
+/// A legend row's height, an entry's swatch and gap, and the width of a character (12 px
+/// sans-serif; 16 px for the title), for laying legends out below their panel.
+const LEGEND_ROW_H: f64 = 16.0;
+const LEGEND_SWATCH_W: f64 = 24.0;
+const LEGEND_GAP: f64 = 14.0;
+const CHAR_W: f64 = 6.6;
+const TITLE_CHAR_W: f64 = 8.8;
 
 impl Panel {
     pub fn new(title: &str, x_label: &str, y_label: &str) -> Self {
@@ -60,6 +69,7 @@ impl Panel {
             x_label: x_label.into(),
             y_label: y_label.into(),
             series: Vec::new(),
+            notes: Vec::new(),
         }
     }
 
@@ -78,6 +88,11 @@ impl Panel {
             color,
             dashed,
         });
+        self
+    }
+
+    pub fn note(mut self, x: f64, y: f64, text: &str) -> Self {
+        self.notes.push((x, y, text.into()));
         self
     }
 
@@ -210,7 +225,24 @@ impl Figure {
     pub fn to_svg(&self) -> String {
         let cols = self.columns.min(self.panels.len().max(1));
         let rows = self.panels.len().div_ceil(cols).max(1);
-        let (w, h) = (cols as f64 * PANEL_W, TITLE_H + rows as f64 * PANEL_H);
+        // Each row of panels is as tall as its longest legend needs (legends sit below the
+        // plotted data, never on it).
+        let row_h: Vec<f64> = (0..rows)
+            .map(|r| {
+                let legend_rows = self.panels[r * cols..((r + 1) * cols).min(self.panels.len())]
+                    .iter()
+                    .map(|p| legend_layout(p).1)
+                    .max()
+                    .unwrap_or(0);
+                PANEL_H + LEGEND_ROW_H * legend_rows as f64
+            })
+            .collect();
+        // Wide enough for the whole title.
+        let title_w = TITLE_CHAR_W * self.title.chars().count() as f64 + 40.0;
+        let (w, h) = (
+            (cols as f64 * PANEL_W).max(title_w),
+            TITLE_H + row_h.iter().sum::<f64>(),
+        );
         let mut svg = String::new();
         let _ = writeln!(
             svg,
@@ -225,7 +257,7 @@ impl Figure {
         );
         for (k, p) in self.panels.iter().enumerate() {
             let ox = (k % cols) as f64 * PANEL_W;
-            let oy = TITLE_H + (k / cols) as f64 * PANEL_H;
+            let oy = TITLE_H + row_h[..k / cols].iter().sum::<f64>();
             draw_panel(&mut svg, p, k, ox, oy);
         }
         svg.push_str("</svg>\n");
@@ -347,65 +379,78 @@ fn draw_panel(svg: &mut String, p: &Panel, id: usize, ox: f64, oy: f64) {
         }
     }
     let _ = writeln!(svg, "</g>");
-    // Legend, top right inside the panel, on a translucent white box so data stay readable.
-    let labelled = p
-        .series
-        .iter()
-        .filter(|s| match s {
-            Series::Line { label, .. } | Series::Band { label, .. } => !label.is_empty(),
-        })
-        .count();
-    let widest_label = p
-        .series
-        .iter()
-        .map(|s| match s {
-            Series::Line { label, .. } | Series::Band { label, .. } => label.chars().count(),
-        })
-        .max()
-        .unwrap_or(0) as f64;
-    if labelled > 0 {
+    for (x, y, text) in &p.notes {
         let _ = writeln!(
             svg,
-            r##"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="white" fill-opacity="0.8" stroke="#ddd"/>"##,
-            l + pw - 40.0 - 6.5 * widest_label,
-            t + 3.0,
-            36.0 + 6.5 * widest_label,
-            15.0 * labelled as f64 + 4.0
+            r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="11" fill="#555">{}</text>"##,
+            sx(*x),
+            sy(*y),
+            escape(text)
         );
     }
-    let mut ly = t + 14.0;
-    for s in &p.series {
-        let (label, color, band) = match s {
-            Series::Line { label, color, .. } => (label, color, false),
-            Series::Band { label, color, .. } => (label, color, true),
-        };
-        if label.is_empty() {
-            continue;
-        }
-        let lx = l + pw - 34.0 - 6.5 * widest_label;
-        if band {
-            let _ = writeln!(
-                svg,
-                r#"<rect x="{lx}" y="{:.1}" width="18" height="8" fill="{color}" fill-opacity="0.3"/>"#,
-                ly - 7.0
-            );
-        } else {
-            let _ = writeln!(
-                svg,
-                r#"<line x1="{lx}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{color}" stroke-width="2"/>"#,
-                ly - 3.0,
-                lx + 18.0,
-                ly - 3.0
-            );
+    // Legend below the x axis's label, in rows that fit the panel's width.
+    let (places, _) = legend_layout(p);
+    let top = t + ph + MARGIN_B + 6.0;
+    let labelled = p.series.iter().filter(|s| !series_label(s).is_empty());
+    for (s, &(x, row)) in labelled.zip(&places) {
+        let (lx, ly) = (l + x, top + LEGEND_ROW_H * row as f64);
+        match s {
+            Series::Band { color, .. } => {
+                let _ = writeln!(
+                    svg,
+                    r#"<rect x="{lx:.1}" y="{:.1}" width="18" height="8" fill="{color}" fill-opacity="0.3"/>"#,
+                    ly - 7.0
+                );
+            }
+            Series::Line { color, dashed, .. } => {
+                let dash = if *dashed {
+                    r#" stroke-dasharray="5,3""#
+                } else {
+                    ""
+                };
+                let _ = writeln!(
+                    svg,
+                    r#"<line x1="{lx:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{color}" stroke-width="2"{dash}/>"#,
+                    ly - 3.0,
+                    lx + 18.0,
+                    ly - 3.0
+                );
+            }
         }
         let _ = writeln!(
             svg,
             r#"<text x="{:.1}" y="{ly:.1}">{}</text>"#,
-            lx + 24.0,
-            escape(label)
+            lx + LEGEND_SWATCH_W,
+            escape(series_label(s))
         );
-        ly += 15.0;
     }
+}
+
+fn series_label(s: &Series) -> &str {
+    match s {
+        Series::Line { label, .. } | Series::Band { label, .. } => label,
+    }
+}
+
+/// Where each labelled series' legend entry goes below the panel (x from the plot's left
+/// edge, row), left to right and wrapping at the plot's width; and how many rows that takes.
+fn legend_layout(p: &Panel) -> (Vec<(f64, usize)>, usize) {
+    let width = PANEL_W - MARGIN_L - MARGIN_R;
+    let (mut x, mut row, mut places) = (0.0, 0usize, Vec::new());
+    for s in &p.series {
+        let label = series_label(s);
+        if label.is_empty() {
+            continue;
+        }
+        let w = LEGEND_SWATCH_W + CHAR_W * label.chars().count() as f64;
+        if x > 0.0 && x + w > width {
+            (x, row) = (0.0, row + 1);
+        }
+        places.push((x, row));
+        x += w + LEGEND_GAP;
+    }
+    let rows = if places.is_empty() { 0 } else { row + 1 };
+    (places, rows)
 }
 
 #[cfg(test)]
@@ -433,5 +478,56 @@ mod tests {
         assert!(svg.contains("fig &amp; &lt;test&gt;"));
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
         assert!(!svg.contains("NaN"));
+    }
+
+    #[test]
+    fn legends_sit_below_the_plot_and_titles_fit() {
+        let mut p = Panel::new("t", "x", "y");
+        for k in 0..6 {
+            p = p.line(
+                &format!("a fairly long series name {k}"),
+                vec![0.0, 1.0],
+                vec![0.0, 1.0],
+                BLUE,
+                false,
+            );
+        }
+        let (places, rows) = legend_layout(&p);
+        assert_eq!(places.len(), 6);
+        assert!(rows >= 3, "six long names wrap: {rows} rows");
+        let width = PANEL_W - MARGIN_L - MARGIN_R;
+        for &(x, _) in &places {
+            let w = LEGEND_SWATCH_W + CHAR_W * 27.0;
+            assert!(x + w <= width + 1e-9, "entry at {x} overflows");
+        }
+        let svg = Figure::new("t", 1).panel(p).to_svg();
+        // Every legend label's baseline is below the plot area's bottom edge.
+        let plot_bottom = TITLE_H + PANEL_H - MARGIN_B;
+        for line in svg.lines().filter(|l| l.contains(">a fairly long")) {
+            let y: f64 = line
+                .split("y=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap();
+            assert!(y > plot_bottom + 20.0, "legend at y = {y}");
+        }
+        let h = TITLE_H + PANEL_H + LEGEND_ROW_H * rows as f64;
+        assert!(
+            svg.contains(&format!("height=\"{h}\"")),
+            "room for the legend"
+        );
+        let long = "x".repeat(80);
+        let svg = Figure::new(&long, 1)
+            .panel(Panel::new("t", "x", "y"))
+            .to_svg();
+        let w = TITLE_CHAR_W * 80.0 + 40.0;
+        assert!(
+            svg.contains(&format!("width=\"{w}\"")),
+            "wide enough for the title"
+        );
     }
 }

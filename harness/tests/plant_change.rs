@@ -132,7 +132,10 @@ fn a_short_change_experiment_runs_and_reports_the_episodes_after_the_change() {
         std::fs::read_to_string(out.join("change.md")).unwrap()
     );
     assert_eq!(d.groups[0].rows.len(), 3);
-    assert!(d.groups[0].rows[0].runs[0].configuration.is_null(), "stored once");
+    assert!(
+        d.groups[0].rows[0].runs[0].configuration.is_null(),
+        "stored once"
+    );
     // The runs record the change and live apart from unchanged runs.
     let report: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.join("mb_h6_change/seed0/report.json")).unwrap(),

@@ -182,5 +182,8 @@ fn a_figures_data_file_recomputes_its_table() {
     );
     std::fs::write(dir.join("broken.json"), "{}").unwrap();
     let err = data::read(&dir.join("broken.json")).unwrap_err();
-    assert!(err.to_string().contains("not a figure's data file"), "{err}");
+    assert!(
+        err.to_string().contains("not a figure's data file"),
+        "{err}"
+    );
 }

@@ -42,7 +42,14 @@ fn trajectory_figure_reports_final_distances_and_writes_svg_and_json() {
     let finals = trajectories::draw(&task, "14", "test", &runs, &position, goal, &out).unwrap();
     assert!((finals[0].1 - 0.05).abs() < 1e-12 && (finals[1].1 - 0.01).abs() < 1e-12);
     let svg = std::fs::read_to_string(out.join("figure14.svg")).unwrap();
-    assert!(svg.contains("3-D (oblique view)") && svg.contains("method 1 (episode 50)"));
+    assert!(svg.contains("3-D (oblique view") && svg.contains("method 1 (episode 50)"));
+    // The 3-D view names its three axes, with units.
+    for axis in &position {
+        assert!(
+            svg.contains(&format!(">{axis} [m] ")),
+            "{axis} is not named"
+        );
+    }
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("figure14.json")).unwrap()).unwrap();
     assert_eq!(json["paths"][0]["points"].as_array().unwrap().len(), 51);

@@ -61,7 +61,11 @@ pub fn draw(
             }
         }
     }
-    let mut view = Panel::new("3-D (oblique view)", "", "");
+    let mut view = Panel::new(
+        "3-D (oblique view; each axis named at the end of its edge)",
+        "projected horizontal [m]",
+        "projected vertical [m]",
+    );
     // The bounding box's twelve edges, for depth.
     for k in 0..3 {
         for corner in 0..4 {
@@ -79,6 +83,18 @@ pub fn draw(
             let (u1, v1) = project(q);
             view = view.line("", vec![u0, u1], vec![v0, v1], GREY, true);
         }
+    }
+    // Each axis named at the far end of its edge from the box's lowest corner (three distinct
+    // corners), with the range the edge spans.
+    for k in 0..3 {
+        let mut end = lo;
+        end[k] = hi[k];
+        let (u, v) = project(end);
+        view = view.note(
+            u,
+            v,
+            &format!("{} [m] {:.2} → {:.2}", position[k], lo[k], hi[k]),
+        );
     }
     let mut top = Panel::new(
         "from above",

@@ -13,7 +13,8 @@ pub(super) fn trajectory_figure(
     ens: &mut Ensemble,
     ep: &Episode,
     index: usize,
-    names: &[String],
+    (names, axes): (&[String], &[String]),
+    control_dt: f64,
     s: &FitSettings,
     rng: &mut Rng,
 ) -> Figure {
@@ -55,6 +56,7 @@ pub(super) fn trajectory_figure(
             }
         }
     }
+    let step_axis = format!("step ({control_dt} s each)");
     let mut fig = Figure::new(
         &format!("held-out episode {index}: true trajectory and {h}-step open-loop predictions (mean ± 2σ)"),
         2,
@@ -62,7 +64,7 @@ pub(super) fn trajectory_figure(
     for j in 0..d {
         let truth: Vec<f64> = ep.observations.iter().map(|o| o[j]).collect();
         fig = fig.panel(
-            Panel::new(&names[j], "step", &names[j])
+            Panel::new(&names[j], &step_axis, &axes[j])
                 .band(
                     "prediction ± 2σ",
                     dt_steps.clone(),
@@ -81,13 +83,15 @@ pub(super) fn trajectory_figure(
         );
     }
     let u: Vec<f64> = ep.actions.iter().map(|u| u[0]).collect();
-    fig.panel(Panel::new("action", "step", "u").line(
-        "random policy",
-        dt_steps[..steps].to_vec(),
-        u,
-        GREY,
-        false,
-    ))
+    fig.panel(
+        Panel::new("action", &step_axis, "u (box units, −1 to 1)").line(
+            "random policy",
+            dt_steps[..steps].to_vec(),
+            u,
+            GREY,
+            false,
+        ),
+    )
 }
 
 pub(super) fn training_figure(r: &FitReport) -> Figure {
@@ -125,9 +129,12 @@ pub(super) fn rollout_figure(r: &FitReport, names: &[String]) -> Figure {
             v.iter().map(|&x| if log { x.log10() } else { x }).collect()
         };
         let (title, y) = if log {
-            ("the same, logarithmic", "log10 RMSE")
+            ("the same, logarithmic", "log10 RMSE (each in its unit)")
         } else {
-            ("open-loop RMSE on held-out episodes", "RMSE")
+            (
+                "open-loop RMSE on held-out episodes",
+                "RMSE (each in its variable's unit)",
+            )
         };
         let mut p = Panel::new(title, "horizon [steps]", y)
             .line(

@@ -143,11 +143,20 @@ pub fn run(plant: &mut dyn Plant, options: &FitOptions, out: &Path) -> Result<Fi
     let json = serde_json::to_string_pretty(&report).expect("report serialises");
     write_atomic(&out.join("report.json"), json.as_bytes())?;
     let names: Vec<String> = task.observation.iter().map(|v| v.name.clone()).collect();
+    let axes: Vec<String> = task
+        .observation
+        .iter()
+        .map(|v| match &v.unit {
+            Some(unit) => format!("{} [{unit}]", v.name),
+            None => format!("{} (no unit)", v.name),
+        })
+        .collect();
     trajectory_figure(
         &mut ensemble,
         held[0],
         heldout_episodes_first(&report),
-        &names,
+        (&names, &axes),
+        task.control_dt,
         &settings,
         &mut rng,
     )
