@@ -8,7 +8,7 @@
 //! episodes before and after it, the mean return of the 5 after, and the decision time.
 
 use super::super::JobError;
-use super::comparison::{cell, compare, reference_index, spread, Comparison, SeedSpread};
+use super::comparison::{cell, compare_rows, spread, Compared, Comparison, SeedSpread};
 use super::label;
 use crate::jobs::run::RunReport;
 use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
@@ -40,6 +40,18 @@ pub struct ChangeSummary {
     pub return_mean: Vec<f64>,
     pub return_std: Vec<f64>,
     pub horizon_mean: Vec<f64>,
+}
+
+impl Compared for ChangeSummary {
+    fn label(&self) -> &str {
+        &self.method
+    }
+    fn per_seed(&self) -> &[f64] {
+        &self.return_after_per_seed
+    }
+    fn set_comparison(&mut self, c: Comparison) {
+        self.versus_reference = Some(c);
+    }
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -154,20 +166,9 @@ pub fn summarise(
             }
         })
         .collect();
-    let reference = reference_index(methods, mb_horizon);
-    if let Some(k) = reference {
-        let (label, values) = (
-            summaries[k].method.clone(),
-            summaries[k].return_after_per_seed.clone(),
-        );
-        for (i, m) in summaries.iter_mut().enumerate() {
-            if i != k {
-                m.versus_reference = Some(compare(&m.return_after_per_seed, &values, &label));
-            }
-        }
-    }
+    let reference = compare_rows(&mut summaries, methods, mb_horizon);
     ChangeReport {
-        reference: reference.map(|k| summaries[k].method.clone()),
+        reference,
         figure: key.to_string(),
         caption: caption.to_string(),
         task: task.to_string(),

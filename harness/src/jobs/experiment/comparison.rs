@@ -48,6 +48,32 @@ pub fn compare(per_seed: &[f64], reference: &[f64], reference_label: &str) -> Co
     }
 }
 
+/// A row of a table that can be compared with the reference row.
+pub trait Compared {
+    fn label(&self) -> &str;
+    /// The per-seed values tested.
+    fn per_seed(&self) -> &[f64];
+    fn set_comparison(&mut self, c: Comparison);
+}
+
+/// Compare every row but the reference (`methods`' MB with `mb_horizon`) with it; returns the
+/// reference's label.
+pub fn compare_rows<T: Compared>(
+    rows: &mut [T],
+    methods: &[Method],
+    mb_horizon: usize,
+) -> Option<String> {
+    let k = reference_index(methods, mb_horizon)?;
+    let (label, values) = (rows[k].label().to_string(), rows[k].per_seed().to_vec());
+    for (i, row) in rows.iter_mut().enumerate() {
+        if i != k {
+            let c = compare(row.per_seed(), &values, &label);
+            row.set_comparison(c);
+        }
+    }
+    Some(label)
+}
+
 /// The reference row: the fixed-horizon MB of the task's `mb_horizon`, if the figure has it.
 pub fn reference_index(methods: &[Method], mb_horizon: usize) -> Option<usize> {
     methods

@@ -85,6 +85,16 @@ impl DataRow {
     }
 }
 
+/// The rows of a figure: `methods[i]` with its runs `per_method[i]`, labelled as the tables
+/// label them.
+pub fn rows(methods: &[Method], per_method: &[Vec<RunReport>]) -> Vec<DataRow> {
+    methods
+        .iter()
+        .zip(per_method)
+        .map(|(m, runs)| DataRow::new(super::label(m), *m, runs))
+        .collect()
+}
+
 impl DataGroup {
     /// The one group of a returns or change figure.
     pub fn whole(rows: Vec<DataRow>) -> Self {

@@ -334,16 +334,16 @@ pub(crate) fn planned(
     }
 }
 
-/// A figure's data file ([`data`]) for `task` as run.
-pub(crate) fn figure_data(
+/// Write a figure's data file ([`data`]) for `task` as run into `out`.
+pub(crate) fn write_figure_data(
     task: &TaskConfig,
-    number: &str,
-    caption: &str,
+    (number, caption): (&str, &str),
     kind: data::DataKind,
     (seeds, episodes): (usize, usize),
     groups: Vec<data::DataGroup>,
-) -> data::FigureData {
-    data::FigureData {
+    out: &Path,
+) -> Result<(), JobError> {
+    let d = data::FigureData {
         figure: number.to_string(),
         kind,
         caption: caption.to_string(),
@@ -354,7 +354,8 @@ pub(crate) fn figure_data(
         written_by: format!("limbic {}", env!("CARGO_PKG_VERSION")),
         configuration: serde_json::to_value(task).unwrap_or_default(),
         groups,
-    }
+    };
+    data::write(&d, out)
 }
 
 /// What `limbic experiment --figure N` made, for the command line to report.
@@ -396,23 +397,9 @@ pub fn run_figure(
                 episodes,
             );
             returns::write(&report, out)?;
-            let rows = methods
-                .iter()
-                .zip(&per_method)
-                .map(|(m, runs)| data::DataRow::new(label(m), *m, runs))
-                .collect();
             let kind = data::DataKind::Returns;
-            data::write(
-                &figure_data(
-                    task,
-                    number,
-                    &caption,
-                    kind,
-                    (seeds, episodes),
-                    vec![data::DataGroup::whole(rows)],
-                ),
-                out,
-            )?;
+            let rows = vec![data::DataGroup::whole(data::rows(&methods, &per_method))];
+            write_figure_data(task, (number, &caption), kind, (seeds, episodes), rows, out)?;
             Ok(FigureOutcome::Returns(report))
         }
         FigureSpec::EmotionTraces {
@@ -472,26 +459,12 @@ pub fn run_figure(
                 task.controller.mb_horizon,
             );
             change::write(&report, out)?;
-            let rows = methods
-                .iter()
-                .zip(&per_method)
-                .map(|(m, runs)| data::DataRow::new(label(m), *m, runs))
-                .collect();
             let kind = data::DataKind::Change {
                 at_episode,
                 plant: plant.clone(),
             };
-            data::write(
-                &figure_data(
-                    task,
-                    number,
-                    &caption,
-                    kind,
-                    (seeds, episodes),
-                    vec![data::DataGroup::whole(rows)],
-                ),
-                out,
-            )?;
+            let rows = vec![data::DataGroup::whole(data::rows(&methods, &per_method))];
+            write_figure_data(task, (number, &caption), kind, (seeds, episodes), rows, out)?;
             Ok(FigureOutcome::Change(report))
         }
         FigureSpec::Variants {

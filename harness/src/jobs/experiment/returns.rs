@@ -3,7 +3,7 @@
 //! final distance) and decision time.
 
 use super::super::{io_error, JobError};
-use super::comparison::{cell, compare, reference_index, spread, Comparison, SeedSpread};
+use super::comparison::{cell, compare_rows, spread, Compared, Comparison, SeedSpread};
 use super::label;
 use crate::jobs::run::RunReport;
 use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
@@ -64,6 +64,18 @@ impl<'a> From<&'a TaskConfig> for TaskName<'a> {
             name: &t.name,
             mb_horizon: t.controller.mb_horizon,
         }
+    }
+}
+
+impl Compared for MethodSummary {
+    fn label(&self) -> &str {
+        &self.method
+    }
+    fn per_seed(&self) -> &[f64] {
+        &self.return_from_11_per_seed
+    }
+    fn set_comparison(&mut self, c: Comparison) {
+        self.versus_reference = Some(c);
     }
 }
 
@@ -185,25 +197,14 @@ pub fn summarise(
             distance_mean,
         });
     }
-    let reference = reference_index(methods, task.mb_horizon);
-    if let Some(k) = reference {
-        let (label, values) = (
-            summaries[k].method.clone(),
-            summaries[k].return_from_11_per_seed.clone(),
-        );
-        for (i, m) in summaries.iter_mut().enumerate() {
-            if i != k {
-                m.versus_reference = Some(compare(&m.return_from_11_per_seed, &values, &label));
-            }
-        }
-    }
+    let reference = compare_rows(&mut summaries, methods, task.mb_horizon);
     ExperimentReport {
         figure: number.to_string(),
         caption: caption.to_string(),
         task: task.name.to_string(),
         seeds: runs.first().map_or(0, |r| r.len()),
         episodes,
-        reference: reference.map(|k| summaries[k].method.clone()),
+        reference,
         methods: summaries,
     }
 }

@@ -182,15 +182,8 @@ pub fn run(
         variants: reports,
     };
     write(&report, out)?;
-    let figure_data = super::figure_data(
-        task,
-        key,
-        caption,
-        data::DataKind::Variants,
-        (seeds, episodes),
-        groups,
-    );
-    data::write(&figure_data, out)?;
+    let kind = data::DataKind::Variants;
+    super::write_figure_data(task, (key, caption), kind, (seeds, episodes), groups, out)?;
     Ok(report)
 }
 
