@@ -125,10 +125,10 @@ fn a_short_change_experiment_runs_and_reports_the_episodes_after_the_change() {
         assert!(out.join(f).exists(), "{f}");
     }
     // The data file alone recomputes the table (`limbic experiment --summarise`).
-    use limbic_harness::jobs::experiment::data;
+    use limbic_harness::jobs::experiment::{data, recompute};
     let d = data::read(&out.join("change.data.json")).unwrap();
     assert_eq!(
-        data::table(&data::summarise(&d).unwrap()),
+        recompute::table(&recompute::summarise(&d).unwrap()),
         std::fs::read_to_string(out.join("change.md")).unwrap()
     );
     assert_eq!(d.groups[0].rows.len(), 3);

@@ -3,7 +3,7 @@
 
 use limbic::agent::Method;
 use limbic::task::TaskConfig;
-use limbic_harness::jobs::experiment::{change, data, returns};
+use limbic_harness::jobs::experiment::{change, data, recompute, returns};
 use limbic_harness::jobs::run::RunReport;
 use serde_json::json;
 
@@ -177,7 +177,7 @@ fn a_figures_data_file_recomputes_its_table() {
     .unwrap();
     let direct = returns::summarise((&task).into(), "8", "caption", &[method], &[runs()], 12);
     assert_eq!(
-        data::table(&data::summarise(&back).unwrap()),
+        recompute::table(&recompute::summarise(&back).unwrap()),
         returns::table(&direct)
     );
     std::fs::write(dir.join("broken.json"), "{}").unwrap();

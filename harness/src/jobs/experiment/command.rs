@@ -61,7 +61,10 @@ pub fn only_variants(
 /// `--summarise FILE`: the tables of a figure's data file, recomputed.
 pub fn summarise(file: &Path) -> Result<(), JobError> {
     let d = super::data::read(file)?;
-    print!("{}", super::data::table(&super::data::summarise(&d)?));
+    print!(
+        "{}",
+        super::recompute::table(&super::recompute::summarise(&d)?)
+    );
     Ok(())
 }
 

@@ -14,6 +14,7 @@ pub mod comparison;
 pub mod data;
 pub mod fear;
 pub mod figures;
+pub mod recompute;
 pub mod returns;
 pub mod statistics;
 pub mod traces;

@@ -1,0 +1,89 @@
+//! `limbic experiment --summarise FILE`: a figure's tables recomputed from its data file
+//! ([`super::data`]) by the summaries that made them.
+
+use super::super::JobError;
+use super::change::{self, ChangeReport};
+use super::data::{DataGroup, DataKind, FigureData};
+use super::returns::{self, ExperimentReport, TaskName};
+use super::variants::{self, VariantReport, VariantsReport};
+use crate::jobs::run::RunReport;
+use limbic::agent::Method;
+
+/// A returns figure's report, from its one group (or one variant's).
+fn returns_report(d: &FigureData, g: &DataGroup, caption: &str) -> ExperimentReport {
+    let methods: Vec<Method> = g.rows.iter().map(|r| r.method).collect();
+    let runs: Vec<Vec<RunReport>> = g.rows.iter().map(|r| r.runs.clone()).collect();
+    let task = TaskName {
+        name: &d.task,
+        mb_horizon: d.mb_horizon,
+    };
+    let mut r = returns::summarise(task, &d.figure, caption, &methods, &runs, d.episodes);
+    for (m, row) in r.methods.iter_mut().zip(&g.rows) {
+        m.method = row.label.clone();
+    }
+    r
+}
+
+/// What the data's figure summarises to: its report.
+pub enum Summary {
+    Returns(ExperimentReport),
+    Change(ChangeReport),
+    Variants(VariantsReport),
+}
+
+pub fn summarise(d: &FigureData) -> Result<Summary, JobError> {
+    let one = || {
+        d.groups
+            .first()
+            .ok_or_else(|| JobError::Usage(format!("figure {}'s data has no rows", d.figure)))
+    };
+    Ok(match &d.kind {
+        DataKind::Returns => Summary::Returns(returns_report(d, one()?, &d.caption)),
+        DataKind::Change { at_episode, plant } => {
+            let g = one()?;
+            let methods: Vec<Method> = g.rows.iter().map(|r| r.method).collect();
+            let runs: Vec<Vec<RunReport>> = g.rows.iter().map(|r| r.runs.clone()).collect();
+            let mut r = change::summarise(
+                &d.task,
+                &d.figure,
+                &d.caption,
+                &methods,
+                &runs,
+                d.episodes,
+                *at_episode,
+                plant,
+                d.mb_horizon,
+            );
+            for (m, row) in r.methods.iter_mut().zip(&g.rows) {
+                m.method = row.label.clone();
+            }
+            Summary::Change(r)
+        }
+        DataKind::Variants => Summary::Variants(VariantsReport {
+            figure: d.figure.clone(),
+            caption: d.caption.clone(),
+            task: d.task.clone(),
+            seeds: d.seeds,
+            episodes: d.episodes,
+            variants: d
+                .groups
+                .iter()
+                .map(|g| VariantReport {
+                    name: g.name.clone(),
+                    description: g.description.clone(),
+                    set: g.set.clone(),
+                    summary: returns_report(d, g, &format!("{}: {}", d.caption, g.description)),
+                })
+                .collect(),
+        }),
+    })
+}
+
+/// The Markdown table(s) of a summary, as the figure's `<stem>.md` has them.
+pub fn table(s: &Summary) -> String {
+    match s {
+        Summary::Returns(r) => returns::table(r),
+        Summary::Change(r) => change::table(r),
+        Summary::Variants(r) => variants::table(r),
+    }
+}
