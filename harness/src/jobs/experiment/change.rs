@@ -253,23 +253,16 @@ pub fn table(r: &ChangeReport) -> String {
             .iter()
             .map(|e| e.map_or("—".into(), |e| e.to_string()))
             .collect();
-        let sp = &m.return_after_spread;
         s += &format!(
-            "| {} | {} | {:.2} → {:.2} | {:.1} → {:.1} | [{:.1}, {:.1}]; {:.1} | {} | {:.3} ms |\n",
+            "| {} | {} | {:.2} → {:.2} | {:.1} → {:.1} | {} | {} | {:.3} ms |\n",
             m.method,
             again.join(", "),
             m.horizon_before,
             m.horizon_after,
             m.return_before,
             m.return_after,
-            sp.interval_95.0,
-            sp.interval_95.1,
-            sp.sample_std,
-            if r.reference.is_some() {
-                cell(m.versus_reference.as_ref())
-            } else {
-                "—".into()
-            },
+            m.return_after_spread.cell(),
+            cell(r.reference.as_deref(), m.versus_reference.as_ref()),
             m.decision_us_median * 1e-3
         );
     }

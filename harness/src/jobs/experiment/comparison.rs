@@ -81,10 +81,26 @@ pub fn reference_index(methods: &[Method], mb_horizon: usize) -> Option<usize> {
         .position(|m| matches!(m, Method::Mb { horizon } if *horizon == mb_horizon && *horizon > 0))
 }
 
-/// "p = 0.012 (Welch), 0.029 (U), n = 5/5", or "reference", for a table cell.
-pub fn cell(c: Option<&Comparison>) -> String {
+impl SeedSpread {
+    /// "[lo, hi]; sample std", for a table cell.
+    pub fn cell(&self) -> String {
+        format!(
+            "[{:.1}, {:.1}]; {:.1}",
+            self.interval_95.0, self.interval_95.1, self.sample_std
+        )
+    }
+}
+
+/// A row's comparison for a table cell: "+10.0: p = 0.012 (Welch), 0.029 (U), n = 5/5";
+/// "reference" for the reference row itself; "—" when the table has no reference row.
+pub fn cell(reference: Option<&str>, c: Option<&Comparison>) -> String {
     let Some(c) = c else {
-        return "reference".into();
+        return if reference.is_some() {
+            "reference"
+        } else {
+            "—"
+        }
+        .into();
     };
     let p = |t: Option<TestOutcome>| t.map_or("—".into(), |t| format!("{:.3}", t.p_value));
     let n = c

@@ -307,21 +307,14 @@ pub fn table(r: &ExperimentReport) -> String {
             .iter()
             .map(|e| e.map_or("—".into(), |e| e.to_string()))
             .collect();
-        let sp = &m.return_from_11_spread;
         s += &format!(
-            "| {} | {} | {:.1} ± {:.1} | [{:.1}, {:.1}]; {:.1} | {} | {:.1} ± {:.1} |",
+            "| {} | {} | {:.1} ± {:.1} | {} | {} | {:.1} ± {:.1} |",
             m.method,
             solved.join(", "),
             m.return_from_11_mean,
             m.return_from_11_std,
-            sp.interval_95.0,
-            sp.interval_95.1,
-            sp.sample_std,
-            if r.reference.is_some() {
-                cell(m.versus_reference.as_ref())
-            } else {
-                "—".into()
-            },
+            m.return_from_11_spread.cell(),
+            cell(r.reference.as_deref(), m.versus_reference.as_ref()),
             m.final_return_mean,
             m.final_return_std
         );

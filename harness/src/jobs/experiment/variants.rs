@@ -221,24 +221,16 @@ pub fn table(r: &VariantsReport) -> String {
                 .iter()
                 .map(|e| e.map_or("—".into(), |e| e.to_string()))
                 .collect();
-            let sp = &m.return_from_11_spread;
-            let versus = if v.summary.reference.is_some() {
-                cell(m.versus_reference.as_ref())
-            } else {
-                "—".into()
-            };
             s += &format!(
-                "| {} | {} | {} | {} | {:.1} ± {:.1} | [{:.1}, {:.1}]; {:.1} | {} | {:.1} ± {:.1} | {:.2} | {:.3} ms |\n",
+                "| {} | {} | {} | {} | {:.1} ± {:.1} | {} | {} | {:.1} ± {:.1} | {:.2} | {:.3} ms |\n",
                 v.name,
                 m.method,
                 solved.join(", "),
                 median_first_solved(m).map_or("—".into(), |e| format!("{e:.1}")),
                 m.return_from_11_mean,
                 m.return_from_11_std,
-                sp.interval_95.0,
-                sp.interval_95.1,
-                sp.sample_std,
-                versus,
+                m.return_from_11_spread.cell(),
+                cell(v.summary.reference.as_deref(), m.versus_reference.as_ref()),
                 m.final_return_mean,
                 m.final_return_std,
                 m.mean_horizon,
