@@ -163,11 +163,15 @@ pub enum Command {
         /// with the same --out reuses them.
         #[arg(long = "variant", value_name = "NAME")]
         variants: Vec<String>,
-        /// Recompute a figure's tables from its data file alone (`<stem>.data.json`, written
+        /// Recompute figures' tables from their data files alone (`<stem>.data.json`, written
         /// beside every returns, change and variants table; the ones in docs/figures/) and
         /// print them. Runs nothing.
-        #[arg(long, value_name = "FILE", conflicts_with_all = ["figure", "plan", "name"])]
-        summarise: Option<PathBuf>,
+        #[arg(long, value_name = "FILE", num_args = 1.., conflicts_with_all = ["figure", "plan", "name"])]
+        summarise: Vec<PathBuf>,
+        /// With --summarise: fail unless this document (e.g. docs/results.md) holds every
+        /// recomputed table verbatim.
+        #[arg(long, value_name = "DOC", requires = "summarise")]
+        check: Option<PathBuf>,
     },
     /// Time the ensemble's hot paths on one core against a large matrix product.
     Bench {
@@ -368,9 +372,10 @@ pub fn run(cli: Cli) -> Result<(), JobError> {
             json,
             variants,
             summarise,
+            check,
         } => {
-            if let Some(file) = summarise {
-                return crate::jobs::experiment::command::summarise(&file);
+            if !summarise.is_empty() {
+                return crate::jobs::experiment::command::summarise(&summarise, check.as_deref());
             }
             let loaded = tasks::load_with(&task, &set)?;
             crate::jobs::experiment::command::run(

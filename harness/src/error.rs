@@ -27,6 +27,9 @@ pub enum JobError {
     Usage(String),
     #[error("FMU: {0}")]
     Fmu(String),
+    /// A document's tables disagree with the data they were computed from.
+    #[error("{0}")]
+    Mismatch(String),
 }
 
 pub(crate) fn io_error(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> JobError + '_ {

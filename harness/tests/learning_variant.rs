@@ -69,22 +69,22 @@ fn mb_with_horizon_6_solves_the_held_out_variant_by_episode_10() {
     assert!(first.is_some_and(|e| e <= 10), "{first:?}");
 }
 
-/// limbic's emotion (the default configuration) on the variant: it gets there, late. Measured
-/// with seed 0: first solved at episode 17 (seed 1: 26; MB H = 6: 5 and 9), the failure issue 23
-/// is about. Twice 17 is past the experiment's 30 episodes; the test allows 25.
+/// limbic's emotion (the default configuration) on the variant. Measured with seed 0 since the
+/// methods share their warm-up (numerics version 1): first solved at episode 7; before, with a
+/// warm-up of its own, 17 (seed 1: 26), the failure issue 23 is about. The test allows twice 7.
 #[test]
-fn the_default_emotion_solves_the_held_out_variant_by_episode_25() {
-    let first = first_solved(held_out(None), Method::Emotion, 0, 25, "variant-emotion");
-    assert!(first.is_some_and(|e| e <= 25), "{first:?}");
+fn the_default_emotion_solves_the_held_out_variant_by_episode_14() {
+    let first = first_solved(held_out(None), Method::Emotion, 0, 14, "variant-emotion");
+    assert!(first.is_some_and(|e| e <= 14), "{first:?}");
 }
 
 /// The figure's `deliberation` wiring (a probe every 10 decisions, gain 10) on the variant.
-/// Measured with seed 0: first solved at episode 8 (seeds 1 and 2: 8 and 10); the test allows
-/// twice that.
+/// Measured with seed 0 (numerics version 1): first solved at episode 5 (before: 8); the test
+/// allows twice that.
 #[test]
-fn the_value_of_deliberation_solves_the_held_out_variant_by_episode_16() {
+fn the_value_of_deliberation_solves_the_held_out_variant_by_episode_10() {
     let task = held_out(Some("deliberation"));
     assert!(task.controller.emotion.deliberation_every > 0);
-    let first = first_solved(task, Method::Emotion, 0, 16, "variant-deliberation");
-    assert!(first.is_some_and(|e| e <= 16), "{first:?}");
+    let first = first_solved(task, Method::Emotion, 0, 10, "variant-deliberation");
+    assert!(first.is_some_and(|e| e <= 10), "{first:?}");
 }

@@ -114,7 +114,18 @@ fn a_short_change_experiment_runs_and_reports_the_episodes_after_the_change() {
     };
     assert_eq!(
         (r.change_episode, r.seeds, r.episodes, r.methods.len()),
-        (3, 2, 4, 3)
+        (3, 2, 4, 6)
+    );
+    // Five methods, then the paper's wiring as a row of its own, its runs in their own folder.
+    assert_eq!(r.methods[5].method, "emotion-modulated (paper wiring)");
+    let wired: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("wiring_paper/emotion_h0_change/seed1/report.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        wired["configuration"]["controller"]["emotion"]["variant"],
+        "paper"
     );
     for m in &r.methods {
         assert_eq!(m.return_mean.len(), 4);
@@ -131,7 +142,11 @@ fn a_short_change_experiment_runs_and_reports_the_episodes_after_the_change() {
         recompute::table(&recompute::summarise(&d).unwrap()),
         std::fs::read_to_string(out.join("change.md")).unwrap()
     );
-    assert_eq!(d.groups[0].rows.len(), 3);
+    assert_eq!(d.groups[0].rows.len(), 6);
+    assert_eq!(
+        d.groups[0].rows[5].set["controller.emotion.variant"], "paper",
+        "a wiring's row records its settings"
+    );
     assert!(
         d.groups[0].rows[0].runs[0].configuration.is_null(),
         "stored once"
@@ -172,5 +187,26 @@ fn a_short_change_experiment_runs_and_reports_the_episodes_after_the_change() {
         plan.iter().filter(|p| !p.done).count(),
         1,
         "another setting does not"
+    );
+    // Nor does a run made by other numerics (or by code older than the version stamp).
+    r["configuration"]["controller"]
+        .as_object_mut()
+        .unwrap()
+        .remove("action_delay");
+    r["made_by"]["numerics"] = serde_json::json!(limbic::NUMERICS_VERSION + 1);
+    std::fs::write(&path, serde_json::to_string(&r).unwrap()).unwrap();
+    let plan = limbic_harness::jobs::experiment::plan(&task, "change", 2, 4, &out).unwrap();
+    assert_eq!(plan.iter().filter(|p| !p.done).count(), 1, "other numerics");
+    r.as_object_mut().unwrap().remove("made_by");
+    std::fs::write(&path, serde_json::to_string(&r).unwrap()).unwrap();
+    let plan = limbic_harness::jobs::experiment::plan(&task, "change", 2, 4, &out).unwrap();
+    assert_eq!(
+        plan.iter().filter(|p| !p.done).count(),
+        1,
+        "no version stamp"
+    );
+    assert_eq!(
+        plan.iter().find(|p| !p.done).unwrap().dir,
+        out.join("mb_h6_change/seed0")
     );
 }

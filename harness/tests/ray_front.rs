@@ -85,6 +85,8 @@ fn python(args: &[&str]) -> Command {
 }
 
 /// The reduced figure: Fig. 8's definition with two methods.
+/// Two of the figure's methods; its wiring row (the paper's) stays, so a wiring's settings
+/// travel with its runs.
 const METHODS: &str =
     r#"experiments.figures.8.methods=[{"kind": "mb", "horizon": 0}, {"kind": "mb", "horizon": 2}]"#;
 
@@ -191,7 +193,7 @@ fn a_figure_on_ray_equals_the_one_made_alone_and_survives_a_killed_run(cluster: 
         "the killed run was not reported and retried"
     );
     assert!(
-        stdout.contains("[4/4]") && stdout.contains("left"),
+        stdout.contains("[6/6]") && stdout.contains("left"),
         "progress lines"
     );
     for f in ["figure8.svg", "figure8.json", "figure8.md"] {
@@ -205,7 +207,22 @@ fn a_figure_on_ray_equals_the_one_made_alone_and_survives_a_killed_run(cluster: 
         .status()
         .unwrap();
     assert!(status.success());
-    for run in ["mf_h0/seed0", "mf_h0/seed1", "mb_h2/seed0", "mb_h2/seed1"] {
+    let paper = "wiring_paper/emotion_h0/seed1";
+    let wired: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(on_ray.join(paper).join("report.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        wired["configuration"]["controller"]["emotion"]["variant"],
+        "paper"
+    );
+    for run in [
+        "mf_h0/seed0",
+        "mf_h0/seed1",
+        "mb_h2/seed0",
+        "mb_h2/seed1",
+        paper,
+    ] {
         let (a, b) = (on_ray.join(run), alone.join(run));
         assert_eq!(
             deterministic(&a.join("report.json")),
@@ -226,7 +243,7 @@ fn a_figure_on_ray_equals_the_one_made_alone_and_survives_a_killed_run(cluster: 
         .output()
         .unwrap();
     let plan: serde_json::Value = serde_json::from_slice(&plan.stdout).unwrap();
-    assert_eq!(plan.as_array().unwrap().len(), 4);
+    assert_eq!(plan.as_array().unwrap().len(), 6);
     assert!(plan.as_array().unwrap().iter().all(|r| r["done"] == true));
 }
 

@@ -159,6 +159,7 @@ fn a_figures_data_file_recomputes_its_table() {
         seeds: 2,
         episodes: 12,
         written_by: "test".into(),
+        made_by: Default::default(),
         configuration: serde_json::Value::Null,
         groups: vec![data::DataGroup::whole(vec![data::DataRow::new(
             "MB (H = 6)".into(),
@@ -186,4 +187,44 @@ fn a_figures_data_file_recomputes_its_table() {
         err.to_string().contains("not a figure's data file"),
         "{err}"
     );
+
+    // A document holds the table only verbatim: every line, in order, one block.
+    let table = returns::table(&direct);
+    let doc = format!("# Results\n\nSome text.\n\n{table}\nMore text.\n");
+    assert!(recompute::holds_table(&doc, &table));
+    let lines: Vec<&str> = table.lines().collect();
+    let last = lines.len() - 1;
+    let changed = doc.replacen(lines[last], &lines[last].replacen('.', ",", 1), 1);
+    assert!(
+        !recompute::holds_table(&changed, &table),
+        "a changed number"
+    );
+    let cut = doc.replacen(&format!("{}\n", lines[last]), "", 1);
+    assert!(!recompute::holds_table(&cut, &table), "a missing row");
+    assert!(!recompute::holds_table(&doc, ""), "nothing to find");
+}
+
+/// Every figure data file in docs/figures/ recomputes to a table that docs/results.md quotes
+/// verbatim (what `limbic experiment --summarise docs/figures/*.data.json --check
+/// docs/results.md` checks).
+#[test]
+fn docs_results_quotes_every_committed_figures_table_as_it_recomputes() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let doc = std::fs::read_to_string(root.join("docs/results.md")).unwrap();
+    let mut checked = Vec::new();
+    for entry in std::fs::read_dir(root.join("docs/figures")).unwrap() {
+        let path = entry.unwrap().path();
+        if !path.to_string_lossy().ends_with(".data.json") {
+            continue;
+        }
+        let d = data::read(&path).unwrap();
+        let table = recompute::table(&recompute::summarise(&d).unwrap());
+        assert!(
+            recompute::holds_table(&doc, &table),
+            "docs/results.md does not quote {}'s table as it recomputes:\n{table}",
+            path.display()
+        );
+        checked.push(path);
+    }
+    println!("{} data files checked: {checked:?}", checked.len());
 }

@@ -79,6 +79,14 @@ pub struct Agent {
     spare: Option<Box<(Ensemble, ActorCritic, ReplayBuffer)>>,
 }
 
+/// The amygdala's initial weights come from a stream of their own, so that the agent's main
+/// stream (its networks' initial weights, the warm-up, exploration) is the same for a seed
+/// whatever the method: methods compared seed by seed start from the same networks and the same
+/// first episode.
+fn amygdala_stream(seed: u64) -> Rng {
+    Rng::named_stream(seed, "amygdala")
+}
+
 impl Agent {
     /// An untrained agent for `task` with `method`, every random draw from `seed`.
     pub fn new(task: &TaskConfig, method: Method, seed: u64) -> Result<Self, AgentError> {
@@ -114,7 +122,7 @@ impl Agent {
             ActorCritic::new(config.actor_critic.clone(), n, &lower, &upper, &mut rng);
         actor_critic.set_inference_precision(config.planning_precision);
         let emotion = matches!(method, Method::Emotion)
-            .then(|| EmotionModulator::new(config.emotion.clone(), &mut rng));
+            .then(|| EmotionModulator::new(config.emotion.clone(), &mut amygdala_stream(seed)));
         // Background learning copies into these, so that not even the first episode's end
         // allocates the copies in the caller's thread.
         let spare = (config.learning == LearningMode::Background).then(|| {

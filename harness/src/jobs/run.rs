@@ -148,6 +148,29 @@ pub struct RunReport {
     /// Runs through the FMU: the size of its saved state and the process's memory.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fmu: Option<super::controller::FmuSummary>,
+    /// What made the run (absent from reports written before it was recorded: numerics 0).
+    #[serde(default)]
+    pub made_by: Provenance,
+}
+
+/// The code behind a run's numbers.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// [`limbic::NUMERICS_VERSION`] of the binary: runs are reused only under the same one.
+    pub numerics: u32,
+    /// The commit the binary was built from (`git rev-parse HEAD` at build time, "-dirty" when
+    /// tracked files differed from it; "unknown" outside a git checkout).
+    pub commit: String,
+}
+
+impl Provenance {
+    /// This binary's.
+    pub fn current() -> Self {
+        Provenance {
+            numerics: limbic::NUMERICS_VERSION,
+            commit: env!("LIMBIC_COMMIT").to_string(),
+        }
+    }
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -365,6 +388,7 @@ fn run_windows(
         episodes,
         seconds: start.elapsed().as_secs_f64(),
         fmu: controller.finish(out)?,
+        made_by: Provenance::current(),
     };
     let json = serde_json::to_string_pretty(&report).expect("report serialises");
     write_atomic(&out.join("report.json"), json.as_bytes())?;

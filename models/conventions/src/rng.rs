@@ -40,6 +40,20 @@ impl Rng {
         }
     }
 
+    /// A stream of its own for one part of a controller, fixed by `seed` and the part's `name`
+    /// and independent of `seed_from_u64(seed)`'s: a part that only some configurations have
+    /// (the amygdala of the emotion-modulated controller) draws from it, so that every
+    /// configuration's main stream, and so its initial networks and warm-up, are the same for a
+    /// seed (common random numbers: methods compared seed by seed start alike).
+    pub fn named_stream(seed: u64, name: &str) -> Rng {
+        // FNV-1a of the name, mixed with the seed through SplitMix64.
+        let tag = name.bytes().fold(0xCBF2_9CE4_8422_2325u64, |h, b| {
+            (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3)
+        });
+        let mut mixed = seed ^ tag;
+        Rng::seed_from_u64(splitmix64(&mut mixed))
+    }
+
     /// An independent stream for a sub-task (e.g. one per ensemble member), derived from this
     /// generator's next output so that the parent stays reproducible.
     pub fn fork(&mut self) -> Rng {
@@ -129,6 +143,17 @@ mod tests {
         for e in expected {
             assert_eq!(rng.next_u64(), e);
         }
+    }
+
+    #[test]
+    fn a_named_stream_is_fixed_by_seed_and_name_and_apart_from_the_main_stream() {
+        let first = |mut r: Rng| (0..4).map(|_| r.next_u64()).collect::<Vec<_>>();
+        let a = first(Rng::named_stream(5, "amygdala"));
+        assert_eq!(a, first(Rng::named_stream(5, "amygdala")));
+        assert_ne!(a, first(Rng::named_stream(6, "amygdala")));
+        assert_ne!(a, first(Rng::named_stream(5, "other")));
+        let main = first(Rng::seed_from_u64(5));
+        assert!(a.iter().all(|x| !main.contains(x)));
     }
 
     #[test]

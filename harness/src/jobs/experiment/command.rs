@@ -58,14 +58,41 @@ pub fn only_variants(
     Ok(task)
 }
 
-/// `--summarise FILE`: the tables of a figure's data file, recomputed.
-pub fn summarise(file: &Path) -> Result<(), JobError> {
-    let d = super::data::read(file)?;
-    print!(
-        "{}",
-        super::recompute::table(&super::recompute::summarise(&d)?)
-    );
-    Ok(())
+/// `--summarise FILE...`: the tables of figures' data files, recomputed and printed; with
+/// `check`, also an error naming every file whose table `check` (e.g. docs/results.md) does
+/// not hold verbatim.
+pub fn summarise(files: &[PathBuf], check: Option<&Path>) -> Result<(), JobError> {
+    let doc = match check {
+        Some(path) => Some(std::fs::read_to_string(path).map_err(super::super::io_error(path))?),
+        None => None,
+    };
+    let mut differing = Vec::new();
+    for file in files {
+        let d = super::data::read(file)?;
+        let table = super::recompute::table(&super::recompute::summarise(&d)?);
+        if files.len() > 1 {
+            println!("{}:\n", file.display());
+        }
+        println!("{table}");
+        if doc
+            .as_deref()
+            .is_some_and(|doc| !super::recompute::holds_table(doc, &table))
+        {
+            differing.push(file.display().to_string());
+        }
+    }
+    match (check, differing.is_empty()) {
+        (Some(doc), false) => Err(JobError::Mismatch(format!(
+            "{} does not hold the tables recomputed from {}",
+            doc.display(),
+            differing.join(", ")
+        ))),
+        (Some(doc), true) => {
+            println!("{} holds all {} tables", doc.display(), files.len());
+            Ok(())
+        }
+        (None, _) => Ok(()),
+    }
 }
 
 /// Run (or plan) the experiment and print its table.

@@ -42,6 +42,10 @@ pub struct FigureData {
     pub episodes: usize,
     /// The limbic version that wrote the file.
     pub written_by: String,
+    /// The numerics version and commit of the binary that wrote it (every run also records its
+    /// own, in `made_by`; reports older than the stamp have numerics 0).
+    #[serde(default)]
+    pub made_by: crate::jobs::run::Provenance,
     /// The task as run.
     pub configuration: serde_json::Value,
     /// One group per variant; returns and change figures have one, unnamed.
@@ -64,6 +68,9 @@ pub struct DataRow {
     pub method: Method,
     /// One per seed, `configuration` emptied.
     pub runs: Vec<RunReport>,
+    /// The task-file fields the row sets on top of its group's (a wiring's).
+    #[serde(default, skip_serializing_if = "Fields::is_empty")]
+    pub set: Fields,
 }
 
 impl DataRow {
@@ -79,18 +86,13 @@ impl DataRow {
             label,
             method,
             runs,
+            set: Fields::new(),
         }
     }
-}
 
-/// The rows of a figure: `methods[i]` with its runs `per_method[i]`, labelled as the tables
-/// label them.
-pub fn rows(methods: &[Method], per_method: &[Vec<RunReport>]) -> Vec<DataRow> {
-    methods
-        .iter()
-        .zip(per_method)
-        .map(|(m, runs)| DataRow::new(super::label(m), *m, runs))
-        .collect()
+    pub fn with_set(self, set: Fields) -> Self {
+        DataRow { set, ..self }
+    }
 }
 
 impl DataGroup {

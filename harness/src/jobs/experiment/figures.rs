@@ -12,10 +12,13 @@ use serde::{Deserialize, Serialize};
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum FigureSpec {
     /// The return per episode of each method, mean ± std over seeds, and a table of episodes
-    /// to first solve, final return and decision time.
+    /// to first solve, final return and decision time. `wirings` add emotion-modulated rows
+    /// with settings of their own (as in `Variants`).
     Returns {
         caption: String,
         methods: Vec<Method>,
+        #[serde(default)]
+        wirings: Vec<Wiring>,
     },
     /// The emotion e and the horizon H over the steps of the given episodes (1-based) of the
     /// seed-0 emotion-modulated run.
@@ -32,10 +35,13 @@ pub enum FigureSpec {
         goal: [f64; 3],
     },
     /// The change experiment: from episode `at_episode` (1-based) on, the fields of `plant`
-    /// replace the task's plant parameters; returns and mean horizons per episode around it.
+    /// replace the task's plant parameters; returns and mean horizons per episode around it
+    /// (`wirings` as in `Returns`).
     Change {
         caption: String,
         methods: Vec<Method>,
+        #[serde(default)]
+        wirings: Vec<Wiring>,
         at_episode: usize,
         plant: serde_json::Map<String, serde_json::Value>,
     },
@@ -161,17 +167,10 @@ pub fn figure_spec(task: &TaskConfig, key: &str) -> Result<FigureSpec, ConfigErr
             return Err(fail(format!("the plant has no parameter {k:?} to change")));
         }
     }
-    if let FigureSpec::Variants {
-        variants, wirings, ..
-    } = &spec
-    {
+    if let FigureSpec::Variants { variants, .. } = &spec {
         let mut names = std::collections::BTreeSet::new();
         for v in variants {
-            let safe = !v.name.is_empty()
-                && v.name
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-            if !safe || !names.insert(v.name.clone()) {
+            if !safe_name(&v.name) || !names.insert(v.name.clone()) {
                 return Err(fail(format!(
                     "variant names must be unique, non-empty and of letters, digits, _ and - \
                      (a folder each): {:?}",
@@ -183,7 +182,20 @@ pub fn figure_spec(task: &TaskConfig, key: &str) -> Result<FigureSpec, ConfigErr
         if variants.is_empty() {
             return Err(fail("lists no variants".into()));
         }
+    }
+    if let FigureSpec::Returns { wirings, .. }
+    | FigureSpec::Change { wirings, .. }
+    | FigureSpec::Variants { wirings, .. } = &spec
+    {
+        let mut names = std::collections::BTreeSet::new();
         for w in wirings {
+            if !safe_name(&w.name) || !names.insert(w.name.clone()) {
+                return Err(fail(format!(
+                    "wiring names must be unique, non-empty and of letters, digits, _ and - \
+                     (a folder each): {:?}",
+                    w.name
+                )));
+            }
             task_with(task, &w.set, &format!("wiring {}", w.name))?;
         }
     }
@@ -195,6 +207,14 @@ pub fn figure_spec(task: &TaskConfig, key: &str) -> Result<FigureSpec, ConfigErr
         }
     }
     Ok(spec)
+}
+
+/// A name that can be a folder: non-empty, of ASCII letters, digits, `_` and `-`.
+fn safe_name(name: &str) -> bool {
+    !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
 /// The keys of the figures a task defines: numbers in order, then named ones (`change`).

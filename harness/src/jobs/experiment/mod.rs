@@ -16,6 +16,7 @@ pub mod fear;
 pub mod figures;
 pub mod recompute;
 pub mod returns;
+pub mod rows;
 pub mod statistics;
 pub mod traces;
 pub mod trajectories;
@@ -32,10 +33,11 @@ use limbic::task::TaskConfig;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-/// The report of a finished run in `dir` if it was made with this configuration: the same
-/// task, seed, episodes, method, plant change, model and controller settings (the emotion's
-/// settings only for the emotion-modulated method: the others never read them; a setting the
-/// report predates counts as its default).
+/// The report of a finished run in `dir` if it was made with this configuration by these
+/// numerics: the same [`limbic::NUMERICS_VERSION`] (a report without one is older than every
+/// version and is rerun), task, seed, episodes, method, plant change, model and controller
+/// settings (the emotion's settings only for the emotion-modulated method: the others never
+/// read them; a setting the report predates counts as its default).
 fn previous_run(dir: &Path, task: &TaskConfig, options: &RunOptions) -> Option<RunReport> {
     let text = std::fs::read_to_string(dir.join("report.json")).ok()?;
     let r: RunReport = serde_json::from_str(&text).ok()?;
@@ -49,7 +51,8 @@ fn previous_run(dir: &Path, task: &TaskConfig, options: &RunOptions) -> Option<R
     let dynamics: limbic::dynamics::EnsembleConfig =
         serde_json::from_value(r.configuration["dynamics"].clone()).ok()?;
     let null = serde_json::Value::Null;
-    let same = r.task == task.name
+    let same = r.made_by.numerics == limbic::NUMERICS_VERSION
+        && r.task == task.name
         && r.seed == options.seed
         && r.episodes.len() == options.episodes
         && theirs == task.controller
@@ -275,40 +278,47 @@ pub fn plan(
     episodes: usize,
     out: &Path,
 ) -> Result<Vec<PlannedRun>, JobError> {
-    let for_seeds = |methods: &[Method]| -> Vec<(Method, u64)> {
-        methods
-            .iter()
-            .flat_map(|&m| (0..seeds as u64).map(move |s| (m, s)))
-            .collect()
-    };
-    let (jobs, change): (Vec<(Method, u64)>, Option<PlantChange>) = match figure_spec(task, key)? {
-        FigureSpec::Returns { methods, .. } => (for_seeds(&methods), None),
-        FigureSpec::EmotionTraces { .. } => (vec![(Method::Emotion, 0)], None),
-        FigureSpec::Trajectories { methods, .. } => {
-            (methods.iter().map(|&m| (m, 0)).collect(), None)
+    let what = format!("figure {key}");
+    let seed0 = match figure_spec(task, key)? {
+        FigureSpec::Returns {
+            methods, wirings, ..
+        } => {
+            let rows = rows::rows(task, &methods, &wirings, out, &what)?;
+            return Ok(rows::plan(
+                &rows,
+                (seeds, episodes),
+                None,
+                &Default::default(),
+            ));
         }
         FigureSpec::Change {
             methods,
+            wirings,
             at_episode,
             plant,
             ..
-        } => (
-            for_seeds(&methods),
-            Some(PlantChange {
+        } => {
+            let rows = rows::rows(task, &methods, &wirings, out, &what)?;
+            let change = PlantChange {
                 episode: at_episode,
                 plant,
-            }),
-        ),
+            };
+            let sets = Default::default();
+            return Ok(rows::plan(&rows, (seeds, episodes), Some(&change), &sets));
+        }
         FigureSpec::Variants {
             methods,
             wirings,
             variants,
             ..
         } => return variants::plan(task, &methods, &wirings, &variants, (seeds, episodes), out),
+        FigureSpec::EmotionTraces { .. } => vec![Method::Emotion],
+        FigureSpec::Trajectories { methods, .. } => methods,
     };
-    Ok(jobs
+    // The traces and trajectory figures draw seed 0.
+    Ok(seed0
         .into_iter()
-        .map(|(method, seed)| planned(task, method, seed, episodes, out, change.as_ref()))
+        .map(|method| planned(task, method, 0, episodes, out, None))
         .collect())
 }
 
@@ -353,6 +363,7 @@ pub(crate) fn write_figure_data(
         seeds,
         episodes,
         written_by: format!("limbic {}", env!("CARGO_PKG_VERSION")),
+        made_by: crate::jobs::run::Provenance::current(),
         configuration: serde_json::to_value(task).unwrap_or_default(),
         groups,
     };
@@ -382,25 +393,35 @@ pub fn run_figure(
 ) -> Result<FigureOutcome, JobError> {
     std::fs::create_dir_all(out).map_err(super::io_error(out))?;
     match figure_spec(task, number)? {
-        FigureSpec::Returns { caption, methods } => {
-            let jobs: Vec<(Method, u64)> = methods
-                .iter()
-                .flat_map(|&m| (0..seeds as u64).map(move |s| (m, s)))
-                .collect();
-            let runs = run_all(task, &jobs, episodes, threads, out)?;
-            let per_method: Vec<Vec<RunReport>> = runs.chunks(seeds).map(|c| c.to_vec()).collect();
-            let report = returns::summarise(
+        FigureSpec::Returns {
+            caption,
+            methods,
+            wirings,
+        } => {
+            let rows = rows::rows(task, &methods, &wirings, out, &format!("figure {number}"))?;
+            let per_row = rows::run(&rows, (seeds, episodes, threads), None)?;
+            let mut report = returns::summarise(
                 task.into(),
                 number,
                 &caption,
-                &methods,
-                &per_method,
+                &rows::methods(&rows),
+                &per_row,
                 episodes,
             );
+            for (m, row) in report.methods.iter_mut().zip(&rows) {
+                m.method = row.label.clone();
+            }
             returns::write(&report, out)?;
             let kind = data::DataKind::Returns;
-            let rows = vec![data::DataGroup::whole(data::rows(&methods, &per_method))];
-            write_figure_data(task, (number, &caption), kind, (seeds, episodes), rows, out)?;
+            let groups = vec![data::DataGroup::whole(rows::data_rows(&rows, &per_row))];
+            write_figure_data(
+                task,
+                (number, &caption),
+                kind,
+                (seeds, episodes),
+                groups,
+                out,
+            )?;
             Ok(FigureOutcome::Returns(report))
         }
         FigureSpec::EmotionTraces {
@@ -430,6 +451,7 @@ pub fn run_figure(
         FigureSpec::Change {
             caption,
             methods,
+            wirings,
             at_episode,
             plant,
         } => {
@@ -438,34 +460,40 @@ pub fn run_figure(
                     "the plant changes at episode {at_episode}: run at least that many episodes"
                 )));
             }
-            let jobs: Vec<(Method, u64)> = methods
-                .iter()
-                .flat_map(|&m| (0..seeds as u64).map(move |s| (m, s)))
-                .collect();
             let spec = PlantChange {
                 episode: at_episode,
                 plant: plant.clone(),
             };
-            let runs = run_all_with(task, &jobs, episodes, threads, out, Some(&spec))?;
-            let per_method: Vec<Vec<RunReport>> = runs.chunks(seeds).map(|c| c.to_vec()).collect();
-            let report = change::summarise(
+            let rows = rows::rows(task, &methods, &wirings, out, &format!("figure {number}"))?;
+            let per_row = rows::run(&rows, (seeds, episodes, threads), Some(&spec))?;
+            let mut report = change::summarise(
                 &task.name,
                 number,
                 &caption,
-                &methods,
-                &per_method,
+                &rows::methods(&rows),
+                &per_row,
                 episodes,
                 at_episode,
                 &plant,
                 task.controller.mb_horizon,
             );
+            for (m, row) in report.methods.iter_mut().zip(&rows) {
+                m.method = row.label.clone();
+            }
             change::write(&report, out)?;
             let kind = data::DataKind::Change {
                 at_episode,
                 plant: plant.clone(),
             };
-            let rows = vec![data::DataGroup::whole(data::rows(&methods, &per_method))];
-            write_figure_data(task, (number, &caption), kind, (seeds, episodes), rows, out)?;
+            let groups = vec![data::DataGroup::whole(rows::data_rows(&rows, &per_row))];
+            write_figure_data(
+                task,
+                (number, &caption),
+                kind,
+                (seeds, episodes),
+                groups,
+                out,
+            )?;
             Ok(FigureOutcome::Change(report))
         }
         FigureSpec::Variants {

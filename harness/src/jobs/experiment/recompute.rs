@@ -87,3 +87,11 @@ pub fn table(s: &Summary) -> String {
         Summary::Variants(r) => variants::table(r),
     }
 }
+
+/// Whether `doc` holds `table` as it is recomputed: every line, in order, as one block (a
+/// line's trailing spaces aside). A table quoted with other numbers, cut or reordered is not.
+pub fn holds_table(doc: &str, table: &str) -> bool {
+    let want: Vec<&str> = table.lines().map(str::trim_end).collect();
+    let have: Vec<&str> = doc.lines().map(str::trim_end).collect();
+    !want.is_empty() && have.windows(want.len()).any(|w| w == want.as_slice())
+}

@@ -9,13 +9,14 @@ use super::comparison::cell;
 use super::data;
 use super::figures::{task_with, TaskVariant, Wiring};
 use super::returns::{self, ExperimentReport, MethodSummary};
-use super::{label, run_jobs, Job};
+use super::rows::{self, FigureRow};
+use super::{run_jobs, Job};
 use crate::jobs::run::RunReport;
 use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
 use limbic::agent::Method;
 use limbic::task::TaskConfig;
 use serde::Serialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// One variant's rows.
 #[derive(Debug, Clone, Serialize)]
@@ -37,39 +38,17 @@ pub struct VariantsReport {
 }
 
 /// The rows of one variant: each method on the variant's task, then each wiring's emotion
-/// runs on the variant with the wiring's settings.
-struct Rows {
-    tasks: Vec<TaskConfig>,
-    /// Per row: the index into `tasks`, the method, its label and the folder its runs live in.
-    rows: Vec<(usize, Method, String, PathBuf)>,
-}
-
-fn rows(
+/// runs on the variant with the wiring's settings ([`rows`]), under `OUT/<variant>/`.
+fn variant_rows(
     task: &TaskConfig,
     methods: &[Method],
     wirings: &[Wiring],
     variant: &TaskVariant,
     out: &Path,
-) -> Result<Rows, JobError> {
+) -> Result<Vec<FigureRow>, JobError> {
     let what = format!("variant {}", variant.name);
     let base = task_with(task, &variant.set, &what)?;
-    let dir = out.join(&variant.name);
-    let mut rows: Vec<(usize, Method, String, PathBuf)> = methods
-        .iter()
-        .map(|m| (0, *m, label(m), dir.clone()))
-        .collect();
-    let mut tasks = vec![base];
-    for w in wirings {
-        let wired = task_with(&tasks[0], &w.set, &format!("{what}, wiring {}", w.name))?;
-        tasks.push(wired);
-        rows.push((
-            tasks.len() - 1,
-            Method::Emotion,
-            format!("emotion-modulated ({} wiring)", w.name),
-            dir.join(format!("wiring_{}", w.name)),
-        ));
-    }
-    Ok(Rows { tasks, rows })
+    rows::rows(&base, methods, wirings, &out.join(&variant.name), &what)
 }
 
 /// The experiment's runs for `limbic experiment --plan`, in the order [`run`] makes them.
@@ -83,21 +62,8 @@ pub fn plan(
 ) -> Result<Vec<super::PlannedRun>, JobError> {
     let mut planned = Vec::new();
     for v in variants {
-        let r = rows(task, methods, wirings, v, out)?;
-        let as_sets = |set: &serde_json::Map<String, serde_json::Value>| -> Vec<String> {
-            set.iter().map(|(k, x)| format!("{k}={x}")).collect()
-        };
-        for (t, method, _, dir) in &r.rows {
-            let mut sets = as_sets(&v.set);
-            if *t > 0 {
-                sets.extend(as_sets(&wirings[*t - 1].set));
-            }
-            for seed in 0..seeds as u64 {
-                let mut p = super::planned(&r.tasks[*t], *method, seed, episodes, dir, None);
-                p.sets = sets.clone();
-                planned.push(p);
-            }
-        }
+        let r = variant_rows(task, methods, wirings, v, out)?;
+        planned.extend(rows::plan(&r, (seeds, episodes), None, &v.set));
     }
     Ok(planned)
 }
@@ -114,56 +80,40 @@ pub fn run(
     (seeds, episodes, threads): (usize, usize, usize),
     out: &Path,
 ) -> Result<VariantsReport, JobError> {
-    let all: Vec<Rows> = variants
+    let all: Vec<Vec<FigureRow>> = variants
         .iter()
-        .map(|v| rows(task, methods, wirings, v, out))
+        .map(|v| variant_rows(task, methods, wirings, v, out))
         .collect::<Result<_, _>>()?;
-    let mut jobs = Vec::new();
-    for (v, r) in variants.iter().zip(&all) {
-        for (t, method, _, dir) in &r.rows {
-            for seed in 0..seeds as u64 {
-                jobs.push(Job {
-                    task: &r.tasks[*t],
-                    method: *method,
-                    seed,
-                    out: dir,
-                    tag: format!("{:<16} ", v.name),
-                });
-            }
-        }
-    }
+    let jobs: Vec<Job> = variants
+        .iter()
+        .zip(&all)
+        .flat_map(|(v, r)| rows::jobs(r, seeds, &format!("{:<16} ", v.name)))
+        .collect();
     let runs = run_jobs(&jobs, episodes, threads, None)?;
-    let mut chunks = runs.chunks(seeds);
+    let mut chunks = runs.chunks(seeds.max(1));
     let mut reports = Vec::new();
     let mut groups = Vec::new();
     for (v, r) in variants.iter().zip(&all) {
         let per_row: Vec<Vec<RunReport>> = r
-            .rows
             .iter()
             .map(|_| chunks.next().map(|c| c.to_vec()).unwrap_or_default())
             .collect();
-        let row_methods: Vec<Method> = r.rows.iter().map(|(_, m, _, _)| *m).collect();
         let mut summary = returns::summarise(
-            (&r.tasks[0]).into(),
+            (&r[0].task).into(),
             key,
             &format!("{caption}: {}", v.description),
-            &row_methods,
+            &rows::methods(r),
             &per_row,
             episodes,
         );
-        for (m, (_, _, name, _)) in summary.methods.iter_mut().zip(&r.rows) {
-            m.method = name.clone();
+        for (m, row) in summary.methods.iter_mut().zip(r) {
+            m.method = row.label.clone();
         }
         groups.push(data::DataGroup {
             name: v.name.clone(),
             description: v.description.clone(),
             set: v.set.clone(),
-            rows: r
-                .rows
-                .iter()
-                .zip(&per_row)
-                .map(|((_, m, name, _), runs)| data::DataRow::new(name.clone(), *m, runs))
-                .collect(),
+            rows: rows::data_rows(r, &per_row),
         });
         returns::write(&summary, &out.join(&v.name))?;
         reports.push(VariantReport {
