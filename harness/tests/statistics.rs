@@ -173,3 +173,25 @@ fn the_bootstrap_interval_is_reproducible_and_calibrated() {
     close(hi - lo, 2.0 * half, 0.08, "width");
     close(0.5 * (lo + hi), m, 0.002, "centre");
 }
+
+#[test]
+fn the_bootstrap_interval_of_a_difference_is_reproducible_and_calibrated() {
+    let (a, b) = ([3.0, 1.0, 4.0, 1.0, 5.0], [9.0, 2.0, 6.0, 5.0, 3.0]);
+    let i = bootstrap_difference_interval(&a, &b, 0.95, 5_000, 7);
+    assert_eq!(i, bootstrap_difference_interval(&a, &b, 0.95, 5_000, 7));
+    assert!(i.0 < -2.2 && -2.2 < i.1, "{i:?} around the difference −2.2");
+    // A constant second sample shifts the first one's interval by its value, draw for draw.
+    assert_eq!(
+        bootstrap_difference_interval(&[2.5; 4], &[1.0; 3], 0.95, 100, 1),
+        (1.5, 1.5)
+    );
+    // Large samples: the interval approaches d ± 1.96 √(s_a²/n_a + s_b²/n_b).
+    let mut rng = limbic::Rng::seed_from_u64(12);
+    let big_a: Vec<f64> = (0..1_500).map(|_| 10.0 + 3.0 * rng.normal()).collect();
+    let big_b: Vec<f64> = (0..1_000).map(|_| 7.0 + 2.0 * rng.normal()).collect();
+    let ((ma, sa), (mb, sb)) = (mean_and_sample_std(&big_a), mean_and_sample_std(&big_b));
+    let (lo, hi) = bootstrap_difference_interval(&big_a, &big_b, 0.95, 4_000, 3);
+    let half = 1.96 * (sa * sa / 1_500.0 + sb * sb / 1_000.0).sqrt();
+    close(hi - lo, 2.0 * half, 0.08, "width");
+    close(0.5 * (lo + hi), ma - mb, 0.01, "centre");
+}

@@ -56,6 +56,7 @@ fn a_variant_that_breaks_the_task_files_checks_is_refused() {
 fn summary(first_solved: Vec<Option<usize>>) -> MethodSummary {
     MethodSummary {
         method: "m".into(),
+        kind: limbic::agent::Method::Emotion,
         horizon: 0,
         first_solved,
         final_return_mean: 0.0,
@@ -73,6 +74,7 @@ fn summary(first_solved: Vec<Option<usize>>) -> MethodSummary {
         mean_horizon: 0.0,
         decision_us_median: 0.0,
         decision_us_p99: 0.0,
+        decision_us_per_seed: Vec::new(),
         return_mean: Vec::new(),
         return_std: Vec::new(),
         final_distance: None,

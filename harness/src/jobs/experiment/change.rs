@@ -46,6 +46,9 @@ impl Compared for ChangeSummary {
     fn label(&self) -> &str {
         &self.method
     }
+    fn set_label(&mut self, label: String) {
+        self.method = label;
+    }
     fn per_seed(&self) -> &[f64] {
         &self.return_after_per_seed
     }

@@ -51,6 +51,7 @@ pub fn compare(per_seed: &[f64], reference: &[f64], reference_label: &str) -> Co
 /// A row of a table that can be compared with the reference row.
 pub trait Compared {
     fn label(&self) -> &str;
+    fn set_label(&mut self, label: String);
     /// The per-seed values tested.
     fn per_seed(&self) -> &[f64];
     fn set_comparison(&mut self, c: Comparison);
@@ -102,7 +103,7 @@ pub fn cell(reference: Option<&str>, c: Option<&Comparison>) -> String {
         }
         .into();
     };
-    let p = |t: Option<TestOutcome>| t.map_or("—".into(), |t| format!("{:.3}", t.p_value));
+    let p = |t: Option<TestOutcome>| t.map_or("—".into(), |t| p_value(t.p_value));
     let n = c
         .mann_whitney
         .map_or(String::new(), |t| format!(", n = {}/{}", t.n.0, t.n.1));
@@ -112,4 +113,22 @@ pub fn cell(reference: Option<&str>, c: Option<&Comparison>) -> String {
         p(c.welch),
         p(c.mann_whitney)
     )
+}
+
+/// A p-value for a table: three decimals, or two significant digits below 0.001 (so that a
+/// small p never reads as 0).
+pub fn p_value(p: f64) -> String {
+    if p < 0.001 {
+        format!("{p:.1e}")
+    } else {
+        format!("{p:.3}")
+    }
+}
+
+/// Give summarised rows the labels of the rows they summarise (a summary labels a row by its
+/// method; a wiring's row is the emotion-modulated method under a name of its own).
+pub fn relabel<'a, T: Compared>(rows: &mut [T], labels: impl IntoIterator<Item = &'a String>) {
+    for (row, label) in rows.iter_mut().zip(labels) {
+        row.set_label(label.clone());
+    }
 }

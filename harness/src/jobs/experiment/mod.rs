@@ -9,6 +9,7 @@
 //! Runs are spread over threads without changing any result.
 
 pub mod change;
+pub mod claims;
 pub mod command;
 pub mod comparison;
 pub mod data;
@@ -408,9 +409,7 @@ pub fn run_figure(
                 &per_row,
                 episodes,
             );
-            for (m, row) in report.methods.iter_mut().zip(&rows) {
-                m.method = row.label.clone();
-            }
+            comparison::relabel(&mut report.methods, rows.iter().map(|r| &r.label));
             returns::write(&report, out)?;
             let kind = data::DataKind::Returns;
             let groups = vec![data::DataGroup::whole(rows::data_rows(&rows, &per_row))];
@@ -477,9 +476,7 @@ pub fn run_figure(
                 &plant,
                 task.controller.mb_horizon,
             );
-            for (m, row) in report.methods.iter_mut().zip(&rows) {
-                m.method = row.label.clone();
-            }
+            comparison::relabel(&mut report.methods, rows.iter().map(|r| &r.label));
             change::write(&report, out)?;
             let kind = data::DataKind::Change {
                 at_episode,

@@ -3,6 +3,7 @@
 
 use super::super::JobError;
 use super::change::{self, ChangeReport};
+use super::comparison::relabel;
 use super::data::{DataGroup, DataKind, FigureData};
 use super::returns::{self, ExperimentReport, TaskName};
 use super::variants::{self, VariantReport, VariantsReport};
@@ -18,9 +19,7 @@ fn returns_report(d: &FigureData, g: &DataGroup, caption: &str) -> ExperimentRep
         mb_horizon: d.mb_horizon,
     };
     let mut r = returns::summarise(task, &d.figure, caption, &methods, &runs, d.episodes);
-    for (m, row) in r.methods.iter_mut().zip(&g.rows) {
-        m.method = row.label.clone();
-    }
+    relabel(&mut r.methods, g.rows.iter().map(|r| &r.label));
     r
 }
 
@@ -54,9 +53,7 @@ pub fn summarise(d: &FigureData) -> Result<Summary, JobError> {
                 plant,
                 d.mb_horizon,
             );
-            for (m, row) in r.methods.iter_mut().zip(&g.rows) {
-                m.method = row.label.clone();
-            }
+            relabel(&mut r.methods, g.rows.iter().map(|r| &r.label));
             Summary::Change(r)
         }
         DataKind::Variants => Summary::Variants(VariantsReport {

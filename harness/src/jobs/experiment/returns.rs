@@ -15,7 +15,10 @@ use std::path::Path;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct MethodSummary {
+    /// The row's label.
     pub method: String,
+    /// What it runs (a wiring's row: the emotion-modulated method).
+    pub kind: Method,
     pub horizon: usize,
     /// Per seed: the first solved episode (1-based), if any.
     pub first_solved: Vec<Option<usize>>,
@@ -41,6 +44,8 @@ pub struct MethodSummary {
     /// Median over all decisions' per-episode medians, and the largest per-episode p99 (µs).
     pub decision_us_median: f64,
     pub decision_us_p99: f64,
+    /// Per seed: the median of its episodes' decision medians (µs).
+    pub decision_us_per_seed: Vec<f64>,
     pub return_mean: Vec<f64>,
     pub return_std: Vec<f64>,
     /// Reaching tasks: mean and std over seeds of the mean final distance (m) of the last 5
@@ -70,6 +75,9 @@ impl<'a> From<&'a TaskConfig> for TaskName<'a> {
 impl Compared for MethodSummary {
     fn label(&self) -> &str {
         &self.method
+    }
+    fn set_label(&mut self, label: String) {
+        self.method = label;
     }
     fn per_seed(&self) -> &[f64] {
         &self.return_from_11_per_seed
@@ -173,8 +181,22 @@ pub fn summarise(
             .iter()
             .flat_map(|r| r.episodes.iter().skip(1).map(|e| e.decision_us_p99))
             .fold(0.0, f64::max);
+        let decision_us_per_seed = runs
+            .iter()
+            .map(|r| {
+                let mut m: Vec<f64> = r
+                    .episodes
+                    .iter()
+                    .skip(1)
+                    .map(|e| e.decision_us_median)
+                    .collect();
+                m.sort_by(f64::total_cmp);
+                m.get(m.len() / 2).copied().unwrap_or(f64::NAN)
+            })
+            .collect();
         summaries.push(MethodSummary {
             method: label(method),
+            kind: *method,
             horizon: method.horizon(),
             first_solved: runs
                 .iter()
@@ -191,6 +213,7 @@ pub fn summarise(
             mean_horizon: mean_std(&horizons).0,
             decision_us_median: medians.get(medians.len() / 2).copied().unwrap_or(f64::NAN),
             decision_us_p99: p99,
+            decision_us_per_seed,
             return_mean,
             return_std,
             final_distance,
@@ -241,7 +264,13 @@ fn figure(r: &ExperimentReport) -> Figure {
         "episode",
         "return",
     );
-    for (m, c) in r.methods.iter().zip(colours) {
+    // Rows past the palette's five colours reuse them, dashed and without a band.
+    for (k, (m, &c)) in r.methods.iter().zip(colours.iter().cycle()).enumerate() {
+        let dashed = k >= colours.len();
+        if dashed {
+            p = p.line(&m.method, e.clone(), m.return_mean.clone(), c, true);
+            continue;
+        }
         let lo = m
             .return_mean
             .iter()
@@ -273,13 +302,13 @@ fn figure(r: &ExperimentReport) -> Figure {
             "episode",
             "distance [cm]",
         );
-        for (m, c) in r.methods.iter().zip(colours) {
+        for (k, (m, &c)) in r.methods.iter().zip(colours.iter().cycle()).enumerate() {
             d = d.line(
                 &m.method,
                 e.clone(),
                 m.distance_mean.iter().map(|x| x * 100.0).collect(),
                 c,
-                false,
+                k >= colours.len(),
             );
         }
         fig = fig.panel(d);
@@ -330,5 +359,26 @@ pub fn table(r: &ExperimentReport) -> String {
             m.decision_us_p99 * 1e-3
         );
     }
+    let claims = claims(r);
+    if !claims.is_empty() {
+        s += "\n";
+        s += &super::claims::text(r.seeds, &claims);
+    }
     s
+}
+
+/// The verdicts on the paper's claims for the figure's emotion-modulated rows
+/// ([`super::claims`]).
+pub fn claims(r: &ExperimentReport) -> Vec<super::claims::ClaimCheck> {
+    let rows: Vec<super::claims::Row> = r
+        .methods
+        .iter()
+        .map(|m| super::claims::Row {
+            label: &m.method,
+            kind: m.kind,
+            returns: &m.return_from_11_per_seed,
+            decisions: &m.decision_us_per_seed,
+        })
+        .collect();
+    super::claims::check(&rows, r.reference.as_deref())
 }

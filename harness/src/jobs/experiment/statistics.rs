@@ -65,6 +65,33 @@ pub fn bootstrap_mean_interval(v: &[f64], level: f64, resamples: usize, seed: u6
     )
 }
 
+/// The percentile bootstrap interval at `level` of the difference of means mean(a) − mean(b)
+/// of two independent samples: each resample redraws a and b with replacement, each from its
+/// own values (a first, then b, from `Rng::seed_from_u64(seed)`).
+pub fn bootstrap_difference_interval(
+    a: &[f64],
+    b: &[f64],
+    level: f64,
+    resamples: usize,
+    seed: u64,
+) -> (f64, f64) {
+    if a.is_empty() || b.is_empty() || resamples == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    let mut rng = Rng::seed_from_u64(seed);
+    let mut resampled_mean =
+        |v: &[f64]| (0..v.len()).map(|_| v[rng.below(v.len())]).sum::<f64>() / v.len() as f64;
+    let mut differences: Vec<f64> = (0..resamples)
+        .map(|_| resampled_mean(a) - resampled_mean(b))
+        .collect();
+    differences.sort_by(f64::total_cmp);
+    let tail = (1.0 - level) / 2.0;
+    (
+        quantile_sorted(&differences, tail),
+        quantile_sorted(&differences, 1.0 - tail),
+    )
+}
+
 /// A two-sided test's outcome.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct TestOutcome {

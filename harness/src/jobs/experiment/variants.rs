@@ -5,7 +5,7 @@
 //! summary, and one table and one figure compare them all.
 
 use super::super::JobError;
-use super::comparison::cell;
+use super::comparison::{cell, relabel};
 use super::data;
 use super::figures::{task_with, TaskVariant, Wiring};
 use super::returns::{self, ExperimentReport, MethodSummary};
@@ -106,9 +106,7 @@ pub fn run(
             &per_row,
             episodes,
         );
-        for (m, row) in summary.methods.iter_mut().zip(r) {
-            m.method = row.label.clone();
-        }
+        relabel(&mut summary.methods, r.iter().map(|row| &row.label));
         groups.push(data::DataGroup {
             name: v.name.clone(),
             description: v.description.clone(),
