@@ -412,15 +412,8 @@ pub fn run_figure(
             comparison::relabel(&mut report.methods, rows.iter().map(|r| &r.label));
             returns::write(&report, out)?;
             let kind = data::DataKind::Returns;
-            let groups = vec![data::DataGroup::whole(rows::data_rows(&rows, &per_row))];
-            write_figure_data(
-                task,
-                (number, &caption),
-                kind,
-                (seeds, episodes),
-                groups,
-                out,
-            )?;
+            let all = vec![data::DataGroup::whole(rows::data_rows(&rows, &per_row))];
+            write_figure_data(task, (number, &caption), kind, (seeds, episodes), all, out)?;
             Ok(FigureOutcome::Returns(report))
         }
         FigureSpec::EmotionTraces {
@@ -482,15 +475,8 @@ pub fn run_figure(
                 at_episode,
                 plant: plant.clone(),
             };
-            let groups = vec![data::DataGroup::whole(rows::data_rows(&rows, &per_row))];
-            write_figure_data(
-                task,
-                (number, &caption),
-                kind,
-                (seeds, episodes),
-                groups,
-                out,
-            )?;
+            let all = vec![data::DataGroup::whole(rows::data_rows(&rows, &per_row))];
+            write_figure_data(task, (number, &caption), kind, (seeds, episodes), all, out)?;
             Ok(FigureOutcome::Change(report))
         }
         FigureSpec::Variants {
