@@ -67,12 +67,12 @@ fn the_returns_summary_matches_the_hand_computation() {
     let m = &r.methods[0];
     assert_eq!(m.first_solved, vec![Some(4), None], "1-based");
     // Last 5 episodes (e = 7..11): A −100 + 5·9 = −55, B −200 + 10·9 = −110; the ± is the
-    // population deviation over seeds (divides by n).
+    // sample deviation over seeds (divides by n − 1): 55/√2.
     close(m.final_return_mean, -82.5);
-    close(m.final_return_std, 27.5);
+    close(m.final_return_std, 55.0 / 2f64.sqrt());
     // Episodes 11–12: A (−50 − 45)/2 = −47.5, B (−100 − 90)/2 = −95.
     close(m.return_from_11_mean, -71.25);
-    close(m.return_from_11_std, 23.75);
+    close(m.return_from_11_std, 47.5 / 2f64.sqrt());
     close(m.mean_horizon, 3.0);
     // 22 per-episode medians (11 of 100 µs, 11 of 300 µs): the upper median.
     close(m.decision_us_median, 300.0);
@@ -80,7 +80,7 @@ fn the_returns_summary_matches_the_hand_computation() {
     for e in 0..12 {
         let e_f = e as f64;
         close(m.return_mean[e], (-300.0 + 15.0 * e_f) / 2.0);
-        close(m.return_std[e], (100.0 - 5.0 * e_f) / 2.0);
+        close(m.return_std[e], (100.0 - 5.0 * e_f) / 2f64.sqrt());
     }
     assert!(m.final_distance.is_none(), "no reaching criterion");
     assert_eq!(m.return_from_11_per_seed, vec![-47.5, -95.0]);
@@ -104,11 +104,11 @@ fn the_returns_summary_matches_the_hand_computation() {
     close(u.p_value, 4.0 / 6.0);
     let table = returns::table(&r);
     assert!(
-        table.contains("| MB (H = 6) | 4, — | -71.2 ± 23.8 | ["),
+        table.contains("| MB (H = 6) | 4, — | -71.2 ± 33.6 | ["),
         "{table}"
     );
     assert!(
-        table.contains("; 33.6 | reference | -82.5 ± 27.5 |"),
+        table.contains("] | reference | -82.5 ± 38.9 |"),
         "{table}"
     );
     assert!(

@@ -72,13 +72,9 @@ pub struct ChangeReport {
     pub methods: Vec<ChangeSummary>,
 }
 
+/// Mean and sample standard deviation over seeds (NaN with one seed).
 fn mean_std(v: &[f64]) -> (f64, f64) {
-    let n = v.len().max(1) as f64;
-    let m = v.iter().sum::<f64>() / n;
-    (
-        m,
-        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt(),
-    )
+    super::statistics::mean_and_sample_std(v)
 }
 
 /// Mean of `f` over the episodes with 0-based indices in `range` (clipped to the run).
@@ -192,33 +188,32 @@ fn figure(r: &ChangeReport) -> Figure {
     let colours = [BLACK, BLUE, GREEN, ORANGE, RED];
     let e: Vec<f64> = (1..=r.episodes).map(|k| k as f64).collect();
     let at = r.change_episode as f64 - 0.5;
-    let mut ret = Panel::new("return per episode (mean ± std)", "episode", "return");
+    let mut ret = Panel::new(
+        "return per episode (mean ± sample std over seeds)",
+        "episode",
+        "return",
+    );
     let mut hor = Panel::new("mean planning horizon (mean over seeds)", "episode", "H");
     let (mut lo_all, mut hi_all, mut h_max) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-    for (m, c) in r.methods.iter().zip(colours) {
-        let lo: Vec<f64> = m
-            .return_mean
-            .iter()
-            .zip(&m.return_std)
-            .map(|(a, s)| a - s)
-            .collect();
-        let hi: Vec<f64> = m
-            .return_mean
-            .iter()
-            .zip(&m.return_std)
-            .map(|(a, s)| a + s)
-            .collect();
+    // Rows past the palette's five colours reuse them, dashed and without a band.
+    for (k, (m, &c)) in r.methods.iter().zip(colours.iter().cycle()).enumerate() {
+        let dashed = k >= colours.len();
+        let bound = |sign: f64| -> Vec<f64> {
+            m.return_mean
+                .iter()
+                .zip(&m.return_std)
+                .map(|(a, s)| a + sign * s.max(0.0)) // one seed: no band
+                .collect()
+        };
+        let (lo, hi) = (bound(-1.0), bound(1.0));
         lo_all = lo.iter().copied().fold(lo_all, f64::min);
         hi_all = hi.iter().copied().fold(hi_all, f64::max);
         h_max = m.horizon_mean.iter().copied().fold(h_max, f64::max);
-        ret = ret.band("", e.clone(), lo, hi, c).line(
-            &m.method,
-            e.clone(),
-            m.return_mean.clone(),
-            c,
-            false,
-        );
-        hor = hor.line(&m.method, e.clone(), m.horizon_mean.clone(), c, false);
+        if !dashed {
+            ret = ret.band("", e.clone(), lo, hi, c);
+        }
+        ret = ret.line(&m.method, e.clone(), m.return_mean.clone(), c, dashed);
+        hor = hor.line(&m.method, e.clone(), m.horizon_mean.clone(), c, dashed);
     }
     // The change as a vertical dashed line in both panels.
     ret = ret.line(

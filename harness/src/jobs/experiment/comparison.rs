@@ -85,10 +85,22 @@ pub fn reference_index(methods: &[Method], mb_horizon: usize) -> Option<usize> {
 impl SeedSpread {
     /// "[lo, hi]; sample std", for a table cell.
     pub fn cell(&self) -> String {
-        format!(
-            "[{:.1}, {:.1}]; {:.1}",
-            self.interval_95.0, self.interval_95.1, self.sample_std
-        )
+        format!("{}; {:.1}", self.interval_cell(), self.sample_std)
+    }
+
+    /// "[lo, hi]", for a table whose ± already gives the sample std.
+    pub fn interval_cell(&self) -> String {
+        format!("[{:.1}, {:.1}]", self.interval_95.0, self.interval_95.1)
+    }
+}
+
+/// "mean ± sample std" to `digits` decimals, or the mean alone where one seed leaves the
+/// deviation undefined.
+pub fn plus_minus(mean: f64, sample_std: f64, digits: usize) -> String {
+    if sample_std.is_nan() {
+        format!("{mean:.digits$}")
+    } else {
+        format!("{mean:.digits$} ± {sample_std:.digits$}")
     }
 }
 

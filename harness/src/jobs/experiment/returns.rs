@@ -3,7 +3,7 @@
 //! final distance) and decision time.
 
 use super::super::{io_error, JobError};
-use super::comparison::{cell, compare_rows, spread, Compared, Comparison, SeedSpread};
+use super::comparison::{cell, compare_rows, plus_minus, spread, Compared, Comparison, SeedSpread};
 use super::label;
 use crate::jobs::run::RunReport;
 use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
@@ -22,10 +22,10 @@ pub struct MethodSummary {
     pub horizon: usize,
     /// Per seed: the first solved episode (1-based), if any.
     pub first_solved: Vec<Option<usize>>,
-    /// Mean and std over seeds of the mean return of the last 5 episodes.
+    /// Mean and sample std over seeds of the mean return of the last 5 episodes.
     pub final_return_mean: f64,
     pub final_return_std: f64,
-    /// Mean and std over seeds of the mean return of episodes 11 to the last (the part of a
+    /// Mean and sample std over seeds of the mean return of episodes 11 to the last (the part of a
     /// run after the first learning; all episodes in runs of 10 or fewer).
     pub return_from_11_mean: f64,
     pub return_from_11_std: f64,
@@ -48,7 +48,7 @@ pub struct MethodSummary {
     pub decision_us_per_seed: Vec<f64>,
     pub return_mean: Vec<f64>,
     pub return_std: Vec<f64>,
-    /// Reaching tasks: mean and std over seeds of the mean final distance (m) of the last 5
+    /// Reaching tasks: mean and sample std over seeds of the mean final distance (m) of the last 5
     /// episodes, and of the final distance per episode.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub final_distance: Option<(f64, f64)>,
@@ -99,13 +99,9 @@ pub struct ExperimentReport {
     pub methods: Vec<MethodSummary>,
 }
 
+/// Mean and sample standard deviation over seeds (NaN with one seed).
 fn mean_std(v: &[f64]) -> (f64, f64) {
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    (
-        m,
-        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt(),
-    )
+    super::statistics::mean_and_sample_std(v)
 }
 
 /// Mean over the last 5 episodes (fewer in short runs) of a per-episode quantity.
@@ -260,7 +256,7 @@ fn figure(r: &ExperimentReport) -> Figure {
     let colours = [BLACK, BLUE, GREEN, ORANGE, RED];
     let e: Vec<f64> = (1..=r.episodes).map(|k| k as f64).collect();
     let mut p = Panel::new(
-        "return per episode (mean ± std over seeds)",
+        "return per episode (mean ± sample std over seeds)",
         "episode",
         "return",
     );
@@ -275,13 +271,13 @@ fn figure(r: &ExperimentReport) -> Figure {
             .return_mean
             .iter()
             .zip(&m.return_std)
-            .map(|(a, s)| a - s)
+            .map(|(a, s)| a - s.max(0.0)) // one seed: no band
             .collect();
         let hi = m
             .return_mean
             .iter()
             .zip(&m.return_std)
-            .map(|(a, s)| a + s)
+            .map(|(a, s)| a + s.max(0.0))
             .collect();
         p = p.band("", e.clone(), lo, hi, c).line(
             &m.method,
@@ -320,7 +316,7 @@ fn figure(r: &ExperimentReport) -> Figure {
 pub fn table(r: &ExperimentReport) -> String {
     let reaching = r.methods.iter().any(|m| m.final_distance.is_some());
     let mut s = String::from(
-        "| method | first solved episode per seed | mean return, episodes 11–end (mean ± population std) | its 95% interval; sample std | against the reference | final return (last 5 episodes, mean ± std) |",
+        "| method | first solved episode per seed | mean return, episodes 11–end (mean ± sample std over seeds) | its 95% interval | against the reference | final return (last 5 episodes, mean ± sample std) |",
     );
     if reaching {
         s += " final distance (last 5 episodes) |";
@@ -337,19 +333,17 @@ pub fn table(r: &ExperimentReport) -> String {
             .map(|e| e.map_or("—".into(), |e| e.to_string()))
             .collect();
         s += &format!(
-            "| {} | {} | {:.1} ± {:.1} | {} | {} | {:.1} ± {:.1} |",
+            "| {} | {} | {} | {} | {} | {} |",
             m.method,
             solved.join(", "),
-            m.return_from_11_mean,
-            m.return_from_11_std,
-            m.return_from_11_spread.cell(),
+            plus_minus(m.return_from_11_mean, m.return_from_11_std, 1),
+            m.return_from_11_spread.interval_cell(),
             cell(r.reference.as_deref(), m.versus_reference.as_ref()),
-            m.final_return_mean,
-            m.final_return_std
+            plus_minus(m.final_return_mean, m.final_return_std, 1),
         );
         if reaching {
             s += &m.final_distance.map_or(" — |".to_string(), |(d, sd)| {
-                format!(" {:.1} ± {:.1} cm |", d * 100.0, sd * 100.0)
+                format!(" {} cm |", plus_minus(d * 100.0, sd * 100.0, 1))
             });
         }
         s += &format!(

@@ -5,7 +5,7 @@
 //! summary, and one table and one figure compare them all.
 
 use super::super::JobError;
-use super::comparison::{cell, relabel};
+use super::comparison::{cell, plus_minus, relabel};
 use super::data;
 use super::figures::{task_with, TaskVariant, Wiring};
 use super::returns::{self, ExperimentReport, MethodSummary};
@@ -159,7 +159,7 @@ pub fn median_first_solved(m: &MethodSummary) -> Option<f64> {
 /// The Markdown table: a row per variant and method.
 pub fn table(r: &VariantsReport) -> String {
     let mut s = format!(
-        "| variant | method | first solved per seed | median first solved | mean return, episodes 11–{} | its 95% interval; sample std | against the reference | last 5 episodes | mean H | decision median |\n|---|---|---|---:|---:|---|---|---:|---:|---:|\n",
+        "| variant | method | first solved per seed | median first solved | mean return, episodes 11–{} (± sample std over seeds) | its 95% interval | against the reference | last 5 episodes | mean H | decision median |\n|---|---|---|---:|---:|---|---|---:|---:|---:|\n",
         r.episodes
     );
     for v in &r.variants {
@@ -170,17 +170,15 @@ pub fn table(r: &VariantsReport) -> String {
                 .map(|e| e.map_or("—".into(), |e| e.to_string()))
                 .collect();
             s += &format!(
-                "| {} | {} | {} | {} | {:.1} ± {:.1} | {} | {} | {:.1} ± {:.1} | {:.2} | {:.3} ms |\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.3} ms |\n",
                 v.name,
                 m.method,
                 solved.join(", "),
                 median_first_solved(m).map_or("—".into(), |e| format!("{e:.1}")),
-                m.return_from_11_mean,
-                m.return_from_11_std,
-                m.return_from_11_spread.cell(),
+                plus_minus(m.return_from_11_mean, m.return_from_11_std, 1),
+                m.return_from_11_spread.interval_cell(),
                 cell(v.summary.reference.as_deref(), m.versus_reference.as_ref()),
-                m.final_return_mean,
-                m.final_return_std,
+                plus_minus(m.final_return_mean, m.final_return_std, 1),
                 m.mean_horizon,
                 m.decision_us_median * 1e-3
             );
