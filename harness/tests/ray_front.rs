@@ -173,7 +173,7 @@ fn a_figure_on_ray_equals_the_one_made_alone_and_survives_a_killed_run(cluster: 
     let start = Instant::now();
     let mut killed = false;
     while !killed && start.elapsed() < Duration::from_secs(240) {
-        if let Some(&pid) = limbic_runs("mb_h2/seed1").first() {
+        if let Some(&pid) = limbic_runs("mb_h2_seed1").first() {
             std::thread::sleep(Duration::from_millis(1500));
             killed = Command::new("kill")
                 .args(["-9", &pid.to_string()])

@@ -107,10 +107,7 @@ fn the_returns_summary_matches_the_hand_computation() {
         table.contains("| MB (H = 6) | 4, — | -71.2 ± 33.6 | ["),
         "{table}"
     );
-    assert!(
-        table.contains("] | reference | -82.5 ± 38.9 |"),
-        "{table}"
-    );
+    assert!(table.contains("] | reference | -82.5 ± 38.9 |"), "{table}");
     assert!(
         table.contains("| +10.0: p = 0.794 (Welch), 0.667 (U), n = 2/2 |"),
         "{table}"

@@ -79,18 +79,25 @@ def main(argv=None) -> int:
     # The workers import this package to run its tasks: ship it with them.
     runtime_env = {"py_modules": [str(Path(__file__).resolve().parent)]}
     worker = opts.worker_limbic or opts.limbic
+    stage = None
     if opts.ship_binary:
-        runtime_env["working_dir"] = stage_binary(opts.limbic)
+        stage = stage_binary(opts.limbic)
+        runtime_env["working_dir"] = stage
         worker = "limbic"  # relative: the task runs in the unpacked working directory
-    if opts.command == "figure":
-        from .figure import run_figure
-        return run_figure(opts, runtime_env, worker)
-    import ray
-    ray.init(address=opts.address, runtime_env=runtime_env or None, log_to_driver=False)
-    from .tune import run_tune
-    code = run_tune(opts, worker)
-    ray.shutdown()
-    return code
+    try:
+        if opts.command == "figure":
+            from .figure import run_figure
+            return run_figure(opts, runtime_env, worker)
+        import ray
+        ray.init(address=opts.address, runtime_env=runtime_env or None, log_to_driver=False)
+        from .tune import run_tune
+        code = run_tune(opts, worker)
+        ray.shutdown()
+        return code
+    finally:
+        # Ray has uploaded the staged binary by now; the copy is not needed after the run.
+        if stage:
+            shutil.rmtree(stage, ignore_errors=True)
 
 
 if __name__ == "__main__":

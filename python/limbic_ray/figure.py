@@ -37,19 +37,10 @@ def plan(opts) -> list:
     return json.loads(out.stdout)
 
 
-def with_scratch_out(args: list, scratch: str) -> list:
-    """The run's arguments with its --out replaced by a worker-side scratch folder."""
-    args = list(args)
-    i = args.index("--out")
-    args[i + 1] = scratch
-    return args
-
-
 def submit(binary: str, run: dict):
-    scratch = f"limbic-ray-runs/{run['method']}_h{run['horizon']}/seed{run['seed']}"
-    if run.get("plant_change"):
-        scratch = f"limbic-ray-runs/{run['method']}_h{run['horizon']}_change/seed{run['seed']}"
-    return run_limbic.remote(binary, with_scratch_out(run["args"], scratch), scratch)
+    # The run's folder (…/wiring_paper/emotion_h0/seed1) names its scratch folder.
+    tag = "_".join(Path(run["dir"]).parts[-3:])
+    return run_limbic.remote(binary, run["args"], tag)
 
 
 def run_figure(opts, runtime_env: dict, worker_binary: str) -> int:

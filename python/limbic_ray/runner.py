@@ -9,6 +9,7 @@ folder, and the driver writes them into the experiment's folder: no shared files
 
 import os
 import subprocess
+import tempfile
 import time
 from pathlib import Path
 
@@ -29,24 +30,38 @@ def limbic_command(binary: str):
     return str(path)
 
 
-@ray.remote(num_cpus=1, max_retries=0)
-def run_limbic(binary: str, args: list, out_dir: str) -> dict:
-    """Run ``limbic <args>`` (whose ``--out`` is ``out_dir``) and return the run's files.
+def with_out(args: list, out: str) -> list:
+    """The run's arguments with its ``--out`` replaced by ``out``."""
+    args = list(args)
+    i = args.index("--out")
+    args[i + 1] = out
+    return args
 
-    A non-zero exit (the run failed, or its process was killed) raises; the driver retries the
-    run and reports every retry (Ray's own retries are off, so that none goes unreported).
+
+@ray.remote(num_cpus=1, max_retries=0)
+def run_limbic(binary: str, args: list, tag: str) -> dict:
+    """Run ``limbic <args>`` with its ``--out`` in a fresh scratch folder of the worker's and
+    return the run's files (the folder is removed afterwards).
+
+    The folder is new for every attempt (``tag``, the run's folder name, only names it), so
+    two runs never share one — not two wirings of one seed, not a retry and the attempt it
+    replaces — and nothing is left in the worker's working directory. A non-zero exit (the run
+    failed, or its process was killed) raises; the driver retries the run and reports every
+    retry (Ray's own retries are off, so that none goes unreported).
     """
     start = time.time()
-    proc = subprocess.run([limbic_command(binary)] + list(args), capture_output=True, text=True)
-    if proc.returncode != 0:
-        tail = (proc.stderr or proc.stdout)[-2000:]
-        raise RuntimeError(f"limbic {' '.join(args[:3])} ... exited with {proc.returncode}: {tail}")
-    files = {}
-    folder = Path(out_dir)
-    for name in RUN_FILES:
-        p = folder / name
-        if p.exists():
-            files[name] = p.read_bytes()
+    with tempfile.TemporaryDirectory(prefix=f"limbic-ray-{tag}-") as scratch:
+        run_args = with_out(args, scratch)
+        proc = subprocess.run([limbic_command(binary)] + run_args, capture_output=True, text=True)
+        if proc.returncode != 0:
+            tail = (proc.stderr or proc.stdout)[-2000:]
+            raise RuntimeError(
+                f"limbic {' '.join(args[:3])} ... exited with {proc.returncode}: {tail}")
+        files = {}
+        for name in RUN_FILES:
+            p = Path(scratch) / name
+            if p.exists():
+                files[name] = p.read_bytes()
     return {"files": files, "seconds": time.time() - start, "node": ray.util.get_node_ip_address()}
 
 
