@@ -65,12 +65,23 @@ impl Cluster {
 }
 
 impl Drop for Cluster {
+    /// Ends this cluster's processes only: each of them (GCS, raylet, agents, log monitor,
+    /// workers) carries the cluster's temp folder in its command line, where `ray stop` would
+    /// end every Ray cluster on the machine — a user's experiment too.
     fn drop(&mut self) {
-        let _ = Command::new("ray")
-            .args(["stop", "--force"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .status();
+        let ours = self.temp.to_string_lossy().to_string();
+        let signal = |sig: &str| {
+            Command::new("pkill")
+                .args([sig, "-f", &ours])
+                .status()
+                .is_ok_and(|s| s.success())
+        };
+        signal("-TERM");
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(15) && signal("-0") {
+            std::thread::sleep(Duration::from_millis(200));
+        }
+        signal("-KILL");
         let _ = std::fs::remove_dir_all(&self.temp);
     }
 }
@@ -129,8 +140,7 @@ fn limbic_runs(needle: &str) -> Vec<u32> {
     pids
 }
 
-/// One cluster for both checks (`ray stop` ends every Ray process on the machine, so two
-/// clusters must not overlap).
+/// One cluster for both checks.
 #[test]
 fn the_ray_front_runs_a_figure_and_a_sweep() {
     let cluster = Cluster::start("front");
