@@ -49,8 +49,9 @@ pub use rng::Rng;
 /// Raised by every change that alters any seeded result (an equation, a default, the order of a
 /// sum, which stream a draw comes from). Run reports carry it, and `limbic experiment` reruns a
 /// stored run made under another version instead of reusing it, so a figure never mixes
-/// numerics. The harness's `numerics_version` test holds short seeded runs of every method to
-/// recorded fingerprints, so that a change which alters them fails until the version is raised.
+/// numerics. The harness's `numerics_version` test holds short seeded runs of MF, MB and the
+/// emotion-modulated controller to recorded fingerprints, so that a change which alters them
+/// fails until the version is raised (iLQR's baseline is not among them).
 ///
 /// History: 1 — the first stamped version (the amygdala's initial weights from a stream of their
 /// own, so that every method starts from the same networks and warm-up for a seed).

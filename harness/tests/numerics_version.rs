@@ -1,5 +1,5 @@
-//! Holds `limbic::NUMERICS_VERSION` to what the code computes: short seeded runs of every kind
-//! of method must give the fingerprints recorded for the version, so a change that alters a
+//! Holds `limbic::NUMERICS_VERSION` to what the code computes: short seeded runs of MF, MB and
+//! the emotion must give the fingerprints recorded for the version, so a change that alters a
 //! seeded result fails here until the version is raised (and `limbic experiment` then reruns
 //! the stored runs the old numerics made instead of reusing them).
 //!

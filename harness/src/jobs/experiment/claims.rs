@@ -71,30 +71,26 @@ pub fn check(rows: &[Row], reference: Option<&str>) -> Vec<ClaimCheck> {
     let reference = reference.and_then(|label| rows.iter().find(|m| m.label == label));
     let mut checks = Vec::new();
     for row in rows.iter().filter(|m| m.kind == Method::Emotion) {
-        let returns = |m: &Row| m.returns.to_vec();
-        let decisions = |m: &Row| m.decisions.to_vec();
         if let Some(mf) = mf {
-            checks.push(one(row, mf, Claim::LearnsFasterThanMf, returns, 1.0));
+            checks.push(one(row, mf, Claim::LearnsFasterThanMf));
         }
         if let Some(mb) = reference {
-            checks.push(one(row, mb, Claim::HigherRewardThanMb, returns, 1.0));
-            checks.push(one(row, mb, Claim::DecidesFasterThanMb, decisions, -1.0));
+            checks.push(one(row, mb, Claim::HigherRewardThanMb));
+            checks.push(one(row, mb, Claim::DecidesFasterThanMb));
         }
     }
     checks
 }
 
-/// `row` against `other` on `values`; `sign` is +1 where the claim is "more", −1 where "less".
-fn one(
-    row: &Row,
-    other: &Row,
-    claim: Claim,
-    values: impl Fn(&Row) -> Vec<f64>,
-    sign: f64,
-) -> ClaimCheck {
-    let (a, b) = (values(row), values(other));
-    let interval = bootstrap_difference_interval(&a, &b, 0.95, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED);
-    let welch_p = welch_t(&a, &b).map(|t| t.p_value);
+/// `row` against `other` on the claim's quantity, in the claim's direction.
+fn one(row: &Row, other: &Row, claim: Claim) -> ClaimCheck {
+    // +1 where the claim is "more", −1 where it is "less".
+    let (a, b, sign) = match claim {
+        Claim::LearnsFasterThanMf | Claim::HigherRewardThanMb => (row.returns, other.returns, 1.0),
+        Claim::DecidesFasterThanMb => (row.decisions, other.decisions, -1.0),
+    };
+    let interval = bootstrap_difference_interval(a, b, 0.95, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED);
+    let welch_p = welch_t(a, b).map(|t| t.p_value);
     let on_side = |x: f64| sign * x > 0.0;
     let verdict = if on_side(interval.0) && on_side(interval.1) && welch_p.is_some_and(|p| p < 0.05)
     {
@@ -104,16 +100,16 @@ fn one(
     } else {
         Verdict::NotShown
     };
-    let against_mean = mean_and_sample_std(&b).0;
+    let against_mean = mean_and_sample_std(b).0;
     ClaimCheck {
         row: row.label.to_string(),
         claim,
         against: other.label.to_string(),
-        difference: mean_and_sample_std(&a).0 - against_mean,
+        difference: mean_and_sample_std(a).0 - against_mean,
         against_mean,
         interval_95: interval,
         welch_p,
-        mann_whitney_p: mann_whitney_u(&a, &b).map(|t| t.p_value),
+        mann_whitney_p: mann_whitney_u(a, b).map(|t| t.p_value),
         n: (a.len(), b.len()),
         verdict,
     }
