@@ -45,7 +45,9 @@ def submit(binary: str, run: dict):
 
 def run_figure(opts, runtime_env: dict, worker_binary: str) -> int:
     runs = plan(opts)
-    todo = [r for r in runs if not r["done"]]
+    # Seed by seed: Ray starts tasks about in the order they are submitted, so a figure
+    # stopped part-way holds every row for its first seeds rather than all seeds of a few rows.
+    todo = sorted((r for r in runs if not r["done"]), key=lambda r: r["seed"])
     print(f"limbic_ray: figure {opts.figure} of {opts.task}: {len(runs)} runs, "
           f"{len(runs) - len(todo)} already done, {len(todo)} to run", flush=True)
     if todo:

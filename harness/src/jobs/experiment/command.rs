@@ -177,10 +177,14 @@ pub fn run(task: &TaskConfig, a: &ExperimentArgs) -> Result<(), JobError> {
                 a.out.display()
             );
         }
-        FigureOutcome::Traces(shown) => println!(
-            "wrote {}/{stem}.svg (episodes {shown:?} of the seed-0 emotion run)",
-            a.out.display()
-        ),
+        FigureOutcome::Traces(r) => {
+            print!("{}", super::trace_table::table(&r));
+            println!(
+                "wrote {0}/{stem}.svg, {stem}.md and {stem}.data.json (of the seed-{1} emotion run)",
+                a.out.display(),
+                r.seed
+            );
+        }
         FigureOutcome::Trajectories(finals) => {
             for (method, d) in finals {
                 println!(

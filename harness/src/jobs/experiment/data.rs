@@ -1,5 +1,5 @@
 //! The data behind a figure's tables: `<stem>.data.json`, written beside the table by every
-//! returns, change and variants figure, and read back by `limbic experiment --summarise FILE`
+//! returns, change, variants and emotion-trace figure, and read back by `limbic experiment --summarise FILE`
 //! ([`super::recompute`]), which recomputes the tables from that file alone — with the same
 //! functions that made them.
 //!
@@ -27,6 +27,12 @@ pub enum DataKind {
         plant: Fields,
     },
     Variants,
+    /// An emotion-trace figure: the traces of the episodes it shows (1-based `shown`) of its
+    /// one run (the one row).
+    Traces {
+        shown: Vec<usize>,
+        traces: Vec<crate::jobs::run::EmotionTrace>,
+    },
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -19,6 +19,7 @@ pub mod recompute;
 pub mod returns;
 pub mod rows;
 pub mod statistics;
+pub mod trace_table;
 pub mod traces;
 pub mod trajectories;
 pub mod variants;
@@ -374,8 +375,8 @@ pub(crate) fn write_figure_data(
 /// What `limbic experiment --figure N` made, for the command line to report.
 pub enum FigureOutcome {
     Returns(ExperimentReport),
-    /// The 1-based episodes shown.
-    Traces(Vec<usize>),
+    /// The numbers of the episodes shown.
+    Traces(trace_table::TracesReport),
     /// Per method, the final distance of the point to the goal, m.
     Trajectories(Vec<(String, f64)>),
     Change(change::ChangeReport),
@@ -422,8 +423,20 @@ pub fn run_figure(
         } => {
             let runs = run_all(task, &[(Method::Emotion, 0)], episodes, threads, out)?;
             let dir = run_dir(out, &Method::Emotion, 0);
-            let shown = traces::draw(task, number, &caption, &runs[0], &dir, &wanted, out)?;
-            Ok(FigureOutcome::Traces(shown))
+            let (shown, traced) =
+                traces::draw(task, number, &caption, &runs[0], &dir, &wanted, out)?;
+            let names = (task.name.as_str(), number, caption.as_str());
+            let report = trace_table::summarise(names, &runs[0], &traced, &shown);
+            let md = out.join(format!("{}.md", file_stem(number)));
+            limbic::persist::write_atomic(&md, trace_table::table(&report).as_bytes())?;
+            let row = data::DataRow::new(label(&Method::Emotion), Method::Emotion, &runs[..1]);
+            let kind = data::DataKind::Traces {
+                shown,
+                traces: traced,
+            };
+            let all = vec![data::DataGroup::whole(vec![row])];
+            write_figure_data(task, (number, &caption), kind, (1, episodes), all, out)?;
+            Ok(FigureOutcome::Traces(report))
         }
         FigureSpec::Trajectories {
             caption,

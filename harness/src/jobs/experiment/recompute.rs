@@ -6,6 +6,7 @@ use super::change::{self, ChangeReport};
 use super::comparison::relabel;
 use super::data::{DataGroup, DataKind, FigureData};
 use super::returns::{self, ExperimentReport, TaskName};
+use super::trace_table::{self, TracesReport};
 use super::variants::{self, VariantReport, VariantsReport};
 use crate::jobs::run::RunReport;
 use limbic::agent::Method;
@@ -28,6 +29,7 @@ pub enum Summary {
     Returns(ExperimentReport),
     Change(ChangeReport),
     Variants(VariantsReport),
+    Traces(TracesReport),
 }
 
 pub fn summarise(d: &FigureData) -> Result<Summary, JobError> {
@@ -56,6 +58,15 @@ pub fn summarise(d: &FigureData) -> Result<Summary, JobError> {
             relabel(&mut r.methods, g.rows.iter().map(|r| &r.label));
             Summary::Change(r)
         }
+        DataKind::Traces { shown, traces } => {
+            let run = one()?
+                .rows
+                .first()
+                .and_then(|r| r.runs.first())
+                .ok_or_else(|| JobError::Usage(format!("figure {}'s data has no run", d.figure)))?;
+            let names = (d.task.as_str(), d.figure.as_str(), d.caption.as_str());
+            Summary::Traces(trace_table::summarise(names, run, traces, shown))
+        }
         DataKind::Variants => Summary::Variants(VariantsReport {
             figure: d.figure.clone(),
             caption: d.caption.clone(),
@@ -82,6 +93,7 @@ pub fn table(s: &Summary) -> String {
         Summary::Returns(r) => returns::table(r),
         Summary::Change(r) => change::table(r),
         Summary::Variants(r) => variants::table(r),
+        Summary::Traces(r) => trace_table::table(r),
     }
 }
 

@@ -19,7 +19,8 @@ fn shown_episodes(wanted: &[usize], episodes: usize) -> Vec<usize> {
     }
 }
 
-/// Draw `figureN.svg` from the run in `run_dir`; returns the episodes shown (1-based).
+/// Draw `figureN.svg` from the run in `run_dir`; returns the episodes shown (1-based) and
+/// their traces.
 pub fn draw(
     task: &TaskConfig,
     number: &str,
@@ -28,7 +29,7 @@ pub fn draw(
     run_dir: &Path,
     wanted: &[usize],
     out: &Path,
-) -> Result<Vec<usize>, JobError> {
+) -> Result<(Vec<usize>, Vec<EmotionTrace>), JobError> {
     let path = run_dir.join("traces.json");
     let text = std::fs::read_to_string(&path).map_err(io_error(&path))?;
     let traces: Vec<EmotionTrace> = serde_json::from_str(&text)
@@ -88,7 +89,11 @@ pub fn draw(
     }
     fig.save(&out.join(format!("{}.svg", super::file_stem(number))))
         .map_err(io_error(out))?;
-    Ok(shown)
+    let kept = traces
+        .into_iter()
+        .filter(|t| shown.contains(&(t.episode + 1)))
+        .collect();
+    Ok((shown, kept))
 }
 
 #[cfg(test)]
