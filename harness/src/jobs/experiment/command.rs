@@ -185,14 +185,12 @@ pub fn run(task: &TaskConfig, a: &ExperimentArgs) -> Result<(), JobError> {
                 r.seed
             );
         }
-        FigureOutcome::Trajectories(finals) => {
-            for (method, d) in finals {
-                println!(
-                    "{method}: last episode ends {:.1} cm from the goal",
-                    d * 100.0
-                );
-            }
-            println!("wrote {0}/{stem}.svg and {stem}.json", a.out.display());
+        FigureOutcome::Trajectories(table) => {
+            print!("{table}");
+            println!(
+                "wrote {0}/{stem}.svg, {stem}.json, {stem}.md and {stem}.data.json",
+                a.out.display()
+            );
         }
     }
     Ok(())

@@ -1,5 +1,5 @@
 //! The data behind a figure's tables: `<stem>.data.json`, written beside the table by every
-//! returns, change, variants and emotion-trace figure, and read back by `limbic experiment --summarise FILE`
+//! returns, change, variants, emotion-trace and trajectory figure, and read back by `limbic experiment --summarise FILE`
 //! ([`super::recompute`]), which recomputes the tables from that file alone — with the same
 //! functions that made them.
 //!
@@ -32,6 +32,11 @@ pub enum DataKind {
     Traces {
         shown: Vec<usize>,
         traces: Vec<crate::jobs::run::EmotionTrace>,
+    },
+    /// A trajectory figure: each row's (method's) last-episode path of its seed-0 run.
+    Trajectories {
+        goal: [f64; 3],
+        paths: Vec<super::trajectories::TrajectoryPath>,
     },
 }
 

@@ -377,8 +377,8 @@ pub enum FigureOutcome {
     Returns(ExperimentReport),
     /// The numbers of the episodes shown.
     Traces(trace_table::TracesReport),
-    /// Per method, the final distance of the point to the goal, m.
-    Trajectories(Vec<(String, f64)>),
+    /// The table of the methods' distances to the goal.
+    Trajectories(String),
     Change(change::ChangeReport),
     Variants(variants::VariantsReport),
 }
@@ -445,13 +445,25 @@ pub fn run_figure(
             goal,
         } => {
             let jobs: Vec<(Method, u64)> = methods.iter().map(|&m| (m, 0)).collect();
-            run_all(task, &jobs, episodes, threads, out)?;
+            let runs = run_all(task, &jobs, episodes, threads, out)?;
             let dirs: Vec<(String, PathBuf)> = methods
                 .iter()
                 .map(|m| (label(m), run_dir(out, m, 0)))
                 .collect();
-            let finals = trajectories::draw(task, number, &caption, &dirs, &position, goal, out)?;
-            Ok(FigureOutcome::Trajectories(finals))
+            let paths = trajectories::draw(task, number, &caption, &dirs, &position, goal, out)?;
+            let title = trajectories::title(&task.name, number, &caption);
+            let md = out.join(format!("{}.md", file_stem(number)));
+            let table = trajectories::table(&title, goal, &paths);
+            limbic::persist::write_atomic(&md, table.as_bytes())?;
+            let rows = methods
+                .iter()
+                .zip(&runs)
+                .map(|(m, r)| data::DataRow::new(label(m), *m, std::slice::from_ref(r)))
+                .collect();
+            let kind = data::DataKind::Trajectories { goal, paths };
+            let all = vec![data::DataGroup::whole(rows)];
+            write_figure_data(task, (number, &caption), kind, (1, episodes), all, out)?;
+            Ok(FigureOutcome::Trajectories(table))
         }
         FigureSpec::Change {
             caption,

@@ -30,6 +30,8 @@ pub enum Summary {
     Change(ChangeReport),
     Variants(VariantsReport),
     Traces(TracesReport),
+    /// A trajectory figure's table.
+    Trajectories(String),
 }
 
 pub fn summarise(d: &FigureData) -> Result<Summary, JobError> {
@@ -67,6 +69,10 @@ pub fn summarise(d: &FigureData) -> Result<Summary, JobError> {
             let names = (d.task.as_str(), d.figure.as_str(), d.caption.as_str());
             Summary::Traces(trace_table::summarise(names, run, traces, shown))
         }
+        DataKind::Trajectories { goal, paths } => {
+            let title = super::trajectories::title(&d.task, &d.figure, &d.caption);
+            Summary::Trajectories(super::trajectories::table(&title, *goal, paths))
+        }
         DataKind::Variants => Summary::Variants(VariantsReport {
             figure: d.figure.clone(),
             caption: d.caption.clone(),
@@ -94,6 +100,7 @@ pub fn table(s: &Summary) -> String {
         Summary::Change(r) => change::table(r),
         Summary::Variants(r) => variants::table(r),
         Summary::Traces(r) => trace_table::table(r),
+        Summary::Trajectories(t) => t.clone(),
     }
 }
 

@@ -7,7 +7,53 @@ use super::super::{io_error, JobError};
 use crate::jobs::run::EpisodePath;
 use crate::plot::{Figure, Panel, BLACK, BLUE, GREY, ORANGE, RED};
 use limbic::task::TaskConfig;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+
+/// One method's end-effector path in its last episode.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TrajectoryPath {
+    pub method: String,
+    /// 1-based.
+    pub episode: usize,
+    pub points: Vec<[f64; 3]>,
+}
+
+/// Per path, the distances to the goal that the text quotes: at the start, the closest, at the
+/// end (m).
+pub fn distances(goal: [f64; 3], path: &TrajectoryPath) -> [f64; 3] {
+    let d = |p: &[f64; 3]| (0..3).map(|k| (p[k] - goal[k]).powi(2)).sum::<f64>().sqrt();
+    let all: Vec<f64> = path.points.iter().map(d).collect();
+    let (first, last) = (all.first().copied(), all.last().copied());
+    let closest = all.iter().copied().fold(f64::INFINITY, f64::min);
+    [first.unwrap_or(f64::NAN), closest, last.unwrap_or(f64::NAN)]
+}
+
+/// The Markdown table of a trajectory figure, in cm.
+pub fn table(title: &str, goal: [f64; 3], paths: &[TrajectoryPath]) -> String {
+    let mut s = format!(
+        "{title}\n\n| method | episode | steps | distance to the goal at the start | closest | at the end |\n\
+         |---|---:|---:|---:|---:|---:|\n"
+    );
+    for p in paths {
+        let [start, closest, end] = distances(goal, p);
+        s += &format!(
+            "| {} | {} | {} | {:.1} cm | {:.1} cm | {:.1} cm |\n",
+            p.method,
+            p.episode,
+            p.points.len().saturating_sub(1),
+            start * 100.0,
+            closest * 100.0,
+            end * 100.0
+        );
+    }
+    s
+}
+
+/// The figure's title (also its table's).
+pub fn title(task: &str, number: &str, caption: &str) -> String {
+    format!("{task} — Fig. {number}: {caption}")
+}
 
 /// The oblique projection of the 3-D view: azimuth 35°, elevation 25°.
 fn project(p: [f64; 3]) -> (f64, f64) {
@@ -18,7 +64,7 @@ fn project(p: [f64; 3]) -> (f64, f64) {
     (u, v)
 }
 
-/// Draw `figureN.svg` and `figureN.json`; returns each method's final distance to the goal.
+/// Draw `figureN.svg` and `figureN.json`; returns each method's path.
 pub fn draw(
     task: &TaskConfig,
     number: &str,
@@ -27,7 +73,7 @@ pub fn draw(
     position: &[String; 3],
     goal: [f64; 3],
     out: &Path,
-) -> Result<Vec<(String, f64)>, JobError> {
+) -> Result<Vec<TrajectoryPath>, JobError> {
     let index: Vec<usize> = position
         .iter()
         .map(|n| {
@@ -142,7 +188,7 @@ pub fn draw(
     let view = cross(view, project(goal));
     let top = cross(top, (goal[0], goal[1]));
     let side = cross(side, (goal[0], goal[2]));
-    Figure::new(&format!("{} — Fig. {number}: {caption}", task.name), 3)
+    Figure::new(&title(&task.name, number, caption), 3)
         .panel(view)
         .panel(top)
         .panel(side)
@@ -160,5 +206,12 @@ pub fn draw(
             .expect("json")
             .as_bytes(),
     )?;
-    Ok(finals)
+    Ok(paths
+        .into_iter()
+        .map(|(method, e, points)| TrajectoryPath {
+            method,
+            episode: e + 1,
+            points,
+        })
+        .collect())
 }
