@@ -143,6 +143,14 @@ pub struct ControllerConfig {
     /// deterministic.
     #[serde(default)]
     pub max_iterations_per_decision: Option<usize>,
+    /// Plan at most every this many decisions (1: every decision, the paper's Algorithm 1). In
+    /// between, a plan's own time-varying feedback law acts — u = clamp(ū_j + K_j (x − x̄_j)),
+    /// the nominal controls, states and iLQR gains of the j-th step of the last solve, as in
+    /// receding-horizon iLQG (Tassa, Erez & Todorov 2012) — at the cost of a matrix-vector
+    /// product. Only a plan of H ≥ 2 is held, for at most H − 1 steps; a habitual step, a new
+    /// episode or new networks end it (`agent::held_plan`).
+    #[serde(default = "every_decision", skip_serializing_if = "is_every_decision")]
+    pub replan_every: usize,
     /// Control periods between a decision and the period its action is applied in: 0 for a
     /// master that steps the controller before the plant with its fresh output (Gauss-Seidel),
     /// 1 for one that steps every FMU from the previous values (Jacobi). See `Agent::act_after`.
@@ -158,6 +166,14 @@ pub struct ControllerConfig {
     pub ilqr: IlqrConfig,
     pub actor_critic: ActorCriticConfig,
     pub emotion: EmotionConfig,
+}
+
+fn every_decision() -> usize {
+    1
+}
+
+fn is_every_decision(n: &usize) -> bool {
+    *n == 1
 }
 
 fn f64_training() -> Precision {
@@ -190,6 +206,12 @@ impl ControllerConfig {
             c.in_range("decision_budget_us", b, 1.0, 1e9)?;
         }
         c.count("action_delay", self.action_delay, 0, 1)?;
+        c.count(
+            "replan_every",
+            self.replan_every,
+            1,
+            self.max_horizon.max(1),
+        )?;
         if let Some(n) = self.takeover_steps {
             c.count("takeover_steps", n, 0, 1 << 40)?;
         }

@@ -10,9 +10,11 @@ use common::{small_task, world};
 
 const MAGIC: &[u8; 8] = b"LMBCTEST";
 
-/// Run `steps` steps from `x`, learning at every multiple of `episode` steps; every output bit.
-fn drive(agent: &mut Agent, x: &mut Vec<f64>, steps: usize, t0: usize) -> Vec<u64> {
+/// Run `steps` steps from `x`, learning at every multiple of `episode` steps; every output bit,
+/// and how many decisions a held plan made.
+fn drive(agent: &mut Agent, x: &mut Vec<f64>, steps: usize, t0: usize) -> (Vec<u64>, usize) {
     let mut bits = Vec::new();
+    let mut held = 0;
     for t in t0..t0 + steps {
         if t % 30 == 0 && t > 0 {
             agent.end_episode().unwrap();
@@ -23,12 +25,14 @@ fn drive(agent: &mut Agent, x: &mut Vec<f64>, steps: usize, t0: usize) -> Vec<u6
         agent.record(x, &d.action, &next, (t / 30) as u32).unwrap();
         bits.push(d.action[0].to_bits());
         bits.push(d.horizon as u64);
+        bits.push(d.held as u64);
+        held += d.held as usize;
         if let Some(e) = d.emotion {
             bits.extend([e.emotion.to_bits(), e.spe.to_bits(), e.rpe.to_bits()]);
         }
         *x = next;
     }
-    bits
+    (bits, held)
 }
 
 fn save(agent: &Agent) -> Vec<u8> {
@@ -45,11 +49,15 @@ fn restore(agent: &mut Agent, bytes: &[u8]) -> Result<(), limbic::PersistError> 
 
 #[test]
 fn restored_agents_continue_bit_for_bit() {
-    let task = small_task();
-    for method in [
-        Method::Emotion,
-        Method::Mb { horizon: 2 },
-        Method::Mb { horizon: 0 },
+    let mut holding = small_task();
+    // Plans held between solves (`controller.replan_every`): the hold is saved as well.
+    holding.controller.replan_every = 2;
+    for (task, method) in [
+        (small_task(), Method::Emotion),
+        (small_task(), Method::Mb { horizon: 2 }),
+        (small_task(), Method::Mb { horizon: 0 }),
+        (holding.clone(), Method::Mb { horizon: 2 }),
+        (holding, Method::Emotion),
     ] {
         let mut agent = Agent::new(&task, method, 3).unwrap();
         let mut x = vec![0.0, 0.0, 0.0, -1.0, 0.0];
@@ -60,6 +68,9 @@ fn restored_agents_continue_bit_for_bit() {
         let bytes = save(&agent);
         let mut x_copy = x.clone();
         let expected = drive(&mut agent, &mut x, 20, 75);
+        if task.controller.replan_every > 1 && method != Method::Emotion {
+            assert!(expected.1 > 0, "{method:?}: no decision was held");
+        }
 
         let mut restored = Agent::new(&task, method, 999).unwrap();
         restore(&mut restored, &bytes).unwrap();

@@ -7,6 +7,7 @@ mod background;
 mod budget;
 mod control_loop;
 mod delay;
+mod held_plan;
 mod inputs;
 mod learning;
 mod outcomes;
@@ -140,7 +141,7 @@ impl Agent {
             planner: Planner::new(
                 config.ilqr.clone(),
                 (n, m),
-                config.max_horizon,
+                (config.max_horizon, config.replan_every),
                 DecisionBudget {
                     seconds: config.decision_budget_us.map(|us| us * 1e-6),
                     max_iterations: config.max_iterations_per_decision,

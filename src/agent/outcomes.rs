@@ -48,6 +48,9 @@ pub struct Decision {
     /// the action box's width (H > 0; NaN at H = 0).
     #[serde(skip)]
     pub action_shift: f64,
+    /// The action came from a held plan's feedback law, not a solve (`controller.replan_every`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub held: bool,
 }
 
 impl Decision {

@@ -4,6 +4,7 @@
 //! decision ([`Models`]), so that learning replaces them without the planner knowing.
 
 use super::budget::{DecisionBudget, DecisionCosts};
+use super::held_plan::HeldPlan;
 use super::outcomes::{AgentError, Decision};
 use crate::actor_critic::ActorCritic;
 use crate::control::{Dynamics, Ilqr, IlqrConfig, SolveLimits, Terminal};
@@ -106,6 +107,9 @@ pub(super) struct Planner {
     last_control: Vec<f64>,
     /// The first control the solve started from (to measure how far planning moved it).
     start_action: Vec<f64>,
+    /// `controller.replan_every`, and the last solve's steps held for the decisions until then.
+    pub replan_every: usize,
+    pub held: HeldPlan,
 }
 
 impl Planner {
@@ -113,7 +117,7 @@ impl Planner {
     pub fn new(
         config: IlqrConfig,
         (n, m): (usize, usize),
-        max_horizon: usize,
+        (max_horizon, replan_every): (usize, usize),
         budget: DecisionBudget,
     ) -> Self {
         Planner {
@@ -132,6 +136,8 @@ impl Planner {
             next_state: vec![0.0; n],
             last_control: vec![0.0; m],
             start_action: vec![0.0; m],
+            replan_every: replan_every.max(1),
+            held: HeldPlan::new(n, m, replan_every.max(1) - 1),
         }
     }
 
@@ -139,6 +145,21 @@ impl Planner {
     /// (an episode's start, new networks).
     pub fn forget_plan(&mut self) {
         self.plan_len = 0;
+        self.held.clear();
+    }
+
+    /// A decision by the held plan's feedback law (`controller.replan_every`): no solve; the
+    /// warm start moves one step on, as after a solve.
+    fn decide_held(&mut self, models: &mut Models<'_>, x: &[f64], h: usize, d: &mut Decision) {
+        let m = models.lower.len();
+        self.held
+            .act(x, (models.lower, models.upper), &mut d.action);
+        d.held = true;
+        let valid = self.plan_len.min(h);
+        if valid > 0 {
+            self.plan.copy_within(m..valid * m, 0);
+        }
+        self.plan_len = valid.saturating_sub(1);
     }
 
     /// The decision at x with horizon h ≥ 0 (h ≤ the planner's maximum): at h = 0 the guide
@@ -165,6 +186,9 @@ impl Planner {
             d.guide_seconds = t.elapsed().as_secs_f64();
             // The plan did not act this step: it no longer starts at the next state.
             self.plan_len = 0;
+            self.held.clear();
+        } else if self.held.is_active() {
+            self.decide_held(models, x, h, d);
         } else {
             let anytime = self.budget.is_active();
             self.ilqr.limits = SolveLimits {
@@ -208,6 +232,12 @@ impl Planner {
             d.action.copy_from_slice(&us[..m]);
             d.iterations = stats.iterations;
             d.timings = stats.timings;
+            // A solve that ran a backward pass has gains for its nominal: hold its next steps.
+            if self.replan_every > 1 && h >= 2 && stats.iterations > 0 {
+                let steps = (self.replan_every - 1).min(h - 1);
+                let (xs, gains) = (self.ilqr.states(h), self.ilqr.gains(h));
+                self.held.hold(xs, &self.solved_plan, gains, steps);
+            }
             d.guide_seconds = stats.timings.terminal;
             // Shift the plan for the next step; the last control comes from the actor at the
             // plan's terminal state.
@@ -355,5 +385,45 @@ mod tests {
         let before = planner.plan[..3].to_vec();
         planner.plan_nominal(&mut models, &x, 3);
         assert_eq!(planner.plan[..3], before[..]);
+    }
+
+    /// With `replan_every` = 3, a solve at H = 4 holds its next two steps: at the state the
+    /// plan predicted, the held law returns the plan's own control (the feedback term
+    /// vanishes); the third decision solves again.
+    #[test]
+    fn a_held_plan_acts_its_nominal_control_at_its_nominal_state_then_replans() {
+        let mut task = TaskConfig::from_json(
+            include_str!("../../models/cartpole.json"),
+            "models/cartpole.json",
+        )
+        .unwrap();
+        task.controller.replan_every = 3;
+        let mut agent = Agent::new(&task, Method::Mb { horizon: 4 }, 3).unwrap();
+        let (n, m) = (task.state_dim(), task.action_dim());
+        let x0 = [0.1, 0.0, 0.3, -0.9, 0.43];
+        let (planner, mut models) = agent.planner_and_models();
+        let mut d = Decision::default();
+        planner.decide(&mut models, &x0, 4, &mut d).unwrap();
+        assert!(!d.held && d.iterations > 0);
+        let plan = planner.solved_plan.clone();
+        let xs = planner.ilqr.states(4).to_vec();
+        for j in 1..3 {
+            planner
+                .decide(&mut models, &xs[j * n..(j + 1) * n], 4, &mut d)
+                .unwrap();
+            assert!(d.held, "step {j} is held");
+            assert_eq!(d.iterations, 0);
+            for a in 0..m {
+                let want = plan[j * m + a].clamp(models.lower[a], models.upper[a]);
+                assert!((d.action[a] - want).abs() < 1e-12, "step {j}");
+            }
+        }
+        planner
+            .decide(&mut models, &xs[3 * n..4 * n], 4, &mut d)
+            .unwrap();
+        assert!(!d.held, "the hold is used up: a new solve");
+        // A habitual step or a forgotten plan ends a hold.
+        planner.forget_plan();
+        assert!(!planner.held.is_active());
     }
 }

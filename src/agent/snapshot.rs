@@ -27,6 +27,7 @@ impl Snapshot for Agent {
         w.f64(self.episode_return);
         w.f64s(&self.planner.plan);
         w.u64(self.planner.plan_len as u64);
+        self.planner.held.save(w);
         w.u64(self.episodes_learned as u64);
         self.gate.save(w);
         w.u64(self.steps_since_learning as u64);
@@ -60,6 +61,7 @@ impl Snapshot for Agent {
         self.episode_return = r.f64()?;
         r.f64s_into("plan", &mut self.planner.plan)?;
         self.planner.plan_len = r.usize()?;
+        self.planner.held.restore(r)?;
         if self.planner.plan_len > self.config.max_horizon {
             return Err(PersistError::Corrupt("warm-start length".into()));
         }

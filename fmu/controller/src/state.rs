@@ -11,7 +11,8 @@ use limbic_fmi::FmuError;
 const MAGIC: &[u8; 8] = b"LMBCFMUS";
 /// 6: the agent saves its transitions of the episode and whether a lead learning is pending.
 /// 7: the emotion saves its value of deliberation and the running magnitude of the habit's cost.
-const VERSION: u32 = 7;
+/// 8: the planner saves the plan it holds between solves (`controller.replan_every`).
+const VERSION: u32 = 8;
 
 /// A state decoded and checked, ready to swap in.
 pub(super) struct Decoded {

@@ -143,6 +143,12 @@ impl Ilqr {
         self.gain.resize(h * m * n, 0.0);
     }
 
+    /// The feedback gains K_0..K_{H−1} of the last backward pass (n × m each, element (i, a)
+    /// at i·m + a: the control a's gain on the state i).
+    pub fn gains(&self, horizon: usize) -> &[f64] {
+        &self.gain[..horizon * self.m * self.n]
+    }
+
     /// The planned states x_0..x_H of the last solve.
     pub fn states(&self, horizon: usize) -> &[f64] {
         &self.xs[..(horizon + 1) * self.n]
