@@ -148,7 +148,8 @@ pub struct ControllerConfig {
     /// the nominal controls, states and iLQR gains of the j-th step of the last solve, as in
     /// receding-horizon iLQG (Tassa, Erez & Todorov 2012) — at the cost of a matrix-vector
     /// product. Only a plan of H ≥ 2 is held, for at most H − 1 steps; a habitual step, a new
-    /// episode or new networks end it (`agent::held_plan`).
+    /// episode or new networks end it (`agent::held_plan`). The emotion-modulated method has a
+    /// setting of its own (`emotion.replan_every`).
     #[serde(default = "every_decision", skip_serializing_if = "is_every_decision")]
     pub replan_every: usize,
     /// Control periods between a decision and the period its action is applied in: 0 for a
@@ -188,6 +189,15 @@ fn default_outlier_z() -> Option<f64> {
 pub const DEFAULT_OUTLIER_Z: f64 = 10.0;
 
 impl ControllerConfig {
+    /// How often `method` solves: the emotion's own setting for the emotion-modulated method
+    /// when it has one, else `replan_every`.
+    pub fn replan_every_of(&self, method: Method) -> usize {
+        match (method, self.emotion.replan_every) {
+            (Method::Emotion, Some(n)) => n,
+            _ => self.replan_every,
+        }
+    }
+
     pub fn validate(&self, c: &Check, action_dim: usize) -> Result<(), ConfigError> {
         c.count("max_horizon", self.max_horizon, 1, 1000)?;
         c.count("method.horizon", self.method.horizon(), 0, self.max_horizon)?;

@@ -141,7 +141,7 @@ impl Agent {
             planner: Planner::new(
                 config.ilqr.clone(),
                 (n, m),
-                (config.max_horizon, config.replan_every),
+                (config.max_horizon, config.replan_every_of(method)),
                 DecisionBudget {
                     seconds: config.decision_budget_us.map(|us| us * 1e-6),
                     max_iterations: config.max_iterations_per_decision,

@@ -426,4 +426,22 @@ mod tests {
         planner.forget_plan();
         assert!(!planner.held.is_active());
     }
+
+    /// The emotion's own setting holds only the emotion-modulated controller's plans.
+    #[test]
+    fn the_emotions_replan_setting_leaves_the_baselines_solving_every_decision() {
+        let mut task = TaskConfig::from_json(
+            include_str!("../../models/cartpole.json"),
+            "models/cartpole.json",
+        )
+        .unwrap();
+        task.controller.emotion.replan_every = Some(3);
+        let emotion = Agent::new(&task, Method::Emotion, 0).unwrap();
+        let mb = Agent::new(&task, Method::Mb { horizon: 6 }, 0).unwrap();
+        assert_eq!(emotion.planner.replan_every, 3);
+        assert_eq!(mb.planner.replan_every, 1);
+        task.controller.replan_every = 2;
+        let mb = Agent::new(&task, Method::Mb { horizon: 6 }, 0).unwrap();
+        assert_eq!(mb.planner.replan_every, 2);
+    }
 }

@@ -104,6 +104,11 @@ pub struct EmotionConfig {
     /// drop planning until the next one.
     #[serde(default = "default_deliberation_smoothing")]
     pub deliberation_smoothing: f64,
+    /// The emotion-modulated controller's own `controller.replan_every` (null: that one): a
+    /// setting of the emotion's, so that holding its plans leaves the MB and iLQR baselines as
+    /// the paper's Algorithm 1, which solves at every decision.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replan_every: Option<usize>,
 }
 
 fn default_deliberation_scale() -> f64 {
@@ -145,6 +150,9 @@ impl EmotionConfig {
             c.count("deliberation_window", w, 1, 100_000_000)?;
         }
         c.in_range("deliberation_floor", self.deliberation_floor, 0.0, 1.0)?;
+        if let Some(n) = self.replan_every {
+            c.count("replan_every", n, 1, max_horizon)?;
+        }
         c.in_range(
             "deliberation_smoothing",
             self.deliberation_smoothing,
