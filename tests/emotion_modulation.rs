@@ -172,3 +172,43 @@ fn the_normalisers_save_and_restore_bit_for_bit() {
         );
     }
 }
+
+/// `emotion.all_or_none`: the agent plans at H_max whenever eq (47) gives any horizon, and the
+/// same decisions without the gate do plan at horizons between (so the gate is what binds).
+#[test]
+fn the_all_or_none_gate_plans_at_h_max_or_not_at_all() {
+    let horizons = |gate: bool| {
+        let mut task = TaskConfig::from_json(
+            include_str!("../models/cartpole.json"),
+            "models/cartpole.json",
+        )
+        .unwrap();
+        task.dynamics.hidden = vec![24, 24];
+        task.controller.actor_critic.hidden = vec![16, 16];
+        task.controller.emotion.all_or_none = gate;
+        let mut agent =
+            limbic::agent::Agent::new(&task, limbic::agent::Method::Emotion, 5).unwrap();
+        agent.start_episode();
+        let mut rng = Rng::seed_from_u64(1);
+        let mut seen = Vec::new();
+        for _ in 0..60 {
+            let x = [
+                rng.normal() * 0.5,
+                rng.normal(),
+                rng.normal() * 3.0,
+                rng.normal().cos(),
+                rng.normal().sin(),
+            ];
+            seen.push(agent.decide(&x).unwrap().horizon);
+        }
+        (seen, task.controller.emotion.h_max)
+    };
+    let (free, h_max) = horizons(false);
+    assert!(
+        free.iter().any(|&h| h > 0 && h < h_max),
+        "eq (47) gave only 0 and H_max here: {free:?}"
+    );
+    let (gated, _) = horizons(true);
+    assert!(gated.iter().all(|&h| h == 0 || h == h_max), "{gated:?}");
+    assert!(gated.contains(&h_max), "{gated:?}");
+}

@@ -45,7 +45,7 @@ impl Agent {
                 // A probe of the value of deliberation plans at H_max from the habit's own
                 // rollout (no warm start), and acts on that plan.
                 let probe = em.deliberation_probe_due();
-                let wanted = if probe {
+                let wanted = if probe || (em.config.all_or_none && reading.horizon > 0) {
                     em.config.h_max
                 } else {
                     reading.horizon

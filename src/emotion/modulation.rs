@@ -109,6 +109,12 @@ pub struct EmotionConfig {
     /// the paper's Algorithm 1, which solves at every decision.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub replan_every: Option<usize>,
+    /// Eq (47)'s horizon as a gate: a decision that plans at all (H > 0) plans at H_max. A
+    /// short horizon is often too short to learn the task from (a long pole swings up over
+    /// more than a few steps), and with plans held between solves a full one costs about the
+    /// same in the median decision.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub all_or_none: bool,
 }
 
 fn default_deliberation_scale() -> f64 {
