@@ -251,7 +251,11 @@ impl Planner {
             self.plan_len = h;
         }
         d.seconds = t.elapsed().as_secs_f64();
-        self.decision_costs.observe(h, d.seconds);
+        // A held decision costs nothing like a solve at its horizon: it must not teach the
+        // budget's cost model that H-step solves are cheap.
+        if !d.held {
+            self.decision_costs.observe(h, d.seconds);
+        }
         Ok(())
     }
 
