@@ -2,9 +2,11 @@
 //! makes a valid task whose plant runs (the RK4 engine included), the paper's wiring is a row
 //! of its own, and the median first solve counts an unsolved seed as later than any episode.
 
-use limbic_harness::jobs::experiment::comparison::SeedSpread;
+use limbic::agent::Method;
+use limbic_harness::jobs::experiment::comparison::{self, SeedSpread};
 use limbic_harness::jobs::experiment::figures::{figure_spec, task_with, FigureSpec};
 use limbic_harness::jobs::experiment::returns::MethodSummary;
+use limbic_harness::jobs::experiment::rows;
 use limbic_harness::jobs::experiment::variants::median_first_solved;
 use limbic_harness::plant::plant_for;
 use limbic_harness::tasks;
@@ -37,6 +39,39 @@ fn every_variant_makes_a_task_whose_plant_runs() {
     let paper = wirings.iter().find(|w| w.name == "paper").unwrap();
     let wired = task_with(&task, &paper.set, "paper").unwrap();
     assert_ne!(wired.controller.emotion, task.controller.emotion);
+}
+
+/// The issue-23 rows: the emotion with its plans held (and gated), and six-step MB with its
+/// plans held as a row of its own — an MB row, after the plain MB rows, so the reference stays
+/// the MB that solves at every decision.
+#[test]
+fn a_wiring_may_name_its_method_and_the_reference_stays_the_plain_mb_row() {
+    let task = tasks::load("cartpole").unwrap();
+    let FigureSpec::Variants {
+        methods, wirings, ..
+    } = figure_spec(&task, "variants").unwrap()
+    else {
+        panic!("the cart-pole's variants figure is a variants figure");
+    };
+    let dir = std::path::Path::new("out");
+    let rows = rows::rows(&task, &methods, &wirings, dir, "variants").unwrap();
+    let held = rows
+        .iter()
+        .find(|r| r.label == "MB (H = 6) (held3)")
+        .unwrap();
+    assert_eq!(held.method, Method::Mb { horizon: 6 });
+    assert_eq!(held.task.controller.replan_every_of(held.method), 3);
+    assert_eq!(held.dir, dir.join("wiring_held3"));
+    let gated = rows
+        .iter()
+        .find(|r| r.label == "emotion-modulated (held_gate wiring)")
+        .unwrap();
+    assert_eq!(gated.task.controller.replan_every_of(Method::Emotion), 3);
+    assert!(gated.task.controller.emotion.all_or_none);
+    let kinds: Vec<Method> = rows.iter().map(|r| r.method).collect();
+    let reference = comparison::reference_index(&kinds, 6).unwrap();
+    assert_eq!(rows[reference].label, "MB (H = 6)");
+    assert_eq!(rows[reference].task.controller.replan_every, 1);
 }
 
 #[test]

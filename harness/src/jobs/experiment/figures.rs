@@ -71,12 +71,19 @@ pub struct TaskVariant {
     pub set: serde_json::Map<String, serde_json::Value>,
 }
 
-/// An emotion-modulated row with settings of its own (e.g. `controller.emotion.variant`).
+/// A row with settings of its own (e.g. `controller.emotion.variant`): the emotion-modulated
+/// controller unless `method` names another (e.g. six-step MB with its plans held).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Wiring {
     pub name: String,
+    #[serde(default = "emotion_method")]
+    pub method: limbic::agent::Method,
     pub set: serde_json::Map<String, serde_json::Value>,
+}
+
+fn emotion_method() -> limbic::agent::Method {
+    limbic::agent::Method::Emotion
 }
 
 /// `task` with `set` applied as `--set` overrides would be (the result passes the task

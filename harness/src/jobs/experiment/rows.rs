@@ -31,6 +31,15 @@ pub fn wiring_label(name: &str) -> String {
     format!("emotion-modulated ({name} wiring)")
 }
 
+/// The label of a wiring's row of `method`: the emotion's as above, another method's by its
+/// own label and the wiring's name.
+fn row_label(method: &Method, name: &str) -> String {
+    match method {
+        Method::Emotion => wiring_label(name),
+        other => format!("{} ({name})", label(other)),
+    }
+}
+
 /// The rows of `methods` and `wirings` on `task`, their runs under `dir`; `what` names the
 /// figure (or variant) in an error.
 pub fn rows(
@@ -53,8 +62,8 @@ pub fn rows(
     for w in wirings {
         rows.push(FigureRow {
             task: task_with(task, &w.set, &format!("{what}, wiring {}", w.name))?,
-            method: Method::Emotion,
-            label: wiring_label(&w.name),
+            method: w.method,
+            label: row_label(&w.method, &w.name),
             dir: dir.join(format!("wiring_{}", w.name)),
             set: w.set.clone(),
         });
