@@ -216,12 +216,7 @@ impl ControllerConfig {
             c.in_range("decision_budget_us", b, 1.0, 1e9)?;
         }
         c.count("action_delay", self.action_delay, 0, 1)?;
-        c.count(
-            "replan_every",
-            self.replan_every,
-            1,
-            self.max_horizon.max(1),
-        )?;
+        c.count("replan_every", self.replan_every, 1, self.max_horizon)?;
         if let Some(n) = self.takeover_steps {
             c.count("takeover_steps", n, 0, 1 << 40)?;
         }

@@ -185,8 +185,7 @@ impl Planner {
             );
             d.guide_seconds = t.elapsed().as_secs_f64();
             // The plan did not act this step: it no longer starts at the next state.
-            self.plan_len = 0;
-            self.held.clear();
+            self.forget_plan();
         } else if self.held.is_active() {
             self.decide_held(models, x, h, d);
         } else {

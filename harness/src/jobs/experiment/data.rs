@@ -1,6 +1,6 @@
 //! The data behind a figure's tables: `<stem>.data.json`, written beside the table by every
-//! returns, change, variants, emotion-trace and trajectory figure, and read back by `limbic experiment --summarise FILE`
-//! ([`super::recompute`]), which recomputes the tables from that file alone — with the same
+//! returns, change, variants, emotion-trace and trajectory figure, and read back by `limbic
+//! experiment --summarise FILE` ([`super::recompute`]), which recomputes the tables from that file alone — with the same
 //! functions that made them.
 //!
 //! It holds every run's report (per episode: return, solved, mean H, decision times, final

@@ -427,8 +427,7 @@ pub fn run_figure(
                 traces::draw(task, number, &caption, &runs[0], &dir, &wanted, out)?;
             let names = (task.name.as_str(), number, caption.as_str());
             let report = trace_table::summarise(names, &runs[0], &traced, &shown);
-            let md = out.join(format!("{}.md", file_stem(number)));
-            limbic::persist::write_atomic(&md, trace_table::table(&report).as_bytes())?;
+            returns::write_table(out, number, &trace_table::table(&report))?;
             let row = data::DataRow::new(label(&Method::Emotion), Method::Emotion, &runs[..1]);
             let kind = data::DataKind::Traces {
                 shown,
@@ -452,9 +451,8 @@ pub fn run_figure(
                 .collect();
             let paths = trajectories::draw(task, number, &caption, &dirs, &position, goal, out)?;
             let title = trajectories::title(&task.name, number, &caption);
-            let md = out.join(format!("{}.md", file_stem(number)));
             let table = trajectories::table(&title, goal, &paths);
-            limbic::persist::write_atomic(&md, table.as_bytes())?;
+            returns::write_table(out, number, &table)?;
             let rows = methods
                 .iter()
                 .zip(&runs)

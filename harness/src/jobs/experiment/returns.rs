@@ -248,6 +248,12 @@ pub(super) fn write_files(
     drawn
         .save(&out.join(format!("{n}.svg")))
         .map_err(io_error(out))?;
+    write_table(out, key, table)
+}
+
+/// A figure's table, `<stem>.md` in `out`, for figure `key`.
+pub(super) fn write_table(out: &Path, key: &str, table: &str) -> Result<(), JobError> {
+    let n = super::file_stem(key);
     write_atomic(&out.join(format!("{n}.md")), table.as_bytes())?;
     Ok(())
 }

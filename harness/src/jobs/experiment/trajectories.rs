@@ -95,12 +95,16 @@ pub fn draw(
             .iter()
             .map(|o| [o[index[0]], o[index[1]], o[index[2]]])
             .collect();
-        paths.push((label.clone(), path.episode, points));
+        paths.push(TrajectoryPath {
+            method: label.clone(),
+            episode: path.episode + 1,
+            points,
+        });
     }
     let colours = [BLUE, RED, ORANGE, BLACK];
     let (mut lo, mut hi) = (goal, goal);
-    for (_, _, pts) in &paths {
-        for p in pts {
+    for path in &paths {
+        for p in &path.points {
             for k in 0..3 {
                 lo[k] = lo[k].min(p[k]);
                 hi[k] = hi[k].max(p[k]);
@@ -153,8 +157,9 @@ pub fn draw(
         &format!("{} [m]", position[2]),
     );
     let mut finals = Vec::new();
-    for ((label, episode, pts), c) in paths.iter().zip(colours) {
-        let name = format!("{label} (episode {})", episode + 1);
+    for (path, c) in paths.iter().zip(colours) {
+        let pts = &path.points;
+        let name = format!("{} (episode {})", path.method, path.episode);
         let (us, vs): (Vec<f64>, Vec<f64>) = pts.iter().map(|&p| project(p)).unzip();
         view = view.line(&name, us, vs, c, false);
         top = top.line(
@@ -171,12 +176,7 @@ pub fn draw(
             c,
             false,
         );
-        let end = pts.last().copied().unwrap_or(goal);
-        let d = (0..3)
-            .map(|k| (end[k] - goal[k]).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        finals.push((label.clone(), d));
+        finals.push((path.method.clone(), distances(goal, path)[2]));
     }
     // The goal as a cross in each view.
     let cross = |panel: Panel, (u, v): (f64, f64)| {
@@ -197,7 +197,7 @@ pub fn draw(
     let json = serde_json::json!({
         "figure": number,
         "goal": goal,
-        "paths": paths.iter().map(|(l, e, p)| serde_json::json!({"method": l, "episode": e + 1, "points": p})).collect::<Vec<_>>(),
+        "paths": paths,
         "final_distance": finals.iter().map(|(l, d)| serde_json::json!({"method": l, "distance": d})).collect::<Vec<_>>(),
     });
     limbic::persist::write_atomic(
@@ -206,12 +206,5 @@ pub fn draw(
             .expect("json")
             .as_bytes(),
     )?;
-    Ok(paths
-        .into_iter()
-        .map(|(method, e, points)| TrajectoryPath {
-            method,
-            episode: e + 1,
-            points,
-        })
-        .collect())
+    Ok(paths)
 }
