@@ -100,6 +100,8 @@ fn python(args: &[&str]) -> Command {
 /// travel with its runs.
 const METHODS: &str =
     r#"experiments.figures.8.methods=[{"kind": "mb", "horizon": 0}, {"kind": "mb", "horizon": 2}]"#;
+/// The paper's wiring only, of the figure's wirings.
+const WIRINGS: &str = r#"experiments.figures.8.wirings=[{"name": "paper", "set": {"controller.emotion.variant": "paper"}}]"#;
 
 /// A report without its wall-clock fields (the run's seconds, decision times, learning time),
 /// which no two runs share.
@@ -165,6 +167,8 @@ fn a_figure_on_ray_equals_the_one_made_alone_and_survives_a_killed_run(cluster: 
         "3",
         "--set",
         METHODS,
+        "--set",
+        WIRINGS,
     ];
     let child = python(&["figure"])
         .args(figure)
