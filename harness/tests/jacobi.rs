@@ -43,9 +43,14 @@ fn delay_aware_control_learns_in_a_jacobi_master_and_delay_blind_control_does_wo
         );
         (first, solved, tail)
     };
-    let gauss_seidel = run(Scheme::GaussSeidel, 0);
-    let aware = run(Scheme::Jacobi, 1);
-    let blind = run(Scheme::Jacobi, 0);
+    // The three runs are independent (an instance each, a seed each): side by side on the
+    // machine's cores, each giving the bits it gives alone.
+    let (gauss_seidel, aware, blind) = std::thread::scope(|s| {
+        let gauss_seidel = s.spawn(|| run(Scheme::GaussSeidel, 0));
+        let aware = s.spawn(|| run(Scheme::Jacobi, 1));
+        let blind = run(Scheme::Jacobi, 0);
+        (gauss_seidel.join().unwrap(), aware.join().unwrap(), blind)
+    });
     // Measured with seed 0 over 12 episodes: Gauss-Seidel first solved in episode 4 (3
     // solved, last 5 episodes −99); Jacobi with action_delay 1 first solved in episode 9 (4
     // solved, −88; 7 before its predicted states were clamped into the observation ranges);

@@ -100,6 +100,14 @@ fn python(args: &[&str]) -> Command {
 /// travel with its runs.
 const METHODS: &str =
     r#"experiments.figures.8.methods=[{"kind": "mb", "horizon": 0}, {"kind": "mb", "horizon": 2}]"#;
+/// A quarter of the learning per episode (the front is under test, not the learning): each
+/// run still lasts seconds, long enough to be killed in the middle.
+const LIGHT_LEARNING: [&str; 4] = [
+    "--set",
+    "controller.model_steps_per_episode=100",
+    "--set",
+    "controller.actor_critic.updates_per_episode=100",
+];
 /// The paper's wiring only, of the figure's wirings.
 const WIRINGS: &str = r#"experiments.figures.8.wirings=[{"name": "paper", "set": {"controller.emotion.variant": "paper"}}]"#;
 
@@ -157,6 +165,10 @@ fn a_figure_on_ray_equals_the_one_made_alone_and_survives_a_killed_run(cluster: 
         let _ = std::fs::remove_dir_all(d);
     }
     let figure = [
+        LIGHT_LEARNING[0],
+        LIGHT_LEARNING[1],
+        LIGHT_LEARNING[2],
+        LIGHT_LEARNING[3],
         "--task",
         "cartpole",
         "--figure",
@@ -266,6 +278,7 @@ fn a_tune_sweep_writes_its_table(cluster: &Cluster) {
     let _ = std::fs::remove_dir_all(&out);
     let output = python(&["tune"])
         .args(["--task", "cartpole", "--method", "mb", "--horizon", "2"])
+        .args(LIGHT_LEARNING)
         .args([
             "--param",
             "controller.ilqr.max_iterations=1,2",
