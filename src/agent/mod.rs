@@ -7,6 +7,7 @@ mod background;
 mod budget;
 mod control_loop;
 mod delay;
+mod habit_price;
 mod held_plan;
 mod inputs;
 mod learning;

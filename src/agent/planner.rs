@@ -45,7 +45,7 @@ pub(super) fn planning_dynamics(
 
 /// How far the solve moved the first control from where it started, as the largest share of
 /// the action box's width over the components, in [0, 1].
-fn action_shift(start: &[f64], planned: &[f64], (lower, upper): (&[f64], &[f64])) -> f64 {
+pub(super) fn action_shift(start: &[f64], planned: &[f64], (lower, upper): (&[f64], &[f64])) -> f64 {
     let mut shift: f64 = 0.0;
     for i in 0..start.len() {
         let width = (upper[i] - lower[i]).max(1e-12);
@@ -64,7 +64,7 @@ pub(super) struct HorizonValue {
 impl HorizonValue {
     /// Run `f` with the terminal of one solve: the critic's value at x_H under the guide
     /// policy (eqs 17–19) or, for the iLQR baseline, the running reward alone.
-    fn with<R>(
+    pub(super) fn with<R>(
         &mut self,
         critic_terminal: bool,
         ac: &mut ActorCritic,
@@ -99,8 +99,11 @@ pub(super) struct Planner {
     pub decision_costs: DecisionCosts,
     /// The controls the last planned decision found (before the shift for the next one).
     pub solved_plan: Vec<f64>,
-    /// The warm start and the actor's own plan, compared by the anytime planner.
-    candidates: Vec<f64>,
+    /// The warm start and the actor's own plan, compared by the anytime planner (and the
+    /// habit's rollout a warm probe prices, [`super::habit_price`]).
+    pub(super) candidates: Vec<f64>,
+    /// The habit's first control of the last [`Planner::price_habit`].
+    pub(super) habit_action: Vec<f64>,
     /// Scratch, so that decisions do not allocate beyond their result.
     state: Vec<f64>,
     next_state: Vec<f64>,
@@ -136,6 +139,7 @@ impl Planner {
             next_state: vec![0.0; n],
             last_control: vec![0.0; m],
             start_action: vec![0.0; m],
+            habit_action: vec![0.0; m],
             replan_every: replan_every.max(1),
             held: HeldPlan::new(n, m, replan_every.max(1) - 1),
         }

@@ -55,15 +55,34 @@ impl Agent {
                     Some(b) => wanted.min(self.planner.decision_costs.longest_fitting(b, wanted)),
                     None => wanted,
                 };
-                if probe {
-                    self.planner.forget_plan();
-                }
+                // A warm probe prices the habit's rollout on its own and solves on from the
+                // plan it has (`deliberation_warm`, `habit_price`); else the probe's solve
+                // starts from the habit's rollout, whose cost is then the solve's start.
+                let warm = probe && h > 0 && em.config.deliberation_warm;
+                let habit_cost = if warm && self.planner.has_warm_start() && h <= self.config.max_horizon {
+                    self.planner.end_hold();
+                    let (planner, mut models) = self.planner_and_models();
+                    Some(planner.price_habit(&mut models, x, h)?)
+                } else {
+                    if probe {
+                        self.planner.forget_plan();
+                    }
+                    None
+                };
                 self.decide_with_horizon_admitted(x, h, d)?;
                 if let (true, Some(em)) = (probe && h > 0, self.emotion.as_mut()) {
-                    em.observe_deliberation(Probe {
-                        habit_cost: d.start_cost,
-                        plan_cost: d.cost,
-                        action_shift: d.action_shift,
+                    let bounds = (&self.lower[..], &self.upper[..]);
+                    em.observe_deliberation(match habit_cost {
+                        Some(habit_cost) => Probe {
+                            habit_cost,
+                            plan_cost: d.cost,
+                            action_shift: self.planner.shift_from_habit(&d.action, bounds),
+                        },
+                        None => Probe {
+                            habit_cost: d.start_cost,
+                            plan_cost: d.cost,
+                            action_shift: d.action_shift,
+                        },
                     });
                 }
                 let deliberation = self.emotion.as_ref().map_or(0.0, |em| em.deliberation);

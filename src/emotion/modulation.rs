@@ -104,6 +104,11 @@ pub struct EmotionConfig {
     /// drop planning until the next one.
     #[serde(default = "default_deliberation_smoothing")]
     pub deliberation_smoothing: f64,
+    /// A probe keeps the planner's warm start: J(habit) comes from pricing the habit's own
+    /// rollout separately, and the probe's solve continues the previous plan, as MB's does
+    /// (false: the probe plans from the habit's rollout, forgetting the plan it had).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub deliberation_warm: bool,
     /// The emotion-modulated controller's own `controller.replan_every` (null: that one): a
     /// setting of the emotion's, so that holding its plans leaves the MB and iLQR baselines as
     /// the paper's Algorithm 1, which solves at every decision.
