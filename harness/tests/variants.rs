@@ -41,7 +41,7 @@ fn every_variant_makes_a_task_whose_plant_runs() {
     assert_ne!(wired.controller.emotion, task.controller.emotion);
 }
 
-/// The issue-23 rows: the emotion with its plans held (and gated), and six-step MB with its
+/// The issue-23 rows: the emotion with warm probes and its plans held (and gated), and six-step MB with its
 /// plans held as a row of its own — an MB row, after the plain MB rows, so the reference stays
 /// the MB that solves at every decision.
 #[test]
@@ -64,10 +64,11 @@ fn a_wiring_may_name_its_method_and_the_reference_stays_the_plain_mb_row() {
     assert_eq!(held.dir, dir.join("wiring_held3"));
     let gated = rows
         .iter()
-        .find(|r| r.label == "emotion-modulated (held_gate wiring)")
+        .find(|r| r.label == "emotion-modulated (warm_gate wiring)")
         .unwrap();
     assert_eq!(gated.task.controller.replan_every_of(Method::Emotion), 3);
     assert!(gated.task.controller.emotion.all_or_none);
+    assert!(gated.task.controller.emotion.deliberation_warm);
     let kinds: Vec<Method> = rows.iter().map(|r| r.method).collect();
     let reference = comparison::reference_index(&kinds, 6).unwrap();
     assert_eq!(rows[reference].label, "MB (H = 6)");
