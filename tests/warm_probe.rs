@@ -31,7 +31,10 @@ fn state(k: usize) -> [f64; 5] {
 fn up_to_the_second_probe(t: &TaskConfig) -> Agent {
     let mut agent = Agent::new(t, Method::Emotion, 3).unwrap();
     let d = agent.decide(&state(0)).unwrap();
-    assert_eq!(d.horizon, t.controller.emotion.h_max, "the first decision is a probe");
+    assert_eq!(
+        d.horizon, t.controller.emotion.h_max,
+        "the first decision is a probe"
+    );
     for k in 1..EVERY {
         agent.emotion.as_mut().unwrap().step(t.control_dt);
         agent

@@ -8,8 +8,8 @@
 //! still plans worse than MB. Priced separately instead, the habit's rollout gives J(habit) at
 //! the cost of one rollout, and the probe's solve continues the previous plan as MB's would.
 
-use super::planner::{action_shift, planning_dynamics, Models, Planner};
 use super::outcomes::AgentError;
+use super::planner::{action_shift, planning_dynamics, Models, Planner};
 
 impl Planner {
     /// Whether a warm start is there to keep (a plan whose next controls still apply).

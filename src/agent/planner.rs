@@ -45,7 +45,11 @@ pub(super) fn planning_dynamics(
 
 /// How far the solve moved the first control from where it started, as the largest share of
 /// the action box's width over the components, in [0, 1].
-pub(super) fn action_shift(start: &[f64], planned: &[f64], (lower, upper): (&[f64], &[f64])) -> f64 {
+pub(super) fn action_shift(
+    start: &[f64],
+    planned: &[f64],
+    (lower, upper): (&[f64], &[f64]),
+) -> f64 {
     let mut shift: f64 = 0.0;
     for i in 0..start.len() {
         let width = (upper[i] - lower[i]).max(1e-12);

@@ -59,16 +59,17 @@ impl Agent {
                 // plan it has (`deliberation_warm`, `habit_price`); else the probe's solve
                 // starts from the habit's rollout, whose cost is then the solve's start.
                 let warm = probe && h > 0 && em.config.deliberation_warm;
-                let habit_cost = if warm && self.planner.has_warm_start() && h <= self.config.max_horizon {
-                    self.planner.end_hold();
-                    let (planner, mut models) = self.planner_and_models();
-                    Some(planner.price_habit(&mut models, x, h)?)
-                } else {
-                    if probe {
-                        self.planner.forget_plan();
-                    }
-                    None
-                };
+                let habit_cost =
+                    if warm && self.planner.has_warm_start() && h <= self.config.max_horizon {
+                        self.planner.end_hold();
+                        let (planner, mut models) = self.planner_and_models();
+                        Some(planner.price_habit(&mut models, x, h)?)
+                    } else {
+                        if probe {
+                            self.planner.forget_plan();
+                        }
+                        None
+                    };
                 self.decide_with_horizon_admitted(x, h, d)?;
                 if let (true, Some(em)) = (probe && h > 0, self.emotion.as_mut()) {
                     let bounds = (&self.lower[..], &self.upper[..]);
