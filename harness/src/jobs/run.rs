@@ -70,6 +70,10 @@ pub struct EpisodeReport {
     pub mean_horizon: f64,
     pub decision_us_median: f64,
     pub decision_us_p99: f64,
+    /// The mean decision, µs: what planning costs in all, where plans held between solves
+    /// (`replan_every`) make the median a held step's (absent in reports made before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub decision_us_mean: Option<f64>,
     pub mean_ilqr_iterations: f64,
     pub learning_seconds: f64,
     pub critic_loss: f64,
@@ -313,6 +317,8 @@ fn run_windows(
             mean_horizon: horizon_sum / steps as f64,
             decision_us_median: percentile(&times, 0.5),
             decision_us_p99: percentile(&times, 0.99),
+            decision_us_mean: (!times.is_empty())
+                .then(|| times.iter().sum::<f64>() / times.len() as f64),
             mean_ilqr_iterations: iterations / steps as f64,
             learning_seconds: learning.learning_seconds,
             critic_loss: learning.critic_loss,
