@@ -212,3 +212,31 @@ fn the_all_or_none_gate_plans_at_h_max_or_not_at_all() {
     assert!(gated.iter().all(|&h| h == 0 || h == h_max), "{gated:?}");
     assert!(gated.contains(&h_max), "{gated:?}");
 }
+
+/// `emotion.running_reward_terminal`: the emotion's H-step decision is then the iLQR baseline's
+/// at that horizon, bit for bit (the same seed gives both the same networks), and without it
+/// the critic's terminal value makes it another.
+#[test]
+fn a_running_reward_terminal_plans_as_the_ilqr_baseline_does() {
+    let task = |running: bool| {
+        let mut task = TaskConfig::from_json(
+            include_str!("../models/cartpole.json"),
+            "models/cartpole.json",
+        )
+        .unwrap();
+        task.controller.emotion.running_reward_terminal = running;
+        task
+    };
+    let x = [0.1, -0.2, 0.5, 0.8, 0.6];
+    let h = 6;
+    let action = |task: &TaskConfig, method| {
+        let mut agent = limbic::agent::Agent::new(task, method, 7).unwrap();
+        let d = agent.decide_with_horizon(&x, h).unwrap();
+        assert_eq!(d.horizon, h);
+        d.action.iter().map(|a| a.to_bits()).collect::<Vec<_>>()
+    };
+    let ilqr = action(&task(false), limbic::agent::Method::Ilqr { horizon: h });
+    let emotion = limbic::agent::Method::Emotion;
+    assert_eq!(action(&task(true), emotion), ilqr);
+    assert_ne!(action(&task(false), emotion), ilqr);
+}

@@ -140,7 +140,11 @@ impl Agent {
             reward: &self.task.reward,
             discount: self.config.actor_critic.discount,
             precision: self.config.planning_precision,
-            critic_terminal: !matches!(self.method, Method::Ilqr { .. }),
+            critic_terminal: match self.method {
+                Method::Ilqr { .. } => false,
+                Method::Emotion => !self.config.emotion.running_reward_terminal,
+                _ => true,
+            },
             lower: &self.lower,
             upper: &self.upper,
         };

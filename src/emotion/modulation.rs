@@ -120,6 +120,13 @@ pub struct EmotionConfig {
     /// same in the median decision.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub all_or_none: bool,
+    /// The emotion's plans end at the running reward of eq (12), as the iLQR baseline's do,
+    /// instead of the critic's value (eqs 17–19). The critic's value is what lets a short
+    /// horizon see past its end; over a horizon that spans the task's own time scale it only
+    /// adds its errors (on the Jaco arm with H_max = 25 a plan that ends at the critic's value
+    /// stops 2–5 cm from the goal, one that ends at the running reward under a centimetre).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub running_reward_terminal: bool,
 }
 
 fn default_deliberation_scale() -> f64 {
