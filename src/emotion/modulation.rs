@@ -123,8 +123,8 @@ pub struct EmotionConfig {
     /// The emotion's plans end at the running reward of eq (12), as the iLQR baseline's do,
     /// instead of the critic's value (eqs 17–19). The critic's value is what lets a short
     /// horizon see past its end; over a horizon that spans the task's own time scale it only
-    /// adds its errors (on the Jaco arm with H_max = 25 a plan that ends at the critic's value
-    /// stops 2–5 cm from the goal, one that ends at the running reward under a centimetre).
+    /// adds its errors (on the Jaco arm with H_max = 25, seed 0, episodes 11–50: the hand stops
+    /// 2.5 cm from the goal on average with the critic's value, 0.4 cm with the running reward).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub running_reward_terminal: bool,
 }
