@@ -54,5 +54,29 @@ pub use rng::Rng;
 /// fails until the version is raised (iLQR's baseline is not among them).
 ///
 /// History: 1 — the first stamped version (the amygdala's initial weights from a stream of their
-/// own, so that every method starts from the same networks and warm-up for a seed).
-pub const NUMERICS_VERSION: u32 = 1;
+/// own, so that every method starts from the same networks and warm-up for a seed). 2 — the DPG
+/// step's ∂Q/∂u in f64 by reverse mode (one backward pass instead of n + m forward tangents:
+/// the same values to rounding, other bits).
+pub const NUMERICS_VERSION: u32 = 2;
+
+/// The class of machine whose bits a seeded run has: the f64 matrix products run through faer,
+/// whose kernels (and so the order of a sum's terms) follow the CPU's vector extensions, so the
+/// same configuration and seed give the same bits on one class and other bits on another.
+/// (The planner's and the f32 training's own kernel gives the same bits on every class.)
+pub fn numerics_class() -> String {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let avx2 = std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma");
+        let avx512 = std::arch::is_x86_feature_detected!("avx512f");
+        format!(
+            "x86_64 {}, {}",
+            if avx2 { "avx2+fma" } else { "no avx2+fma" },
+            if avx512 { "avx512f" } else { "no avx512f" }
+        )
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        std::env::consts::ARCH.to_string()
+    }
+}

@@ -1,5 +1,5 @@
 //! The MLP's exact derivatives against central finite differences in f64: parameter
-//! gradients (backward pass), input Jacobians (batched forward mode) and, for scalar-output
+//! gradients (backward pass), input Jacobians (batched forward and reverse mode) and, for scalar-output
 //! nets, input gradients and Hessians. Acceptance: relative error < 1e-6.
 
 use limbic::nn::{Activation, Mlp, MlpSpec};
@@ -58,7 +58,14 @@ fn parameter_gradient_matches_finite_differences() {
 fn batched_input_jacobian_matches_finite_differences() {
     let mut rng = Rng::seed_from_u64(2);
     for act in ACTIVATIONS {
-        for sizes in [vec![6, 10, 10, 10], vec![3, 8, 2], vec![5, 4]] {
+        // The last two are the critic's shape: one output, many inputs (reverse mode's case).
+        for sizes in [
+            vec![6, 10, 10, 10],
+            vec![3, 8, 2],
+            vec![5, 4],
+            vec![27, 12, 12, 1],
+            vec![7, 1],
+        ] {
             let mlp = Mlp::new(MlpSpec::new(sizes.clone(), act), &mut rng);
             let (n_in, n_out) = (mlp.n_inputs(), mlp.n_outputs());
             let batch = 4;
@@ -89,6 +96,18 @@ fn batched_input_jacobian_matches_finite_differences() {
             }
             let e = rel_err(&jac, &fd);
             assert!(e < 1e-6, "{act:?} {sizes:?}: Jacobian relative error {e:e}");
+            // Reverse mode: the same Jacobians to rounding, the same outputs bit for bit.
+            let mut rev = vec![f64::NAN; jac.len()];
+            let mut ws_rev = mlp.workspace();
+            let y_rev = mlp.input_jacobian_reverse(&mut ws_rev, &x, batch, &mut rev);
+            assert_eq!(y_rev, &y[..], "{act:?} {sizes:?}: reverse mode's outputs");
+            let e = rel_err(&rev, &fd);
+            assert!(e < 1e-6, "{act:?} {sizes:?}: reverse Jacobian vs FD {e:e}");
+            let e = rel_err(&rev, &jac);
+            assert!(
+                e < 1e-13,
+                "{act:?} {sizes:?}: reverse against forward mode {e:e}"
+            );
         }
     }
 }

@@ -12,43 +12,26 @@ use limbic_harness::plant::plant_for;
 use limbic_harness::tasks;
 use std::path::PathBuf;
 
-/// The version the fingerprints below were recorded at.
-const RECORDED_AT: u32 = 1;
-
-/// The machines the fingerprints were recorded on: the f64 products run through faer, whose
-/// kernels (and so the order of a sum's terms) depend on the vector extensions, so bits are
-/// only comparable within one class.
-const RECORDED_ON: &str = "x86_64 avx2+fma, no avx512f";
-
-/// Per method: FNV-1a over every episode's return, mean horizon and critic loss bits (seed 4,
-/// two episodes of the cart-pole, the warm-up and the first learned one, in process, with the
-/// task file's configuration).
-const FINGERPRINTS: [(&str, u64); 3] = [
-    ("mf", 0x16EE_A1A9_C0BF_7575),
-    ("mb_h2", 0x700C_EEB3_DC7B_0DE4),
-    ("emotion", 0xFC29_D8CA_6998_CB17),
-];
+/// Per class of machine ([`limbic::numerics_class`]: the f64 products run through faer,
+/// whose kernels, and so the order of a sum's terms, follow the vector extensions) the version
+/// its fingerprints were recorded at and, per method, FNV-1a over every episode's return, mean
+/// horizon and critic loss bits (seed 4, three episodes of the cart-pole, the warm-up and two
+/// learned ones, in process, with the task file's configuration; with two episodes MF's bits
+/// did not yet depend on the actor's DPG step). Version 1's two-episode fingerprints were the
+/// same on the AVX2 and the AVX-512 class; version 2's are recorded on AVX-512 only. A class without a record here
+/// checks repeatability only.
+const RECORDS: [(&str, u32, [(&str, u64); 3]); 1] = [(
+    "x86_64 avx2+fma, avx512f",
+    2,
+    [
+        ("mf", 0xC7D5_0C14_7400_2689),
+        ("mb_h2", 0x81C2_3DC7_A93F_1D88),
+        ("emotion", 0xE5AC_775D_8AA1_374D),
+    ],
+)];
 
 const SEED: u64 = 4;
-const EPISODES: usize = 2;
-
-fn machine_class() -> String {
-    #[cfg(target_arch = "x86_64")]
-    {
-        let avx2 = std::arch::is_x86_feature_detected!("avx2")
-            && std::arch::is_x86_feature_detected!("fma");
-        let avx512 = std::arch::is_x86_feature_detected!("avx512f");
-        format!(
-            "x86_64 {}, {}",
-            if avx2 { "avx2+fma" } else { "no avx2+fma" },
-            if avx512 { "avx512f" } else { "no avx512f" }
-        )
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        std::env::consts::ARCH.to_string()
-    }
-}
+const EPISODES: usize = 3;
 
 fn run_method(method: Method, name: &str) -> RunReport {
     let task = tasks::load("cartpole").unwrap();
@@ -105,22 +88,22 @@ fn seeded_runs_give_the_fingerprints_recorded_for_this_numerics_version() {
         .iter()
         .all(|r| r.made_by.numerics == limbic::NUMERICS_VERSION));
 
-    let class = machine_class();
-    if class != RECORDED_ON {
-        // Repeatability still holds here, bit for bit; the recorded bits are another class's.
+    let class = limbic::numerics_class();
+    let Some((_, recorded_at, fingerprints)) = RECORDS.iter().find(|(c, _, _)| *c == class) else {
+        // Repeatability still holds here, bit for bit; no bits are recorded for this class.
         let again = fingerprint(&run_method(Method::Emotion, "emotion-again"));
         assert_eq!(again, measured[2].1, "a repeat gave other numbers");
-        println!("fingerprints recorded on {RECORDED_ON}, not on this {class}: not compared");
+        println!("no fingerprints recorded for this {class}: not compared (record the above)");
         return;
-    }
+    };
     assert_eq!(
         limbic::NUMERICS_VERSION,
-        RECORDED_AT,
+        *recorded_at,
         "NUMERICS_VERSION was raised: record the fingerprints printed above for it"
     );
-    for ((name, f), (_, expected)) in measured.iter().zip(FINGERPRINTS) {
+    for ((name, f), (_, expected)) in measured.iter().zip(fingerprints) {
         assert_eq!(
-            *f, expected,
+            *f, *expected,
             "{name}'s seeded numbers changed: raise limbic::NUMERICS_VERSION, say why in its \
              history, and record the fingerprints printed above"
         );

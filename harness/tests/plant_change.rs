@@ -197,6 +197,16 @@ fn a_short_change_experiment_runs_and_reports_the_episodes_after_the_change() {
     std::fs::write(&path, serde_json::to_string(&r).unwrap()).unwrap();
     let plan = limbic_harness::jobs::experiment::plan(&task, "change", 2, 4, &out).unwrap();
     assert_eq!(plan.iter().filter(|p| !p.done).count(), 1, "other numerics");
+    // Nor one made on another class of machine (other f64 bits).
+    r["made_by"]["numerics"] = serde_json::json!(limbic::NUMERICS_VERSION);
+    r["made_by"]["machine"] = serde_json::json!("another class");
+    std::fs::write(&path, serde_json::to_string(&r).unwrap()).unwrap();
+    let plan = limbic_harness::jobs::experiment::plan(&task, "change", 2, 4, &out).unwrap();
+    assert_eq!(
+        plan.iter().filter(|p| !p.done).count(),
+        1,
+        "another machine"
+    );
     r.as_object_mut().unwrap().remove("made_by");
     std::fs::write(&path, serde_json::to_string(&r).unwrap()).unwrap();
     let plan = limbic_harness::jobs::experiment::plan(&task, "change", 2, 4, &out).unwrap();

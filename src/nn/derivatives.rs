@@ -6,6 +6,10 @@
 //! * Jacobian — forward mode: the tangent ∂z_l/∂x of every layer is carried along,
 //!   T₀ = W₀, T_{l+1} = W_{l+1} · diag(σ'(z_l)) · T_l. Batched, the tangents of all samples sit
 //!   side by side so that each layer costs one matrix product.
+//! * Jacobian — reverse mode, for networks with fewer outputs than inputs (the critic's one
+//!   against n + m, in every DPG step of eq 9): one backward pass per output,
+//!   g_L = e_o, g_{l−1} = diag(σ'(z_{l−1})) W_lᵀ g_l, so it costs n_out passes where forward mode
+//!   carries n_in tangents (27 of them for the Jaco arm's critic).
 //! * Hessian of a scalar output — since affine maps have no curvature, only the activations
 //!   contribute: ∇²y = Σ_l T_lᵀ · diag(g_l ⊙ σ''(z_l)) · T_l with g_l = ∂y/∂a_l, the
 //!   reverse-mode adjoint of layer l.
@@ -78,6 +82,56 @@ impl Mlp {
                     }
                 }
                 ws.tangent.swap(0, 1);
+            }
+        }
+        &ws.z[last][..n_out * batch]
+    }
+
+    /// [`Mlp::input_jacobian`] in reverse mode: the same layout and the same values to
+    /// rounding (not the same bits: each entry's sums run in another order), at n_out backward
+    /// passes instead of n_in forward tangents. Also leaves the forward pass in `ws`; returns
+    /// the outputs.
+    pub fn input_jacobian_reverse<'w>(
+        &self,
+        ws: &'w mut MlpWorkspace,
+        x: &[f64],
+        batch: usize,
+        jac: &mut [f64],
+    ) -> &'w [f64] {
+        let n = self.n_inputs();
+        let n_out = self.n_outputs();
+        assert_eq!(jac.len(), n_out * n * batch, "Jacobian buffer size");
+        self.forward(ws, x, batch);
+        let act = self.spec().activation;
+        let last = self.n_layers() - 1;
+        for o in 0..n_out {
+            let [cur, next] = &mut ws.delta;
+            let seed = &mut cur[..n_out * batch];
+            seed.fill(0.0);
+            seed.iter_mut()
+                .skip(o)
+                .step_by(n_out)
+                .for_each(|v| *v = 1.0);
+            for l in (0..=last).rev() {
+                let (n_in_l, n_out_l) = self.layer_dims(l);
+                matmul(
+                    col_major_mut(next, n_in_l, batch),
+                    Accum::Replace,
+                    self.weight_of(l).transpose(),
+                    col_major(cur, n_out_l, batch),
+                    1.0,
+                    Par::Seq,
+                );
+                if l > 0 {
+                    act.scale_by_first(&ws.z[l - 1][..n_in_l * batch], &mut next[..n_in_l * batch]);
+                }
+                std::mem::swap(cur, next);
+            }
+            // `cur` holds ∂y_o/∂x of every sample now (n × batch, column-major).
+            for s in 0..batch {
+                for j in 0..n {
+                    jac[s * n_out * n + j * n_out + o] = cur[s * n + j];
+                }
             }
         }
         &ws.z[last][..n_out * batch]

@@ -71,7 +71,7 @@ pub struct MlpWorkspace {
     pub(super) z: Vec<Vec<f64>>,
     /// Activations of the hidden layers.
     pub(super) a: Vec<Vec<f64>>,
-    delta: [Vec<f64>; 2],
+    pub(super) delta: [Vec<f64>; 2],
     /// Forward-mode tangents ∂z/∂x for the Jacobian (batched) and the Hessian (one sample).
     pub(super) tangent: [Vec<f64>; 2],
     pub(super) layer_tangents: Vec<Vec<f64>>,

@@ -143,8 +143,15 @@ impl Network for NativeNetwork {
         value
     }
 
+    /// Reverse mode where the network has fewer outputs than inputs (the critic in the DPG
+    /// step), else forward mode (the ensemble's ∂f/∂(x, u)): whichever carries fewer vectors.
     fn input_jacobian(&mut self, x: &[f64], batch: usize, y: &mut [f64], jac: &mut [f64]) {
-        y.copy_from_slice(self.mlp.input_jacobian(&mut self.ws, x, batch, jac));
+        let outputs = if self.mlp.n_outputs() < self.mlp.n_inputs() {
+            self.mlp.input_jacobian_reverse(&mut self.ws, x, batch, jac)
+        } else {
+            self.mlp.input_jacobian(&mut self.ws, x, batch, jac)
+        };
+        y.copy_from_slice(outputs);
     }
 
     fn input_gradient_hessian(&mut self, x: &[f64], grad: &mut [f64], hess: &mut [f64]) -> f64 {

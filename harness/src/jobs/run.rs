@@ -165,6 +165,10 @@ pub struct Provenance {
     /// The commit the binary was built from (`git rev-parse HEAD` at build time, "-dirty" when
     /// tracked files differed from it; "unknown" outside a git checkout).
     pub commit: String,
+    /// [`limbic::numerics_class`] of the machine that ran it: its f64 bits are that class's, so
+    /// runs are reused only on the same class (empty in reports written before it was recorded).
+    #[serde(default)]
+    pub machine: String,
 }
 
 impl Provenance {
@@ -173,6 +177,7 @@ impl Provenance {
         Provenance {
             numerics: limbic::NUMERICS_VERSION,
             commit: env!("LIMBIC_COMMIT").to_string(),
+            machine: limbic::numerics_class(),
         }
     }
 }

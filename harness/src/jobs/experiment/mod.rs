@@ -37,7 +37,7 @@ use std::sync::Mutex;
 
 /// The report of a finished run in `dir` if it was made with this configuration by these
 /// numerics: the same [`limbic::NUMERICS_VERSION`] (a report without one is older than every
-/// version and is rerun), task, seed, episodes, method, plant change, model and controller
+/// version and is rerun) on the same class of machine ([`limbic::numerics_class`]), task, seed, episodes, method, plant change, model and controller
 /// settings (the emotion's settings only for the emotion-modulated method: the others never
 /// read them; a setting the report predates counts as its default).
 fn previous_run(dir: &Path, task: &TaskConfig, options: &RunOptions) -> Option<RunReport> {
@@ -54,6 +54,7 @@ fn previous_run(dir: &Path, task: &TaskConfig, options: &RunOptions) -> Option<R
         serde_json::from_value(r.configuration["dynamics"].clone()).ok()?;
     let null = serde_json::Value::Null;
     let same = r.made_by.numerics == limbic::NUMERICS_VERSION
+        && r.made_by.machine == limbic::numerics_class()
         && r.task == task.name
         && r.seed == options.seed
         && r.episodes.len() == options.episodes
