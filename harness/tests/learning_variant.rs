@@ -70,7 +70,7 @@ fn mb_with_horizon_6_solves_the_held_out_variant_by_episode_10() {
 }
 
 /// limbic's emotion (the default configuration) on the variant. Measured with seed 0 since the
-/// methods share their warm-up (numerics version 1): first solved at episode 7; before, with a
+/// methods share their warm-up (numerics versions 1 and 2): first solved at episode 7; before, with a
 /// warm-up of its own, 17 (seed 1: 26), the failure issue 23 is about. The test allows twice 7.
 #[test]
 fn the_default_emotion_solves_the_held_out_variant_by_episode_14() {
@@ -78,13 +78,13 @@ fn the_default_emotion_solves_the_held_out_variant_by_episode_14() {
     assert!(first.is_some_and(|e| e <= 14), "{first:?}");
 }
 
-/// The figure's `deliberation` wiring (a probe every 10 decisions, gain 10) on the variant.
-/// Measured with seed 0 (numerics version 1): first solved at episode 5 (before: 8); the test
-/// allows twice that.
+/// The figure's `warm` wiring (issue 23's candidate: a warm probe of the value of deliberation
+/// every 10 decisions, gain 10, floor 1, plans held 3) on the variant. Measured with seed 0
+/// (numerics version 2): first solved at episode 6; the test allows twice that.
 #[test]
-fn the_value_of_deliberation_solves_the_held_out_variant_by_episode_10() {
-    let task = held_out(Some("deliberation"));
-    assert!(task.controller.emotion.deliberation_every > 0);
-    let first = first_solved(task, Method::Emotion, 0, 10, "variant-deliberation");
-    assert!(first.is_some_and(|e| e <= 10), "{first:?}");
+fn the_warm_candidate_solves_the_held_out_variant_by_episode_12() {
+    let task = held_out(Some("warm"));
+    assert!(task.controller.emotion.deliberation_warm);
+    let first = first_solved(task, Method::Emotion, 0, 12, "variant-warm");
+    assert!(first.is_some_and(|e| e <= 12), "{first:?}");
 }
