@@ -119,7 +119,12 @@ fn deterministic(report: &Path) -> serde_json::Value {
     v.as_object_mut().unwrap().remove("seconds");
     for e in v["episodes"].as_array_mut().unwrap() {
         let e = e.as_object_mut().unwrap();
-        for k in ["decision_us_median", "decision_us_p99", "learning_seconds"] {
+        for k in [
+            "decision_us_median",
+            "decision_us_p99",
+            "decision_us_mean",
+            "learning_seconds",
+        ] {
             e.remove(k);
         }
     }
