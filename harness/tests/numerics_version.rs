@@ -12,6 +12,9 @@ use limbic_harness::plant::plant_for;
 use limbic_harness::tasks;
 use std::path::PathBuf;
 
+/// A machine class, the version its fingerprints were recorded at, and one per method.
+type Record = (&'static str, u32, [(&'static str, u64); 3]);
+
 /// Per class of machine ([`limbic::numerics_class`]: the f64 products run through faer,
 /// whose kernels, and so the order of a sum's terms, follow the vector extensions) the version
 /// its fingerprints were recorded at and, per method, FNV-1a over every episode's return, mean
@@ -20,7 +23,7 @@ use std::path::PathBuf;
 /// did not yet depend on the actor's DPG step). Version 1's two-episode fingerprints were the
 /// same on the AVX2 and the AVX-512 class; version 2's are recorded on AVX-512 only. A class without a record here
 /// checks repeatability only.
-const RECORDS: [(&str, u32, [(&str, u64); 3]); 1] = [(
+const RECORDS: [Record; 1] = [(
     "x86_64 avx2+fma, avx512f",
     2,
     [
