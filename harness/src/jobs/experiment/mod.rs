@@ -37,9 +37,10 @@ use std::sync::Mutex;
 
 /// The report of a finished run in `dir` if it was made with this configuration by these
 /// numerics: the same [`limbic::NUMERICS_VERSION`] (a report without one is older than every
-/// version and is rerun) on the same class of machine ([`limbic::numerics_class`]), task, seed, episodes, method, plant change, model and controller
-/// settings (the emotion's settings only for the emotion-modulated method: the others never
-/// read them; a setting the report predates counts as its default).
+/// version and is rerun) on the same class of machine ([`limbic::numerics_class`]), task,
+/// seed, episodes, method, plant change, model and controller settings (the emotion's settings
+/// only for the emotion-modulated method: the others never read them; a setting the report
+/// predates counts as its default).
 fn previous_run(dir: &Path, task: &TaskConfig, options: &RunOptions) -> Option<RunReport> {
     let text = std::fs::read_to_string(dir.join("report.json")).ok()?;
     let r: RunReport = serde_json::from_str(&text).ok()?;
