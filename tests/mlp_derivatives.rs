@@ -1,6 +1,6 @@
 //! The MLP's exact derivatives against central finite differences in f64: parameter
-//! gradients (backward pass), input Jacobians (batched forward and reverse mode) and, for scalar-output
-//! nets, input gradients and Hessians. Acceptance: relative error < 1e-6.
+//! gradients (backward pass), input Jacobians (batched forward and reverse mode) and, for
+//! scalar-output nets, input gradients and Hessians. Acceptance: relative error < 1e-6.
 
 use limbic::nn::{Activation, Mlp, MlpSpec};
 use limbic::Rng;

@@ -21,8 +21,8 @@ type Record = (&'static str, u32, [(&'static str, u64); 3]);
 /// horizon and critic loss bits (seed 4, three episodes of the cart-pole, the warm-up and two
 /// learned ones, in process, with the task file's configuration; with two episodes MF's bits
 /// did not yet depend on the actor's DPG step). Version 1's two-episode fingerprints were the
-/// same on the AVX2 and the AVX-512 class; version 2's are recorded on AVX-512 only. A class without a record here
-/// checks repeatability only.
+/// same on the AVX2 and the AVX-512 class; version 2's are recorded on AVX-512 only. A class
+/// without a record here checks repeatability only.
 const RECORDS: [Record; 1] = [(
     "x86_64 avx2+fma, avx512f",
     2,

@@ -41,8 +41,8 @@ fn every_variant_makes_a_task_whose_plant_runs() {
     assert_ne!(wired.controller.emotion, task.controller.emotion);
 }
 
-/// The issue-23 rows: the emotion with warm probes and its plans held (and gated), and six-step MB with its
-/// plans held as a row of its own — an MB row, after the plain MB rows, so the reference stays
+/// The issue-23 rows: the emotion with warm probes and its plans held (and gated), and six-step
+/// MB with its plans held as a row of its own — an MB row, after the plain MB rows, so the reference stays
 /// the MB that solves at every decision.
 #[test]
 fn a_wiring_may_name_its_method_and_the_reference_stays_the_plain_mb_row() {
