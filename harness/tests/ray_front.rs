@@ -200,12 +200,14 @@ fn a_figure_on_ray_equals_the_one_made_alone_and_survives_a_killed_run(cluster: 
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // Kill one run's process in the middle of its work, once.
+    // Kill one run's process in the middle of its work, once. With the light learning a run
+    // lasts about a second, so the kill follows the sighting at once: a longer wait let the
+    // run finish first on a fast core, and there was nothing left to kill.
     let start = Instant::now();
     let mut killed = false;
     while !killed && start.elapsed() < Duration::from_secs(240) {
         if let Some(&pid) = limbic_runs("mb_h2_seed1").first() {
-            std::thread::sleep(Duration::from_millis(1500));
+            std::thread::sleep(Duration::from_millis(100));
             killed = Command::new("kill")
                 .args(["-9", &pid.to_string()])
                 .status()
