@@ -96,10 +96,25 @@ impl Activation {
     fn map(self, op: Op, z: &[f64], out: &mut [f64]) {
         assert_eq!(z.len(), out.len(), "activation buffers");
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { self.map_avx2(op, z, out) };
+        if super::kernel::vector_paths() {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU supports AVX-512F, checked just above.
+                return unsafe { self.map_avx512(op, z, out) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2, checked just above.
+                return unsafe { self.map_avx2(op, z, out) };
+            }
         }
+        self.map_portable(op, z, out)
+    }
+
+    // 8 lanes: the f64 training's activations cost a third of its matrix products on AVX2.
+    // Each element sees the same IEEE operations in any width (no fused multiply-add is
+    // enabled), so the bits are those of the other paths.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    unsafe fn map_avx512(self, op: Op, z: &[f64], out: &mut [f64]) {
         self.map_portable(op, z, out)
     }
 

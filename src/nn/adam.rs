@@ -91,9 +91,15 @@ impl Adam {
         assert_eq!(params.len(), grad.len());
         let (m, v, s) = self.next_step(params.len());
         #[cfg(target_arch = "x86_64")]
-        if super::kernel::vector_paths() && std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { update_avx2(params, grad, m, v, s) };
+        if super::kernel::vector_paths() {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU supports AVX-512F, checked just above.
+                return unsafe { update_avx512(params, grad, m, v, s) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2, checked just above.
+                return unsafe { update_avx2(params, grad, m, v, s) };
+            }
         }
         update_elements(params, grad, m, v, s)
     }
@@ -107,9 +113,15 @@ impl Adam {
         assert_eq!(params.len(), rounded.len());
         let (m, v, s) = self.next_step(params.len());
         #[cfg(target_arch = "x86_64")]
-        if super::kernel::vector_paths() && std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { update_rounding_avx2(params, grad, m, v, rounded, s) };
+        if super::kernel::vector_paths() {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU supports AVX-512F, checked just above.
+                return unsafe { update_rounding_avx512(params, grad, m, v, rounded, s) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2, checked just above.
+                return unsafe { update_rounding_avx2(params, grad, m, v, rounded, s) };
+            }
         }
         update_rounding_elements(params, grad, m, v, rounded, s)
     }
@@ -140,6 +152,25 @@ unsafe fn update_avx2(p: &mut [f64], g: &[f64], m: &mut [f64], v: &mut [f64], s:
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn update_rounding_avx2(
+    p: &mut [f64],
+    g: &[f32],
+    m: &mut [f64],
+    v: &mut [f64],
+    r: &mut [f32],
+    s: Scalars,
+) {
+    update_rounding_elements(p, g, m, v, r, s)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn update_avx512(p: &mut [f64], g: &[f64], m: &mut [f64], v: &mut [f64], s: Scalars) {
+    update_elements(p, g, m, v, s)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn update_rounding_avx512(
     p: &mut [f64],
     g: &[f32],
     m: &mut [f64],
@@ -236,6 +267,53 @@ mod tests {
         assert_eq!(p, q);
         assert_eq!((&a.m, &a.v), (&b.m, &b.v));
         assert!(rounded.iter().zip(&q).all(|(&r, &x)| r == x as f32));
+    }
+
+    #[test]
+    fn the_vector_paths_give_the_bits_of_the_element_loop() {
+        let n = 1003; // every vector width's remainder
+        let config = AdamConfig {
+            weight_decay: 0.01,
+            ..AdamConfig::with_learning_rate(1e-3)
+        };
+        let mut dispatched = Adam::new(config, n);
+        let (mut m, mut v) = (vec![0.0; n], vec![0.0; n]);
+        let mut p: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut q = p.clone();
+        let (mut rounded, mut r) = (vec![0.0f32; n], vec![0.0f32; n]);
+        for step in 0..4u64 {
+            let g32: Vec<f32> = (0..n)
+                .map(|i| ((i as u64 + step) as f32 * 0.71).cos())
+                .collect();
+            let scalars = |t: u64| {
+                let s = config.step_scalars(t);
+                let (b1, b2, eps) = (config.beta1, config.beta2, config.eps);
+                (b1, b2, eps, s.step_size, s.bc2, s.decay)
+            };
+            if step % 2 == 0 {
+                let g64: Vec<f64> = g32.iter().map(|&g| g as f64 * 1.3).collect();
+                dispatched.update(&mut p, &g64);
+                update_elements(&mut q, &g64, &mut m, &mut v, scalars(step + 1));
+            } else {
+                dispatched.update_rounding(&mut p, &g32, &mut rounded);
+                update_rounding_elements(&mut q, &g32, &mut m, &mut v, &mut r, scalars(step + 1));
+                assert!(rounded
+                    .iter()
+                    .zip(&r)
+                    .all(|(a, b)| a.to_bits() == b.to_bits()));
+            }
+            assert!(p.iter().zip(&q).all(|(a, b)| a.to_bits() == b.to_bits()));
+            assert!(dispatched
+                .m
+                .iter()
+                .zip(&m)
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
+            assert!(dispatched
+                .v
+                .iter()
+                .zip(&v)
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
     }
 
     #[test]

@@ -19,7 +19,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 static PORTABLE_ONLY: AtomicBool = AtomicBool::new(false);
 
-/// Make the kernel, the f32 activations and Adam take their portable code paths, process-wide:
+/// Make the kernel, the activations (f32 and f64) and Adam take their portable code paths, process-wide:
 /// how a test shows that the vector paths give the same bits (they are chosen per call, so
 /// this takes effect at once).
 pub fn use_portable_code(on: bool) {
