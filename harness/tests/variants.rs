@@ -157,3 +157,97 @@ fn a_variants_figure_can_be_reduced_to_the_variants_named() {
         "figure 8 has no variants"
     );
 }
+
+/// Issue 23's targets on hand-made rows: variant `a` meets all four, variant `b` misses each
+/// once — a seed never solves, the median first solve trails by 3, the return falls short by
+/// 6% of the reference's, the decision takes 25% of the reference's.
+#[test]
+fn the_targets_count_each_criterion_per_variant() {
+    use limbic_harness::jobs::experiment::returns::ExperimentReport;
+    use limbic_harness::jobs::experiment::variant_targets::{meets, table, tally};
+    use limbic_harness::jobs::experiment::variants::{VariantReport, VariantsReport};
+    let row = |label: &str, kind: Method, solved: Vec<Option<usize>>, ret: f64, us: f64| {
+        let mut m = summary(solved);
+        m.method = label.into();
+        m.kind = kind;
+        m.return_from_11_mean = ret;
+        m.decision_us_median = us;
+        m
+    };
+    let mb = |solved, ret| row("MB (H = 6)", Method::Mb { horizon: 6 }, solved, ret, 1000.0);
+    let variant = |name: &str, methods: Vec<MethodSummary>| VariantReport {
+        name: name.into(),
+        description: String::new(),
+        set: serde_json::Map::new(),
+        summary: ExperimentReport {
+            figure: "variants".into(),
+            caption: String::new(),
+            task: "cartpole".into(),
+            seeds: 3,
+            episodes: 30,
+            reference: Some("MB (H = 6)".into()),
+            methods,
+        },
+    };
+    let e = "emotion-modulated";
+    let report = VariantsReport {
+        figure: "variants".into(),
+        caption: String::new(),
+        task: "cartpole".into(),
+        seeds: 3,
+        episodes: 30,
+        variants: vec![
+            variant(
+                "a",
+                vec![
+                    mb(vec![Some(5), Some(6), Some(9)], -100.0),
+                    // Median 8 = 6 + 2; −104.9 ≥ −105; 200 µs = 20%.
+                    row(
+                        e,
+                        Method::Emotion,
+                        vec![Some(8), Some(4), Some(20)],
+                        -104.9,
+                        200.0,
+                    ),
+                ],
+            ),
+            variant(
+                "b",
+                vec![
+                    mb(vec![Some(5), Some(6), Some(9)], -100.0),
+                    // Median 9 > 8; −106 < −105; 250 µs > 20%.
+                    row(
+                        e,
+                        Method::Emotion,
+                        vec![Some(9), None, Some(3)],
+                        -106.0,
+                        250.0,
+                    ),
+                ],
+            ),
+        ],
+    };
+    let t = tally(&report);
+    assert_eq!(t.len(), 1, "the MB row is no emotion row");
+    assert_eq!(t[0].row, e);
+    for tally in [
+        &t[0].every_seed_solves,
+        &t[0].first_solved,
+        &t[0].mean_return,
+        &t[0].decision,
+    ] {
+        assert_eq!(
+            (tally.met, tally.missed.clone()),
+            (1, vec!["b".to_string()])
+        );
+    }
+    // A reference that never solves by its median leaves no bound on the first solve.
+    let never = mb(vec![None, None, Some(9)], -300.0);
+    let late = row(e, Method::Emotion, vec![None, Some(29), None], -200.0, 1.0);
+    assert_eq!(meets(&late, &never), [false, true, true, true]);
+    let text = table(&report);
+    assert!(
+        text.contains("| emotion-modulated | 1 of 2 (not: b) |"),
+        "{text}"
+    );
+}

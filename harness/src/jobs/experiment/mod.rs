@@ -22,6 +22,7 @@ pub mod statistics;
 pub mod trace_table;
 pub mod traces;
 pub mod trajectories;
+pub mod variant_targets;
 pub mod variants;
 
 pub use fear::run_fear_conditioning;

@@ -184,6 +184,11 @@ pub fn table(r: &VariantsReport) -> String {
             );
         }
     }
+    let targets = super::variant_targets::table(r);
+    if !targets.is_empty() {
+        s += "\n";
+        s += &targets;
+    }
     s
 }
 
