@@ -140,6 +140,18 @@ fn the_change_summary_matches_the_hand_computation() {
     close(m.horizon_mean[0], 0.0);
     close(m.horizon_mean[5], 3.0);
     assert_eq!(m.return_after_per_seed, vec![-60.0, -120.0]);
+    // Every changed episode, 6..=11: A −70 … −45 (mean −57.5, solved at 8), B −140 … −90
+    // (mean −115, never solved).
+    assert_eq!(m.solved_after, 1);
+    close(m.return_rest_mean, (-57.5 - 115.0) / 2.0);
+    close(m.return_rest_std, 57.5 / 2f64.sqrt());
+    let table = change::table(&r);
+    assert!(
+        table.contains("| solved episodes after the change (of 12) |"),
+        "{table}"
+    );
+    // −86.25 is a tie, written to even.
+    assert!(table.contains("| -86.2 ± 40.7 |"), "{table}");
     assert_eq!(r.reference.as_deref(), Some("MB (H = 6)"));
     assert!(m.versus_reference.is_none(), "the reference row");
 }

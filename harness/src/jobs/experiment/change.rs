@@ -4,8 +4,9 @@
 //! habit when skill returns?
 //!
 //! Per method (mean ± std over seeds) the return and the mean horizon per episode, with the
-//! change marked, and a table: episodes to solve again after the change, the mean H of the 5
-//! episodes before and after it, the mean return of the 5 after, and the decision time.
+//! change marked, and a table: episodes to solve again after the change, the solved episodes
+//! after it, the mean H and return of the 5 episodes before and after it, the mean return of
+//! every episode after it, and the decision time.
 
 use super::super::JobError;
 use super::comparison::{cell, compare_rows, spread, Compared, Comparison, SeedSpread};
@@ -35,6 +36,12 @@ pub struct ChangeSummary {
     pub return_after_spread: SeedSpread,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub versus_reference: Option<Comparison>,
+    /// Solved episodes with the changed plant, summed over seeds (of seeds × those episodes).
+    pub solved_after: usize,
+    /// Mean and sample std over seeds of the mean return of every episode with the changed
+    /// plant: how well a method lives with the change, not just how it meets it.
+    pub return_rest_mean: f64,
+    pub return_rest_std: f64,
     /// Median of the per-episode decision medians after the warm-up (µs).
     pub decision_us_median: f64,
     pub return_mean: Vec<f64>,
@@ -134,6 +141,15 @@ pub fn summarise(
                 .iter()
                 .map(|r| window_mean(r, after.clone(), |e| e.total_reward))
                 .collect();
+            let rest: Vec<f64> = runs
+                .iter()
+                .map(|r| window_mean(r, at..episodes, |e| e.total_reward))
+                .collect();
+            let (return_rest_mean, return_rest_std) = mean_std(&rest);
+            let solved_after = runs
+                .iter()
+                .map(|r| r.episodes.iter().skip(at).filter(|e| e.solved).count())
+                .sum();
             let mut medians: Vec<f64> = runs
                 .iter()
                 .flat_map(|r| r.episodes.iter().skip(1).map(|e| e.decision_us_median))
@@ -158,6 +174,9 @@ pub fn summarise(
                 return_after_spread: spread(&after_per_seed),
                 return_after_per_seed: after_per_seed,
                 versus_reference: None,
+                solved_after,
+                return_rest_mean,
+                return_rest_std,
                 decision_us_median: medians.get(medians.len() / 2).copied().unwrap_or(f64::NAN),
                 return_mean: returns.iter().map(|p| p.0).collect(),
                 return_std: returns.iter().map(|p| p.1).collect(),
@@ -240,10 +259,13 @@ fn figure(r: &ChangeReport) -> Figure {
 /// The Markdown table of the summary.
 pub fn table(r: &ChangeReport) -> String {
     let mut s = format!(
-        "Plant change at episode {} of {}: {}.\n\n| method | episodes to solve again, per seed | mean H, 5 episodes before → after | mean return, 5 before → after | after: its 95% interval; sample std | after, against the reference | decision median |\n|---|---|---|---|---|---|---:|\n",
+        "Plant change at episode {} of {}: {}.\n\n| method | episodes to solve again, per seed | solved episodes after the change (of {}) | mean H, 5 episodes before → after | mean return, 5 before → after | after: its 95% interval; sample std | after, against the reference | mean return, episodes {}–{} (± sample std) | decision median |\n|---|---|---:|---|---|---|---|---|---:|\n",
         r.change_episode,
         r.episodes,
-        serde_json::Value::Object(r.change.clone())
+        serde_json::Value::Object(r.change.clone()),
+        r.seeds * (r.episodes + 1).saturating_sub(r.change_episode),
+        r.change_episode,
+        r.episodes,
     );
     for m in &r.methods {
         let again: Vec<String> = m
@@ -252,15 +274,17 @@ pub fn table(r: &ChangeReport) -> String {
             .map(|e| e.map_or("—".into(), |e| e.to_string()))
             .collect();
         s += &format!(
-            "| {} | {} | {:.2} → {:.2} | {:.1} → {:.1} | {} | {} | {:.3} ms |\n",
+            "| {} | {} | {} | {:.2} → {:.2} | {:.1} → {:.1} | {} | {} | {} | {:.3} ms |\n",
             m.method,
             again.join(", "),
+            m.solved_after,
             m.horizon_before,
             m.horizon_after,
             m.return_before,
             m.return_after,
             m.return_after_spread.cell(),
             cell(r.reference.as_deref(), m.versus_reference.as_ref()),
+            super::comparison::plus_minus(m.return_rest_mean, m.return_rest_std, 1),
             m.decision_us_median * 1e-3
         );
     }
