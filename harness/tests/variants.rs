@@ -227,7 +227,12 @@ fn the_targets_count_each_criterion_per_variant() {
             ),
         ],
     };
-    let t = tally(&report);
+    let named: Vec<_> = report
+        .variants
+        .iter()
+        .map(|v| (v.name.as_str(), &v.summary))
+        .collect();
+    let t = tally(&named);
     assert_eq!(t.len(), 1, "the MB row is no emotion row");
     assert_eq!(t[0].row, e);
     for tally in [
@@ -245,9 +250,12 @@ fn the_targets_count_each_criterion_per_variant() {
     let never = mb(vec![None, None, Some(9)], -300.0);
     let late = row(e, Method::Emotion, vec![None, Some(29), None], -200.0, 1.0);
     assert_eq!(meets(&late, &never), [false, true, true, true]);
-    let text = table(&report);
+    let text = table(&named, report.episodes);
     assert!(
         text.contains("| emotion-modulated | 1 of 2 (not: b) |"),
         "{text}"
     );
+    // The variants table (what `--summarise` recomputes) ends with it.
+    let whole = limbic_harness::jobs::experiment::variants::table(&report);
+    assert!(whole.ends_with(&text), "{whole}");
 }

@@ -7,8 +7,10 @@
 //! Written under the variants table, so `--summarise` recomputes it from the data file.
 
 use super::returns::{ExperimentReport, MethodSummary};
-use super::variants::{median_first_solved, VariantsReport};
 use limbic::agent::Method;
+
+/// A variant's name and its rows' summary: what the targets read of a variants figure.
+pub type NamedVariant<'a> = (&'a str, &'a ExperimentReport);
 
 /// Episodes a median first solve may trail the reference's by.
 pub const FIRST_SOLVED_SLACK: f64 = 2.0;
@@ -16,6 +18,27 @@ pub const FIRST_SOLVED_SLACK: f64 = 2.0;
 pub const RETURN_SLACK: f64 = 0.05;
 /// The largest median decision time, as a fraction of the reference's.
 pub const DECISION_FRACTION: f64 = 0.2;
+
+/// The median of the first solved episodes over seeds, an unsolved seed counting as later
+/// than any episode (None when half or more never solved).
+pub fn median_first_solved(m: &MethodSummary) -> Option<f64> {
+    let mut v: Vec<f64> = m
+        .first_solved
+        .iter()
+        .map(|e| e.map_or(f64::INFINITY, |e| e as f64))
+        .collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    let median = if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    };
+    median.is_finite().then_some(median)
+}
 
 /// One criterion's outcome over the variants: the variants that miss it.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,12 +79,11 @@ fn reference_of(v: &ExperimentReport) -> Option<&MethodSummary> {
 
 /// Per emotion-modulated row (by label, in the first variant's order), over the variants that
 /// have both it and a reference.
-pub fn tally(r: &VariantsReport) -> Vec<RowTargets> {
-    let Some(first) = r.variants.first() else {
+pub fn tally(variants: &[NamedVariant]) -> Vec<RowTargets> {
+    let Some((_, first)) = variants.first() else {
         return Vec::new();
     };
     let labels = first
-        .summary
         .methods
         .iter()
         .filter(|m| m.kind == Method::Emotion)
@@ -79,11 +101,11 @@ pub fn tally(r: &VariantsReport) -> Vec<RowTargets> {
                 mean_return: empty(),
                 decision: empty(),
             };
-            for v in &r.variants {
-                let Some(reference) = reference_of(&v.summary) else {
+            for &(name, summary) in variants {
+                let Some(reference) = reference_of(summary) else {
                     continue;
                 };
-                let Some(m) = v.summary.methods.iter().find(|m| m.method == label) else {
+                let Some(m) = summary.methods.iter().find(|m| m.method == label) else {
                     continue;
                 };
                 let outcomes = meets(m, reference);
@@ -97,7 +119,7 @@ pub fn tally(r: &VariantsReport) -> Vec<RowTargets> {
                     if ok {
                         tally.met += 1;
                     } else {
-                        tally.missed.push(v.name.clone());
+                        tally.missed.push(name.to_string());
                     }
                 }
             }
@@ -115,25 +137,25 @@ fn cell(t: &Tally) -> String {
     }
 }
 
-/// The Markdown table of [`tally`], headed by what each column asks.
-pub fn table(r: &VariantsReport) -> String {
-    let rows = tally(r);
+/// The Markdown table of [`tally`] for runs of `episodes` episodes, headed by what each
+/// column asks.
+pub fn table(variants: &[NamedVariant], episodes: usize) -> String {
+    let rows = tally(variants);
     if rows.is_empty() {
         return String::new();
     }
-    let reference = r
-        .variants
+    let reference = variants
         .first()
-        .and_then(|v| v.summary.reference.clone())
+        .and_then(|(_, v)| v.reference.clone())
         .unwrap_or_else(|| "the reference".into());
     let mut s = format!(
         "Targets per emotion-modulated row, counted over variants (against {reference}):\n\n\
          | row | every seed solves within {} episodes | median first solved ≤ {reference}'s + {} | \
          mean return 11–{} ≥ {reference}'s (within {:.0}%) | median decision ≤ {:.0}% of {reference}'s |\n\
          |---|---|---|---|---|\n",
-        r.episodes,
+        episodes,
         FIRST_SOLVED_SLACK,
-        r.episodes,
+        episodes,
         RETURN_SLACK * 100.0,
         DECISION_FRACTION * 100.0,
     );

@@ -8,8 +8,9 @@ use super::super::JobError;
 use super::comparison::{cell, plus_minus, relabel};
 use super::data;
 use super::figures::{task_with, TaskVariant, Wiring};
-use super::returns::{self, ExperimentReport, MethodSummary};
+use super::returns::{self, ExperimentReport};
 use super::rows::{self, FigureRow};
+pub use super::variant_targets::median_first_solved;
 use super::{run_jobs, Job};
 use crate::jobs::run::RunReport;
 use crate::plot::{Figure, Panel, BLACK, BLUE, GREEN, ORANGE, RED};
@@ -135,27 +136,6 @@ pub fn run(
     Ok(report)
 }
 
-/// The median of the first solved episodes over seeds, an unsolved seed counting as later
-/// than any episode (None when half or more never solved).
-pub fn median_first_solved(m: &MethodSummary) -> Option<f64> {
-    let mut v: Vec<f64> = m
-        .first_solved
-        .iter()
-        .map(|e| e.map_or(f64::INFINITY, |e| e as f64))
-        .collect();
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    let median = if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    };
-    median.is_finite().then_some(median)
-}
-
 /// The Markdown table: a row per variant and method.
 pub fn table(r: &VariantsReport) -> String {
     let mut s = format!(
@@ -184,7 +164,12 @@ pub fn table(r: &VariantsReport) -> String {
             );
         }
     }
-    let targets = super::variant_targets::table(r);
+    let named: Vec<_> = r
+        .variants
+        .iter()
+        .map(|v| (v.name.as_str(), &v.summary))
+        .collect();
+    let targets = super::variant_targets::table(&named, r.episodes);
     if !targets.is_empty() {
         s += "\n";
         s += &targets;
