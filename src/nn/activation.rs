@@ -109,7 +109,8 @@ impl Activation {
         self.map_portable(op, z, out)
     }
 
-    // 8 lanes: the f64 training's activations cost a third of its matrix products on AVX2.
+    // 8 lanes: on AVX2's 4 the f64 activations took about half as many samples as faer's f64
+    // products in a profile of `limbic bench`'s learning rows on an AVX-512 core.
     // Each element sees the same IEEE operations in any width (no fused multiply-add is
     // enabled), so the bits are those of the other paths.
     #[cfg(target_arch = "x86_64")]
