@@ -186,7 +186,7 @@ pub fn print(table: &LearningTable, matmul_gflops: (f64, f64)) {
             r.label.starts_with("learning per episode"),
             target(&table.task),
         ) {
-            (true, Some(t)) if r.precision == Precision::F32 => {
+            (true, Some(t)) => {
                 if r.seconds <= t {
                     format!("≤ {t} s: met; ")
                 } else {
@@ -202,6 +202,13 @@ pub fn print(table: &LearningTable, matmul_gflops: (f64, f64)) {
                 "products alone {floor:.2} s at the kernel's {:.0} GFLOP/s ({:.0}% of the time)",
                 table.kernel_gflops,
                 100.0 * floor / r.seconds
+            );
+        } else if r.label.starts_with("learning per episode") {
+            // The f64 floor: the arithmetic at faer's large-product rate, which products of
+            // these sizes never exceed. Where it is above the target, no f64 code meets it.
+            let floor = r.gflop / reference;
+            note += &format!(
+                "products alone ≥ {floor:.2} s at faer's f64 1024³ rate of {reference:.0} GFLOP/s"
             );
         }
         println!(

@@ -88,6 +88,62 @@ impl Activation {
         self.map(Op::Second, z, out)
     }
 
+    /// a[i] = σ(z[i]) and d1[i] = σ'(z[i]) in one pass: a training step's forward pass keeps
+    /// σ' for its backward pass, which then multiplies instead of evaluating the exponential
+    /// again. SiLU's and tanh's derivative reuse the value's exponential; the results are the
+    /// bits of [`Activation::apply`] and [`Activation::first_into`].
+    pub fn apply_with_first(self, z: &[f64], a: &mut [f64], d1: &mut [f64]) {
+        assert!(
+            z.len() == a.len() && z.len() == d1.len(),
+            "activation buffers"
+        );
+        #[cfg(target_arch = "x86_64")]
+        if super::kernel::vector_paths() {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU supports AVX-512F, checked just above.
+                return unsafe { self.both_avx512(z, a, d1) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2, checked just above.
+                return unsafe { self.both_avx2(z, a, d1) };
+            }
+        }
+        self.both_portable(z, a, d1)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    unsafe fn both_avx512(self, z: &[f64], a: &mut [f64], d1: &mut [f64]) {
+        self.both_portable(z, a, d1)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn both_avx2(self, z: &[f64], a: &mut [f64], d1: &mut [f64]) {
+        self.both_portable(z, a, d1)
+    }
+
+    #[inline(always)]
+    fn both_portable(self, z: &[f64], a: &mut [f64], d1: &mut [f64]) {
+        let each = z.iter().zip(a.iter_mut()).zip(d1.iter_mut());
+        match self {
+            Activation::Tanh => each.for_each(|((&z, a), d)| {
+                let t = Activation::Tanh.value(z);
+                *a = t;
+                *d = 1.0 - t * t;
+            }),
+            Activation::Silu => each.for_each(|((&z, a), d)| {
+                let s = sigmoid(z);
+                *a = z * s;
+                *d = s * (1.0 + z * (1.0 - s));
+            }),
+            Activation::Softplus => each.for_each(|((&z, a), d)| {
+                *a = Activation::Softplus.value(z);
+                *d = sigmoid(z);
+            }),
+        }
+    }
+
     /// d[i] *= σ'(z[i]) (the backward pass through the activation).
     pub fn scale_by_first(self, z: &[f64], d: &mut [f64]) {
         self.map(Op::ScaleByFirst, z, d)
@@ -181,6 +237,26 @@ mod tests {
                 let d2 = (act.first(z + h) - act.first(z - h)) / (2.0 * h);
                 assert!((d1 - act.first(z)).abs() < 1e-9, "{act:?} σ' at {z}");
                 assert!((d2 - act.second(z)).abs() < 1e-9, "{act:?} σ'' at {z}");
+            }
+        }
+    }
+
+    #[test]
+    fn value_and_first_in_one_pass_are_the_bits_of_each_alone() {
+        let z: Vec<f64> = (0..203).map(|i| (i as f64 - 101.0) * 0.173).collect();
+        for act in [Activation::Tanh, Activation::Silu, Activation::Softplus] {
+            let (mut a, mut d) = (vec![0.0; z.len()], vec![0.0; z.len()]);
+            let (mut a0, mut d0) = (vec![0.0; z.len()], vec![0.0; z.len()]);
+            act.apply_with_first(&z, &mut a, &mut d);
+            act.apply(&z, &mut a0);
+            act.first_into(&z, &mut d0);
+            for i in 0..z.len() {
+                assert_eq!(a[i].to_bits(), a0[i].to_bits(), "{act:?} value at {}", z[i]);
+                assert_eq!(d[i].to_bits(), d0[i].to_bits(), "{act:?} first at {}", z[i]);
+            }
+            // And against the element functions (the portable path).
+            for i in 0..z.len() {
+                assert_eq!(d[i].to_bits(), act.first(z[i]).to_bits());
             }
         }
     }

@@ -78,6 +78,10 @@ pub struct MlpWorkspace {
     pub(super) scratch: Vec<f64>,
     /// σ'(z) and σ''(z) of one layer.
     pub(super) deriv: [Vec<f64>; 2],
+    /// σ'(z) of every hidden layer, kept by [`Mlp::forward_for_training`] for the backward
+    /// pass; `first_valid` says the last forward pass filled it.
+    pub(super) first: Vec<Vec<f64>>,
+    pub(super) first_valid: bool,
 }
 
 pub(super) fn col_major(s: &[f64], rows: usize, cols: usize) -> MatRef<'_, f64> {
@@ -168,6 +172,8 @@ impl Mlp {
         if ws.z.len() != n_layers {
             ws.z = vec![Vec::new(); n_layers];
             ws.a = vec![Vec::new(); n_layers - 1];
+            ws.first = vec![Vec::new(); n_layers - 1];
+            ws.first_valid = false;
             ws.layer_tangents = vec![Vec::new(); n_layers - 1];
             ws.batch_capacity = 0;
             ws.tangent_capacity = 0;
@@ -179,6 +185,7 @@ impl Mlp {
             ws.z[l].resize(layer.n_out * batch, 0.0);
             if l + 1 < n_layers {
                 ws.a[l].resize(layer.n_out * batch, 0.0);
+                ws.first[l].resize(layer.n_out * batch, 0.0);
             }
         }
         for d in &mut ws.delta {
@@ -212,6 +219,28 @@ impl Mlp {
     /// The workspace keeps every layer's pre-activation for [`Mlp::backward`] and the
     /// input-derivative routines.
     pub fn forward<'w>(&self, ws: &'w mut MlpWorkspace, x: &[f64], batch: usize) -> &'w [f64] {
+        self.forward_keeping(ws, x, batch, false)
+    }
+
+    /// [`Mlp::forward`] that also keeps σ'(z) of every hidden layer, computed with the
+    /// activation from the same exponential, for the [`Mlp::backward`] that follows: a
+    /// training step's backward pass then evaluates no activation (the same bits as without).
+    pub fn forward_for_training<'w>(
+        &self,
+        ws: &'w mut MlpWorkspace,
+        x: &[f64],
+        batch: usize,
+    ) -> &'w [f64] {
+        self.forward_keeping(ws, x, batch, true)
+    }
+
+    fn forward_keeping<'w>(
+        &self,
+        ws: &'w mut MlpWorkspace,
+        x: &[f64],
+        batch: usize,
+        keep_first: bool,
+    ) -> &'w [f64] {
         assert_eq!(x.len(), self.n_inputs() * batch, "input batch size");
         self.reserve(ws, batch);
         let act = self.spec.activation;
@@ -233,9 +262,15 @@ impl Mlp {
                 Par::Seq,
             );
             if l < last {
-                act.apply(&ws.z[l][..n_out * batch], &mut ws.a[l][..n_out * batch]);
+                let n = n_out * batch;
+                if keep_first {
+                    act.apply_with_first(&ws.z[l][..n], &mut ws.a[l][..n], &mut ws.first[l][..n]);
+                } else {
+                    act.apply(&ws.z[l][..n], &mut ws.a[l][..n]);
+                }
             }
         }
+        ws.first_valid = keep_first;
         &ws.z[last][..self.n_outputs() * batch]
     }
 
@@ -284,7 +319,13 @@ impl Mlp {
                     1.0,
                     Par::Seq,
                 );
-                act.scale_by_first(&ws.z[l - 1][..n_in * batch], &mut next[..n_in * batch]);
+                let n = n_in * batch;
+                if ws.first_valid {
+                    let first = &ws.first[l - 1][..n];
+                    next[..n].iter_mut().zip(first).for_each(|(d, f)| *d *= f);
+                } else {
+                    act.scale_by_first(&ws.z[l - 1][..n], &mut next[..n]);
+                }
                 std::mem::swap(cur, next);
             }
         }

@@ -134,7 +134,7 @@ impl Network for NativeNetwork {
     ) -> f64 {
         let n_out = self.mlp.n_outputs() * batch;
         self.d_out.resize(n_out, 0.0);
-        let out = self.mlp.forward(&mut self.ws, x, batch);
+        let out = self.mlp.forward_for_training(&mut self.ws, x, batch);
         let value = loss(out, &mut self.d_out[..n_out]);
         self.grad.fill(0.0);
         self.mlp
