@@ -9,8 +9,8 @@ use serde_json::json;
 
 /// 12 episodes. Seed A: return −100 + 5e (e = 0..11), H = 2 after the warm-up, decisions
 /// 100 µs (p99 500), first solved at index 3 and solved again at 8. Seed B: return −200 + 10e,
-/// H = 4, 300 µs (p99 800), never solved. Both warm-up episodes carry decision times that
-/// must be ignored.
+/// H = 4, 300 µs (p99 800), never solved; each episode's mean decision is 50 µs above its
+/// median. Both warm-up episodes carry decision times that must be ignored.
 fn runs() -> Vec<RunReport> {
     let run = |slope: f64, start: f64, h: f64, us: f64, p99: f64, solved: &[usize]| {
         let episodes: Vec<_> = (0..12)
@@ -20,6 +20,7 @@ fn runs() -> Vec<RunReport> {
                     "longest_upright": 0, "mean_horizon": if e == 0 { 0.0 } else { h },
                     "decision_us_median": if e == 0 { 9_999.0 } else { us },
                     "decision_us_p99": if e == 0 { 1e6 } else { p99 },
+                    "decision_us_mean": if e == 0 { 1e5 } else { us + 50.0 },
                     "mean_ilqr_iterations": 0.0, "learning_seconds": 0.0, "critic_loss": 0.0
                 })
             })
@@ -77,6 +78,8 @@ fn the_returns_summary_matches_the_hand_computation() {
     // 22 per-episode medians (11 of 100 µs, 11 of 300 µs): the upper median.
     close(m.decision_us_median, 300.0);
     close(m.decision_us_p99, 800.0);
+    // The mean decision, warm-up left out: 11 episodes of 150 µs and 11 of 350 µs.
+    close(m.decision_us_mean.unwrap(), 250.0);
     for e in 0..12 {
         let e_f = e as f64;
         close(m.return_mean[e], (-300.0 + 15.0 * e_f) / 2.0);

@@ -111,6 +111,7 @@ fn summary(first_solved: Vec<Option<usize>>) -> MethodSummary {
         decision_us_median: 0.0,
         decision_us_p99: 0.0,
         decision_us_per_seed: Vec::new(),
+        decision_us_mean: None,
         return_mean: Vec::new(),
         return_std: Vec::new(),
         final_distance: None,
@@ -164,7 +165,7 @@ fn a_variants_figure_can_be_reduced_to_the_variants_named() {
 #[test]
 fn the_targets_count_each_criterion_per_variant() {
     use limbic_harness::jobs::experiment::returns::ExperimentReport;
-    use limbic_harness::jobs::experiment::variant_targets::{meets, table, tally};
+    use limbic_harness::jobs::experiment::variant_targets::{meets, meets_in_mean, table, tally};
     use limbic_harness::jobs::experiment::variants::{VariantReport, VariantsReport};
     let row = |label: &str, kind: Method, solved: Vec<Option<usize>>, ret: f64, us: f64| {
         let mut m = summary(solved);
@@ -172,6 +173,7 @@ fn the_targets_count_each_criterion_per_variant() {
         m.kind = kind;
         m.return_from_11_mean = ret;
         m.decision_us_median = us;
+        m.decision_us_mean = Some(us);
         m
     };
     let mb = |solved, ret| row("MB (H = 6)", Method::Mb { horizon: 6 }, solved, ret, 1000.0);
@@ -240,6 +242,7 @@ fn the_targets_count_each_criterion_per_variant() {
         &t[0].first_solved,
         &t[0].mean_return,
         &t[0].decision,
+        &t[0].mean_decision,
     ] {
         assert_eq!(
             (tally.met, tally.missed.clone()),
@@ -250,6 +253,14 @@ fn the_targets_count_each_criterion_per_variant() {
     let never = mb(vec![None, None, Some(9)], -300.0);
     let late = row(e, Method::Emotion, vec![None, Some(29), None], -200.0, 1.0);
     assert_eq!(meets(&late, &never), [false, true, true, true]);
+    // The mean decision is judged on its own: a row holding its plans meets the median target
+    // with cheap held steps and misses the mean's; a report without means is not counted.
+    let mut held = row(e, Method::Emotion, vec![Some(5)], -100.0, 1.0);
+    held.decision_us_mean = Some(400.0);
+    assert!(meets(&held, &never)[3]);
+    assert_eq!(meets_in_mean(&held, &never), Some(false));
+    held.decision_us_mean = None;
+    assert_eq!(meets_in_mean(&held, &never), None);
     let text = table(&named, report.episodes);
     assert!(
         text.contains("| emotion-modulated | 1 of 2 (not: b) |"),
@@ -258,4 +269,52 @@ fn the_targets_count_each_criterion_per_variant() {
     // The variants table (what `--summarise` recomputes) ends with it.
     let whole = limbic_harness::jobs::experiment::variants::table(&report);
     assert!(whole.ends_with(&text), "{whole}");
+}
+
+/// A variant with more rows than the palette has colours draws every one of them (the first
+/// figure of numerics 2 silently dropped its eighth and ninth rows, `warm_gate` among them).
+#[test]
+fn the_variants_figure_draws_every_row() {
+    use limbic_harness::jobs::experiment::returns::ExperimentReport;
+    use limbic_harness::jobs::experiment::variants::{write, VariantReport, VariantsReport};
+    let labels: Vec<String> = (0..9).map(|k| format!("row number {k}")).collect();
+    let methods = labels
+        .iter()
+        .map(|l| {
+            let mut m = summary(vec![Some(3)]);
+            m.method = l.clone();
+            m.return_mean = (0..30).map(|e| -300.0 + e as f64).collect();
+            m.return_std = vec![0.0; 30];
+            m
+        })
+        .collect();
+    let report = VariantsReport {
+        figure: "variants".into(),
+        caption: "rows".into(),
+        task: "cartpole".into(),
+        seeds: 1,
+        episodes: 30,
+        variants: vec![VariantReport {
+            name: "v".into(),
+            description: String::new(),
+            set: serde_json::Map::new(),
+            summary: ExperimentReport {
+                figure: "variants".into(),
+                caption: String::new(),
+                task: "cartpole".into(),
+                seeds: 1,
+                episodes: 30,
+                reference: None,
+                methods,
+            },
+        }],
+    };
+    let dir = std::env::temp_dir().join(format!("limbic-variants-rows-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    write(&report, &dir).unwrap();
+    let svg = std::fs::read_to_string(dir.join("variants.svg")).unwrap();
+    for l in &labels {
+        assert!(svg.contains(l.as_str()), "{l} is missing from the figure");
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -46,6 +46,11 @@ pub struct MethodSummary {
     pub decision_us_p99: f64,
     /// Per seed: the median of its episodes' decision medians (µs).
     pub decision_us_per_seed: Vec<f64>,
+    /// The mean of every decision after the warm-up (µs): what planning costs in all, where
+    /// plans held between solves make the median a held step's. None when a report predates
+    /// the per-episode means.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub decision_us_mean: Option<f64>,
     pub return_mean: Vec<f64>,
     pub return_std: Vec<f64>,
     /// Reaching tasks: mean and sample std over seeds of the mean final distance (m) of the last 5
@@ -190,6 +195,14 @@ pub fn summarise(
                 m.get(m.len() / 2).copied().unwrap_or(f64::NAN)
             })
             .collect();
+        // Episodes have equal lengths, so the mean of their means is the mean decision.
+        let means: Option<Vec<f64>> = runs
+            .iter()
+            .flat_map(|r| r.episodes.iter().skip(1).map(|e| e.decision_us_mean))
+            .collect();
+        let decision_us_mean = means
+            .filter(|m| !m.is_empty())
+            .map(|m| m.iter().sum::<f64>() / m.len() as f64);
         summaries.push(MethodSummary {
             method: label(method),
             kind: *method,
@@ -210,6 +223,7 @@ pub fn summarise(
             decision_us_median: medians.get(medians.len() / 2).copied().unwrap_or(f64::NAN),
             decision_us_p99: p99,
             decision_us_per_seed,
+            decision_us_mean,
             return_mean,
             return_std,
             final_distance,
@@ -327,11 +341,11 @@ pub fn table(r: &ExperimentReport) -> String {
     if reaching {
         s += " final distance (last 5 episodes) |";
     }
-    s += " mean H | decision median | decision p99 (worst episode) |\n|---|---|---|---|---|---|";
+    s += " mean H | decision median | decision mean | decision p99 (worst episode) |\n|---|---|---|---|---|---|";
     if reaching {
         s += "---|";
     }
-    s += "---:|---:|---:|\n";
+    s += "---:|---:|---:|---:|\n";
     for m in &r.methods {
         let solved: Vec<String> = m
             .first_solved
@@ -353,9 +367,11 @@ pub fn table(r: &ExperimentReport) -> String {
             });
         }
         s += &format!(
-            " {:.2} | {:.3} ms | {:.2} ms |\n",
+            " {:.2} | {:.3} ms | {} | {:.2} ms |\n",
             m.mean_horizon,
             m.decision_us_median * 1e-3,
+            m.decision_us_mean
+                .map_or("—".to_string(), |us| format!("{:.3} ms", us * 1e-3)),
             m.decision_us_p99 * 1e-3
         );
     }

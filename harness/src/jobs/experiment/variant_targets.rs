@@ -4,6 +4,8 @@
 //! episodes, the mean return over episodes 11 to the end is at least the reference's (within
 //! 5% of its magnitude), and the median decision takes at most 20% of the reference's. The
 //! reference is each variant's MB row with the task's horizon (six-step MB on the cart-pole).
+//! A fifth column asks the same of the mean decision: a row that holds its plans between
+//! solves meets the median target with held steps, and only the mean says what it pays in all.
 //! Written under the variants table, so `--summarise` recomputes it from the data file.
 
 use super::returns::{ExperimentReport, MethodSummary};
@@ -55,6 +57,8 @@ pub struct RowTargets {
     pub first_solved: Tally,
     pub mean_return: Tally,
     pub decision: Tally,
+    /// Over the variants where both rows report a mean decision.
+    pub mean_decision: Tally,
 }
 
 /// The four criteria for one row of one variant against that variant's reference.
@@ -70,6 +74,12 @@ pub fn meets(m: &MethodSummary, reference: &MethodSummary) -> [bool; 4] {
     let mean_return = e >= r - RETURN_SLACK * r.abs();
     let decision = m.decision_us_median <= DECISION_FRACTION * reference.decision_us_median;
     [every_seed, first, mean_return, decision]
+}
+
+/// The mean decision against [`DECISION_FRACTION`] of the reference's (None when either
+/// report lacks a mean).
+pub fn meets_in_mean(m: &MethodSummary, reference: &MethodSummary) -> Option<bool> {
+    Some(m.decision_us_mean? <= DECISION_FRACTION * reference.decision_us_mean?)
 }
 
 fn reference_of(v: &ExperimentReport) -> Option<&MethodSummary> {
@@ -100,6 +110,7 @@ pub fn tally(variants: &[NamedVariant]) -> Vec<RowTargets> {
                 first_solved: empty(),
                 mean_return: empty(),
                 decision: empty(),
+                mean_decision: empty(),
             };
             for &(name, summary) in variants {
                 let Some(reference) = reference_of(summary) else {
@@ -116,16 +127,23 @@ pub fn tally(variants: &[NamedVariant]) -> Vec<RowTargets> {
                     &mut t.decision,
                 ];
                 for (tally, ok) in tallies.into_iter().zip(outcomes) {
-                    if ok {
-                        tally.met += 1;
-                    } else {
-                        tally.missed.push(name.to_string());
-                    }
+                    count(tally, ok, name);
+                }
+                if let Some(ok) = meets_in_mean(m, reference) {
+                    count(&mut t.mean_decision, ok, name);
                 }
             }
             t
         })
         .collect()
+}
+
+fn count(tally: &mut Tally, ok: bool, variant: &str) {
+    if ok {
+        tally.met += 1;
+    } else {
+        tally.missed.push(variant.to_string());
+    }
 }
 
 fn cell(t: &Tally) -> String {
@@ -151,22 +169,25 @@ pub fn table(variants: &[NamedVariant], episodes: usize) -> String {
     let mut s = format!(
         "Targets per emotion-modulated row, counted over variants (against {reference}):\n\n\
          | row | every seed solves within {} episodes | median first solved ≤ {reference}'s + {} | \
-         mean return 11–{} ≥ {reference}'s (within {:.0}%) | median decision ≤ {:.0}% of {reference}'s |\n\
-         |---|---|---|---|---|\n",
+         mean return 11–{} ≥ {reference}'s (within {:.0}%) | median decision ≤ {:.0}% of {reference}'s | \
+         mean decision ≤ {:.0}% of {reference}'s |\n\
+         |---|---|---|---|---|---|\n",
         episodes,
         FIRST_SOLVED_SLACK,
         episodes,
         RETURN_SLACK * 100.0,
         DECISION_FRACTION * 100.0,
+        DECISION_FRACTION * 100.0,
     );
     for t in &rows {
         s += &format!(
-            "| {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} |\n",
             t.row,
             cell(&t.every_seed_solves),
             cell(&t.first_solved),
             cell(&t.mean_return),
-            cell(&t.decision)
+            cell(&t.decision),
+            cell(&t.mean_decision)
         );
     }
     s

@@ -139,7 +139,7 @@ pub fn run(
 /// The Markdown table: a row per variant and method.
 pub fn table(r: &VariantsReport) -> String {
     let mut s = format!(
-        "| variant | method | first solved per seed | median first solved | mean return, episodes 11–{} (± sample std over seeds) | its 95% interval | against the reference | last 5 episodes | mean H | decision median |\n|---|---|---|---:|---:|---|---|---:|---:|---:|\n",
+        "| variant | method | first solved per seed | median first solved | mean return, episodes 11–{} (± sample std over seeds) | its 95% interval | against the reference | last 5 episodes | mean H | decision median | decision mean |\n|---|---|---|---:|---:|---|---|---:|---:|---:|---:|\n",
         r.episodes
     );
     for v in &r.variants {
@@ -150,7 +150,7 @@ pub fn table(r: &VariantsReport) -> String {
                 .map(|e| e.map_or("—".into(), |e| e.to_string()))
                 .collect();
             s += &format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.3} ms |\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.3} ms | {} |\n",
                 v.name,
                 m.method,
                 solved.join(", "),
@@ -160,7 +160,9 @@ pub fn table(r: &VariantsReport) -> String {
                 cell(v.summary.reference.as_deref(), m.versus_reference.as_ref()),
                 plus_minus(m.final_return_mean, m.final_return_std, 1),
                 m.mean_horizon,
-                m.decision_us_median * 1e-3
+                m.decision_us_median * 1e-3,
+                m.decision_us_mean
+                    .map_or("—".to_string(), |us| format!("{:.3} ms", us * 1e-3))
             );
         }
     }
@@ -178,7 +180,7 @@ pub fn table(r: &VariantsReport) -> String {
 }
 
 fn figure(r: &VariantsReport) -> Figure {
-    let colours = [BLACK, BLUE, GREEN, ORANGE, RED, BLACK, BLUE];
+    let colours = [BLACK, BLUE, GREEN, ORANGE, RED];
     let e: Vec<f64> = (1..=r.episodes).map(|k| k as f64).collect();
     let mut fig = Figure::new(
         &format!(
@@ -189,9 +191,16 @@ fn figure(r: &VariantsReport) -> Figure {
     );
     for v in &r.variants {
         let mut p = Panel::new(&v.name, "episode", "return");
-        for (k, (m, c)) in v.summary.methods.iter().zip(colours).enumerate() {
-            // Rows past the palette's five colours are drawn dashed.
-            p = p.line(&m.method, e.clone(), m.return_mean.clone(), c, k >= 5);
+        // Rows past the palette's five colours reuse them, dashed: every row is drawn.
+        for (k, (m, &c)) in v
+            .summary
+            .methods
+            .iter()
+            .zip(colours.iter().cycle())
+            .enumerate()
+        {
+            let dashed = k >= colours.len();
+            p = p.line(&m.method, e.clone(), m.return_mean.clone(), c, dashed);
         }
         fig = fig.panel(p);
     }
