@@ -114,3 +114,57 @@ fn each_emotion_row_gets_a_verdict_on_each_claim_with_its_evidence() {
     let r7 = returns::summarise(task, "7", "caption", &methods[..2], &per_row[..2], 12);
     assert!(returns::claims(&r7).is_empty() && !returns::table(&r7).contains("claims"));
 }
+
+/// A row that holds its plans decides in a held step's time by the median but pays for every
+/// solve in the mean: the two decision claims part, and each is judged on its own numbers.
+#[test]
+fn held_plans_pass_the_median_claim_and_fail_the_mean_one() {
+    let with_means = |us: &[f64], means: &[f64]| -> Vec<RunReport> {
+        runs(&[-60.0, -61.0, -59.0, -62.0, -58.0], us)
+            .into_iter()
+            .zip(means)
+            .map(|(mut r, &m)| {
+                for (k, e) in r.episodes.iter_mut().enumerate() {
+                    e.decision_us_mean = Some(if k == 0 { 1e6 } else { m });
+                }
+                r
+            })
+            .collect()
+    };
+    let methods = [Method::Mb { horizon: 6 }, Method::Emotion];
+    let per_row = [
+        with_means(
+            &[990.0, 1000.0, 1010.0, 1005.0, 995.0],
+            &[1000.0, 1010.0, 990.0, 1005.0, 995.0],
+        ),
+        with_means(
+            &[1.0, 1.2, 0.9, 1.1, 0.8],
+            &[2500.0, 2400.0, 2600.0, 2450.0, 2550.0],
+        ),
+    ];
+    let task = TaskName {
+        name: "jaco",
+        mb_horizon: 6,
+    };
+    let r = returns::summarise(task, "12", "caption", &methods, &per_row, 12);
+    assert_eq!(r.methods[1].decision_us_mean_per_seed.len(), 5);
+    let checks = returns::claims(&r);
+    let verdict = |claim| checks.iter().find(|c| c.claim == claim).map(|c| c.verdict);
+    assert_eq!(verdict(Claim::DecidesFasterThanMb), Some(Verdict::Holds));
+    assert_eq!(verdict(Claim::CheaperInAllThanMb), Some(Verdict::Reversed));
+    let mean = checks
+        .iter()
+        .find(|c| c.claim == Claim::CheaperInAllThanMb)
+        .unwrap();
+    assert!(
+        (mean.difference - 1500.0).abs() < 1e-9,
+        "{}",
+        mean.difference
+    );
+    let t = text(r.seeds, &checks);
+    assert!(
+        t.contains("spends less time deciding than MB (H = 6): decision mean (µs) +1500"),
+        "{t}"
+    );
+    assert!(t.contains("(250.0% of its time)"), "{t}");
+}

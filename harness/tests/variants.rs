@@ -112,6 +112,7 @@ fn summary(first_solved: Vec<Option<usize>>) -> MethodSummary {
         decision_us_p99: 0.0,
         decision_us_per_seed: Vec::new(),
         decision_us_mean: None,
+        decision_us_mean_per_seed: Vec::new(),
         return_mean: Vec::new(),
         return_std: Vec::new(),
         final_distance: None,

@@ -28,6 +28,9 @@ pub enum Claim {
     HigherRewardThanMb,
     /// A lower per-seed median decision time than the reference MB row.
     DecidesFasterThanMb,
+    /// A lower per-seed mean decision time than the reference MB row: what planning costs in
+    /// all, which plans held between solves (a held step is the median) cannot hide.
+    CheaperInAllThanMb,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -59,9 +62,11 @@ pub struct ClaimCheck {
 pub struct Row<'a> {
     pub label: &'a str,
     pub kind: Method,
-    /// Per seed: the mean return over episodes 11 to the end, and the median decision time (µs).
+    /// Per seed: the mean return over episodes 11 to the end, the median decision time (µs)
+    /// and the mean decision time (µs; empty where the reports predate it).
     pub returns: &'a [f64],
     pub decisions: &'a [f64],
+    pub decision_means: &'a [f64],
 }
 
 /// Every claim the figure's rows allow: nothing without an emotion-modulated row, the MF claim
@@ -77,6 +82,9 @@ pub fn check(rows: &[Row], reference: Option<&str>) -> Vec<ClaimCheck> {
         if let Some(mb) = reference {
             checks.push(one(row, mb, Claim::HigherRewardThanMb));
             checks.push(one(row, mb, Claim::DecidesFasterThanMb));
+            if !row.decision_means.is_empty() && !mb.decision_means.is_empty() {
+                checks.push(one(row, mb, Claim::CheaperInAllThanMb));
+            }
         }
     }
     checks
@@ -88,6 +96,7 @@ fn one(row: &Row, other: &Row, claim: Claim) -> ClaimCheck {
     let (a, b, sign) = match claim {
         Claim::LearnsFasterThanMf | Claim::HigherRewardThanMb => (row.returns, other.returns, 1.0),
         Claim::DecidesFasterThanMb => (row.decisions, other.decisions, -1.0),
+        Claim::CheaperInAllThanMb => (row.decision_means, other.decision_means, -1.0),
     };
     let interval = bootstrap_difference_interval(a, b, 0.95, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED);
     let welch_p = welch_t(a, b).map(|t| t.p_value);
@@ -130,9 +139,12 @@ pub fn text(seeds: usize, checks: &[ClaimCheck]) -> String {
             }
             Claim::HigherRewardThanMb => ("earns more than", "mean return over episodes 11–end", 1),
             Claim::DecidesFasterThanMb => ("decides faster than", "decision median (µs)", 0),
+            Claim::CheaperInAllThanMb => {
+                ("spends less time deciding than", "decision mean (µs)", 0)
+            }
         };
         let ratio = match c.claim {
-            Claim::DecidesFasterThanMb => format!(
+            Claim::DecidesFasterThanMb | Claim::CheaperInAllThanMb => format!(
                 " ({:.1}% of its time)",
                 100.0 * (c.against_mean + c.difference) / c.against_mean
             ),

@@ -51,6 +51,10 @@ pub struct MethodSummary {
     /// the per-episode means.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub decision_us_mean: Option<f64>,
+    /// Per seed: the mean of its decisions after the warm-up (µs; empty where a report
+    /// predates the per-episode means).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub decision_us_mean_per_seed: Vec<f64>,
     pub return_mean: Vec<f64>,
     pub return_std: Vec<f64>,
     /// Reaching tasks: mean and sample std over seeds of the mean final distance (m) of the last 5
@@ -203,6 +207,19 @@ pub fn summarise(
         let decision_us_mean = means
             .filter(|m| !m.is_empty())
             .map(|m| m.iter().sum::<f64>() / m.len() as f64);
+        let per_seed_means: Option<Vec<f64>> = runs
+            .iter()
+            .map(|r| {
+                let m: Option<Vec<f64>> = r
+                    .episodes
+                    .iter()
+                    .skip(1)
+                    .map(|e| e.decision_us_mean)
+                    .collect();
+                m.filter(|m| !m.is_empty())
+                    .map(|m| m.iter().sum::<f64>() / m.len() as f64)
+            })
+            .collect();
         summaries.push(MethodSummary {
             method: label(method),
             kind: *method,
@@ -224,6 +241,7 @@ pub fn summarise(
             decision_us_p99: p99,
             decision_us_per_seed,
             decision_us_mean,
+            decision_us_mean_per_seed: per_seed_means.unwrap_or_default(),
             return_mean,
             return_std,
             final_distance,
@@ -394,6 +412,7 @@ pub fn claims(r: &ExperimentReport) -> Vec<super::claims::ClaimCheck> {
             kind: m.kind,
             returns: &m.return_from_11_per_seed,
             decisions: &m.decision_us_per_seed,
+            decision_means: &m.decision_us_mean_per_seed,
         })
         .collect();
     super::claims::check(&rows, r.reference.as_deref())
