@@ -89,6 +89,29 @@ fn a_variant_that_breaks_the_task_files_checks_is_refused() {
     assert!(plant_for(t).is_err());
 }
 
+/// One variant of 30-episode runs on the cart-pole, its rows as given.
+fn variant_report(
+    name: &str,
+    methods: Vec<MethodSummary>,
+    seeds: usize,
+    reference: Option<&str>,
+) -> limbic_harness::jobs::experiment::variants::VariantReport {
+    limbic_harness::jobs::experiment::variants::VariantReport {
+        name: name.into(),
+        description: String::new(),
+        set: serde_json::Map::new(),
+        summary: limbic_harness::jobs::experiment::returns::ExperimentReport {
+            figure: "variants".into(),
+            caption: String::new(),
+            task: "cartpole".into(),
+            seeds,
+            episodes: 30,
+            reference: reference.map(str::to_string),
+            methods,
+        },
+    }
+}
+
 fn summary(first_solved: Vec<Option<usize>>) -> MethodSummary {
     MethodSummary {
         method: "m".into(),
@@ -165,9 +188,8 @@ fn a_variants_figure_can_be_reduced_to_the_variants_named() {
 /// 6% of the reference's, the decision takes 25% of the reference's.
 #[test]
 fn the_targets_count_each_criterion_per_variant() {
-    use limbic_harness::jobs::experiment::returns::ExperimentReport;
     use limbic_harness::jobs::experiment::variant_targets::{meets, meets_in_mean, table, tally};
-    use limbic_harness::jobs::experiment::variants::{VariantReport, VariantsReport};
+    use limbic_harness::jobs::experiment::variants::VariantsReport;
     let row = |label: &str, kind: Method, solved: Vec<Option<usize>>, ret: f64, us: f64| {
         let mut m = summary(solved);
         m.method = label.into();
@@ -178,20 +200,7 @@ fn the_targets_count_each_criterion_per_variant() {
         m
     };
     let mb = |solved, ret| row("MB (H = 6)", Method::Mb { horizon: 6 }, solved, ret, 1000.0);
-    let variant = |name: &str, methods: Vec<MethodSummary>| VariantReport {
-        name: name.into(),
-        description: String::new(),
-        set: serde_json::Map::new(),
-        summary: ExperimentReport {
-            figure: "variants".into(),
-            caption: String::new(),
-            task: "cartpole".into(),
-            seeds: 3,
-            episodes: 30,
-            reference: Some("MB (H = 6)".into()),
-            methods,
-        },
-    };
+    let variant = |name: &str, methods| variant_report(name, methods, 3, Some("MB (H = 6)"));
     let e = "emotion-modulated";
     let report = VariantsReport {
         figure: "variants".into(),
@@ -276,8 +285,7 @@ fn the_targets_count_each_criterion_per_variant() {
 /// figure of numerics 2 silently dropped its eighth and ninth rows, `warm_gate` among them).
 #[test]
 fn the_variants_figure_draws_every_row() {
-    use limbic_harness::jobs::experiment::returns::ExperimentReport;
-    use limbic_harness::jobs::experiment::variants::{write, VariantReport, VariantsReport};
+    use limbic_harness::jobs::experiment::variants::{write, VariantsReport};
     let labels: Vec<String> = (0..9).map(|k| format!("row number {k}")).collect();
     let methods = labels
         .iter()
@@ -295,20 +303,7 @@ fn the_variants_figure_draws_every_row() {
         task: "cartpole".into(),
         seeds: 1,
         episodes: 30,
-        variants: vec![VariantReport {
-            name: "v".into(),
-            description: String::new(),
-            set: serde_json::Map::new(),
-            summary: ExperimentReport {
-                figure: "variants".into(),
-                caption: String::new(),
-                task: "cartpole".into(),
-                seeds: 1,
-                episodes: 30,
-                reference: None,
-                methods,
-            },
-        }],
+        variants: vec![variant_report("v", methods, 1, None)],
     };
     let dir = std::env::temp_dir().join(format!("limbic-variants-rows-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
