@@ -199,14 +199,8 @@ pub fn summarise(
                 m.get(m.len() / 2).copied().unwrap_or(f64::NAN)
             })
             .collect();
-        // Episodes have equal lengths, so the mean of their means is the mean decision.
-        let means: Option<Vec<f64>> = runs
-            .iter()
-            .flat_map(|r| r.episodes.iter().skip(1).map(|e| e.decision_us_mean))
-            .collect();
-        let decision_us_mean = means
-            .filter(|m| !m.is_empty())
-            .map(|m| m.iter().sum::<f64>() / m.len() as f64);
+        // Episodes have equal lengths, and a figure's runs equal counts of them, so the mean of
+        // the per-seed means of the episodes' means is the mean decision.
         let per_seed_means: Option<Vec<f64>> = runs
             .iter()
             .map(|r| {
@@ -220,6 +214,10 @@ pub fn summarise(
                     .map(|m| m.iter().sum::<f64>() / m.len() as f64)
             })
             .collect();
+        let decision_us_mean = per_seed_means
+            .as_ref()
+            .filter(|m| !m.is_empty())
+            .map(|m| m.iter().sum::<f64>() / m.len() as f64);
         summaries.push(MethodSummary {
             method: label(method),
             kind: *method,
