@@ -152,6 +152,14 @@ pub struct ControllerConfig {
     /// setting of its own (`emotion.replan_every`).
     #[serde(default = "every_decision", skip_serializing_if = "is_every_decision")]
     pub replan_every: usize,
+    /// End a held plan (`replan_every`) early when the state has left it: when some component
+    /// of x is farther from the step's nominal x̄_j than this many times the typical one-step
+    /// change of that component (the model's Δx normalisation), the decision solves instead of
+    /// acting the plan's feedback law. Null: a plan is held for its steps whatever happens —
+    /// the fixed schedule. With it, a long `replan_every` holds plans only while they track,
+    /// as an event-triggered MPC replans on a tracking error rather than a clock.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hold_tolerance: Option<f64>,
     /// Control periods between a decision and the period its action is applied in: 0 for a
     /// master that steps the controller before the plant with its fresh output (Gauss-Seidel),
     /// 1 for one that steps every FMU from the previous values (Jacobi). See `Agent::act_after`.
@@ -217,6 +225,9 @@ impl ControllerConfig {
         }
         c.count("action_delay", self.action_delay, 0, 1)?;
         c.count("replan_every", self.replan_every, 1, self.max_horizon)?;
+        if let Some(t) = self.hold_tolerance {
+            c.in_range("hold_tolerance", t, 0.0, 1e12)?;
+        }
         if let Some(n) = self.takeover_steps {
             c.count("takeover_steps", n, 0, 1 << 40)?;
         }

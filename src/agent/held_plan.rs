@@ -62,6 +62,20 @@ impl HeldPlan {
         self.next = 0;
     }
 
+    /// How far x is from the next held step's nominal state x̄_j: the largest |x_i − x̄_j,i| /
+    /// scale_i over the components (`controller.hold_tolerance` compares it with its bound).
+    /// The plan's feedback law is a first-order answer near x̄_j only; far from it the plan no
+    /// longer says what the next solve would.
+    pub fn deviation(&self, x: &[f64], scale: &[f64]) -> f64 {
+        let (n, j) = (self.n, self.next);
+        let xbar = &self.states[j * n..(j + 1) * n];
+        let mut worst: f64 = 0.0;
+        for i in 0..n {
+            worst = worst.max((x[i] - xbar[i]).abs() / scale[i].max(1e-12));
+        }
+        worst
+    }
+
     /// The next held step's control at x, clamped to the box, into `u`; the step is used up.
     pub fn act(&mut self, x: &[f64], (lower, upper): (&[f64], &[f64]), u: &mut [f64]) {
         let (n, m, j) = (self.n, self.m, self.next);
@@ -136,6 +150,21 @@ mod tests {
         p.act(&[5.0, 0.0], (&[-1.0], &[1.0]), &mut u);
         assert_eq!(u[0], 1.0);
         assert!(!p.is_active(), "two steps held, two used");
+    }
+
+    /// The deviation from the next nominal state, per component scale, worked out by hand.
+    #[test]
+    fn a_held_steps_deviation_is_the_largest_scaled_distance_from_its_nominal_state() {
+        let mut p = HeldPlan::new(2, 1, 3);
+        let states = [0.0, 0.0, 1.0, 2.0, 3.0, 4.0];
+        p.hold(&states, &[0.0, 0.0, 0.0], &[0.0; 6], 2);
+        // j = 1: x̄ = (1, 2); |1.5 − 1| / 0.25 = 2, |2 − 2| / 1 = 0.
+        assert_eq!(p.deviation(&[1.5, 2.0], &[0.25, 1.0]), 2.0);
+        assert_eq!(p.deviation(&[1.0, -1.0], &[0.25, 1.0]), 3.0);
+        let mut u = [0.0];
+        p.act(&[1.0, 2.0], (&[-1.0], &[1.0]), &mut u);
+        // j = 2: x̄ = (3, 4).
+        assert_eq!(p.deviation(&[3.0, 4.0], &[0.25, 1.0]), 0.0);
     }
 
     #[test]

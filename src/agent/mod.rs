@@ -147,7 +147,8 @@ impl Agent {
                     seconds: config.decision_budget_us.map(|us| us * 1e-6),
                     max_iterations: config.max_iterations_per_decision,
                 },
-            ),
+            )
+            .holding_within(config.hold_tolerance),
             replay: ReplayBuffer::new(n, m, config.replay_capacity),
             episodes_learned: 0,
             ahead: vec![0.0; n],

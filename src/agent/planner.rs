@@ -117,6 +117,9 @@ pub(super) struct Planner {
     /// `controller.replan_every`, and the last solve's steps held for the decisions until then.
     pub replan_every: usize,
     pub held: HeldPlan,
+    /// `controller.hold_tolerance`: how far (in typical one-step changes) the state may leave a
+    /// held plan before the decision solves instead.
+    pub hold_tolerance: Option<f64>,
 }
 
 impl Planner {
@@ -146,6 +149,26 @@ impl Planner {
             habit_action: vec![0.0; m],
             replan_every: replan_every.max(1),
             held: HeldPlan::new(n, m, replan_every.max(1) - 1),
+            hold_tolerance: None,
+        }
+    }
+
+    /// The planner with `controller.hold_tolerance`.
+    pub fn holding_within(mut self, tolerance: Option<f64>) -> Self {
+        self.hold_tolerance = tolerance;
+        self
+    }
+
+    /// Whether the held plan still says what to do at x: always without a tolerance, else while
+    /// x is within it of the step's nominal state, measured in the model's typical one-step
+    /// changes (the Δx normalisation's std per component).
+    fn held_on_track(&self, models: &Models<'_>, x: &[f64]) -> bool {
+        match self.hold_tolerance {
+            None => true,
+            Some(tolerance) => {
+                let (_, delta) = models.ensemble.normalizers();
+                self.held.deviation(x, &delta.std) <= tolerance
+            }
         }
     }
 
@@ -194,9 +217,12 @@ impl Planner {
             d.guide_seconds = t.elapsed().as_secs_f64();
             // The plan did not act this step: it no longer starts at the next state.
             self.forget_plan();
-        } else if self.held.is_active() {
+        } else if self.held.is_active() && self.held_on_track(models, x) {
             self.decide_held(models, x, h, d);
         } else {
+            // A plan the state has left is not held further: solve from here, warm-started by
+            // the plan's shifted controls.
+            self.held.clear();
             let anytime = self.budget.is_active();
             self.ilqr.limits = SolveLimits {
                 deadline: self
@@ -436,6 +462,41 @@ mod tests {
         // A habitual step or a forgotten plan ends a hold.
         planner.forget_plan();
         assert!(!planner.held.is_active());
+    }
+
+    /// With `hold_tolerance`, a state that has left the plan ends the hold: the decision
+    /// solves; a state on the plan is still held. Without it, the same state is held.
+    #[test]
+    fn a_state_that_has_left_the_plan_ends_the_hold_when_a_tolerance_is_set() {
+        let mut task = TaskConfig::from_json(
+            include_str!("../../models/cartpole.json"),
+            "models/cartpole.json",
+        )
+        .unwrap();
+        task.controller.replan_every = 3;
+        let x0 = [0.1, 0.0, 0.3, -0.9, 0.43];
+        let n = task.state_dim();
+        let run = |tolerance: Option<f64>, off: f64| {
+            let mut task = task.clone();
+            task.controller.hold_tolerance = tolerance;
+            let mut agent = Agent::new(&task, Method::Mb { horizon: 4 }, 3).unwrap();
+            let (planner, mut models) = agent.planner_and_models();
+            let mut d = Decision::default();
+            planner.decide(&mut models, &x0, 4, &mut d).unwrap();
+            let mut x1 = planner.ilqr.states(4)[n..2 * n].to_vec();
+            // The untrained model's Δx scale is 1 in every component.
+            x1[4] += off;
+            planner.decide(&mut models, &x1, 4, &mut d).unwrap();
+            (d.held, d.iterations)
+        };
+        assert_eq!(
+            run(None, 5.0),
+            (true, 0),
+            "no tolerance: held whatever the state"
+        );
+        assert!(run(Some(2.0), 1.5).0, "within the tolerance: held");
+        let (held, iterations) = run(Some(2.0), 2.5);
+        assert!(!held && iterations > 0, "off the plan: a new solve");
     }
 
     /// The emotion's own setting holds only the emotion-modulated controller's plans.
