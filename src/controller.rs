@@ -148,7 +148,8 @@ pub struct ControllerConfig {
     /// the nominal controls, states and iLQR gains of the j-th step of the last solve, as in
     /// receding-horizon iLQG (Tassa, Erez & Todorov 2012) — at the cost of a matrix-vector
     /// product. Only a plan of H ≥ 2 is held, for at most H − 1 steps; a habitual step, a new
-    /// episode or new networks end it (`agent::held_plan`). The emotion-modulated method has a
+    /// episode, new networks or, with `hold_tolerance`, a state that has left the plan end it
+    /// (`agent::held_plan`). The emotion-modulated method has a
     /// setting of its own (`emotion.replan_every`).
     #[serde(default = "every_decision", skip_serializing_if = "is_every_decision")]
     pub replan_every: usize,
