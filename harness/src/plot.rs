@@ -269,6 +269,17 @@ impl Figure {
     }
 }
 
+/// Where a note centred at `x` is drawn so that all of it stays over its plot area (`l` to
+/// `l + pw`): a note at the area's edge would otherwise run into the next panel's labels.
+fn note_centre(x: f64, text: &str, l: f64, pw: f64) -> f64 {
+    // 11-pixel text, a little narrower than the 12-pixel legends' CHAR_W.
+    let half = 0.5 * CHAR_W * 11.0 / 12.0 * text.chars().count() as f64;
+    if 2.0 * half >= pw {
+        return l + 0.5 * pw;
+    }
+    x.clamp(l + half, l + pw - half)
+}
+
 fn draw_panel(svg: &mut String, p: &Panel, id: usize, ox: f64, oy: f64) {
     let ((x0, x1), (y0, y1)) = p.ranges();
     let (l, t) = (ox + MARGIN_L, oy + MARGIN_T);
@@ -383,7 +394,7 @@ fn draw_panel(svg: &mut String, p: &Panel, id: usize, ox: f64, oy: f64) {
         let _ = writeln!(
             svg,
             r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="11" fill="#555">{}</text>"##,
-            sx(*x),
+            note_centre(sx(*x), text, l, pw),
             sy(*y),
             escape(text)
         );
@@ -478,6 +489,18 @@ mod tests {
         assert!(svg.contains("fig &amp; &lt;test&gt;"));
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
         assert!(!svg.contains("NaN"));
+    }
+
+    #[test]
+    fn a_note_at_the_plot_areas_edge_stays_over_it() {
+        let (l, pw) = (60.0, 300.0);
+        let text = "ee_x [m] -0.20 → 0.21"; // 21 characters, about 127 px at 11 px
+        let half = 0.5 * CHAR_W * 11.0 / 12.0 * 21.0;
+        assert_eq!(note_centre(l + pw, text, l, pw), l + pw - half);
+        assert_eq!(note_centre(l, text, l, pw), l + half);
+        assert_eq!(note_centre(l + 150.0, text, l, pw), l + 150.0);
+        // Wider than the area: centred on it.
+        assert_eq!(note_centre(l, &"x".repeat(100), l, pw), l + 150.0);
     }
 
     #[test]
