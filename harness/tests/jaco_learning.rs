@@ -7,10 +7,6 @@ use limbic_harness::plant::JacoArm;
 use limbic_harness::tasks;
 use std::path::PathBuf;
 
-/// `mb` with H = 4 brings the end-effector closer to the goal over the episodes. Measured with
-/// seed 0 and the default configuration, final distance per episode: 54.2 cm (episode 1, the
-/// random warm-up), 79.4, 20.8, 16.0, 15.8, 9.3 cm; return −101.6, −176.6, −41.5, −19.8,
-/// −18.2, −13.3.
 /// Six seeded episodes of `method` on the arm through the FMU, in `name` under the test's
 /// folder.
 fn six_episodes(method: Method, name: &str) -> limbic_harness::jobs::run::RunReport {
@@ -82,6 +78,10 @@ fn the_default_emotion_reaches_the_goal_by_episode_6() {
     }
 }
 
+/// `mb` with H = 4 brings the end-effector closer to the goal over the episodes. Measured with
+/// seed 0 and the default configuration, final distance per episode: 54.2 cm (episode 1, the
+/// random warm-up), 79.4, 20.8, 16.0, 15.8, 9.3 cm; return −101.6, −176.6, −41.5, −19.8,
+/// −18.2, −13.3.
 #[test]
 fn mb_with_horizon_4_brings_the_end_effector_closer_to_the_goal() {
     let report = six_episodes(Method::Mb { horizon: 4 }, "jaco-learning-mb4");
