@@ -114,10 +114,12 @@ fn a_short_change_experiment_runs_and_reports_the_episodes_after_the_change() {
     };
     assert_eq!(
         (r.change_episode, r.seeds, r.episodes, r.methods.len()),
-        (3, 2, 4, 6)
+        (3, 2, 4, 7)
     );
-    // Five methods, then the paper's wiring as a row of its own, its runs in their own folder.
+    // Five methods, then the paper's and the warm_gate wiring as rows of their own, their runs
+    // in their own folders.
     assert_eq!(r.methods[5].method, "emotion-modulated (paper wiring)");
+    assert_eq!(r.methods[6].method, "emotion-modulated (warm_gate wiring)");
     let wired: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.join("wiring_paper/emotion_h0_change/seed1/report.json"))
             .unwrap(),
@@ -142,7 +144,7 @@ fn a_short_change_experiment_runs_and_reports_the_episodes_after_the_change() {
         recompute::table(&recompute::summarise(&d).unwrap()),
         std::fs::read_to_string(out.join("change.md")).unwrap()
     );
-    assert_eq!(d.groups[0].rows.len(), 6);
+    assert_eq!(d.groups[0].rows.len(), 7);
     assert_eq!(
         d.groups[0].rows[5].set["controller.emotion.variant"], "paper",
         "a wiring's row records its settings"
