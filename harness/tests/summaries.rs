@@ -67,6 +67,8 @@ fn the_returns_summary_matches_the_hand_computation() {
     );
     let m = &r.methods[0];
     assert_eq!(m.first_solved, vec![Some(4), None], "1-based");
+    // Seed A is solved at indices 3 and 8, seed B never: 2 of the 24 episodes.
+    assert_eq!(m.solved_episodes, (2, 24));
     // Last 5 episodes (e = 7..11): A −100 + 5·9 = −55, B −200 + 10·9 = −110; the ± is the
     // sample deviation over seeds (divides by n − 1): 55/√2.
     close(m.final_return_mean, -82.5);
@@ -110,7 +112,10 @@ fn the_returns_summary_matches_the_hand_computation() {
         table.contains("| MB (H = 6) | 4, — | -71.2 ± 33.6 | ["),
         "{table}"
     );
-    assert!(table.contains("] | reference | -82.5 ± 38.9 |"), "{table}");
+    assert!(
+        table.contains("] | reference | -82.5 ± 38.9 | 2 of 24 |"),
+        "{table}"
+    );
     assert!(
         table.contains("| +10.0: p = 0.794 (Welch), 0.667 (U), n = 2/2 |"),
         "{table}"

@@ -118,6 +118,7 @@ fn summary(first_solved: Vec<Option<usize>>) -> MethodSummary {
         kind: limbic::agent::Method::Emotion,
         horizon: 0,
         first_solved,
+        solved_episodes: (0, 0),
         final_return_mean: 0.0,
         final_return_std: 0.0,
         return_from_11_mean: 0.0,

@@ -22,6 +22,11 @@ pub struct MethodSummary {
     pub horizon: usize,
     /// Per seed: the first solved episode (1-based), if any.
     pub first_solved: Vec<Option<usize>>,
+    /// Solved episodes over every seed, and the episodes run: a row whose returns are level
+    /// with another's can still hold the goal far less often (a pole kept near the top but
+    /// dipping under the criterion's angle), which the mean return alone hides.
+    #[serde(default)]
+    pub solved_episodes: (usize, usize),
     /// Mean and sample std over seeds of the mean return of the last 5 episodes.
     pub final_return_mean: f64,
     pub final_return_std: f64,
@@ -226,6 +231,12 @@ pub fn summarise(
                 .iter()
                 .map(|r| r.first_solved_episode.map(|e| e + 1))
                 .collect(),
+            solved_episodes: (
+                runs.iter()
+                    .map(|r| r.episodes.iter().filter(|e| e.solved).count())
+                    .sum(),
+                runs.iter().map(|r| r.episodes.len()).sum(),
+            ),
             final_return_mean: fm,
             final_return_std: fs,
             return_from_11_mean: m11,
@@ -352,12 +363,12 @@ fn figure(r: &ExperimentReport) -> Figure {
 pub fn table(r: &ExperimentReport) -> String {
     let reaching = r.methods.iter().any(|m| m.final_distance.is_some());
     let mut s = String::from(
-        "| method | first solved episode per seed | mean return, episodes 11–end (mean ± sample std over seeds) | its 95% interval | against the reference | final return (last 5 episodes, mean ± sample std) |",
+        "| method | first solved episode per seed | mean return, episodes 11–end (mean ± sample std over seeds) | its 95% interval | against the reference | final return (last 5 episodes, mean ± sample std) | solved episodes |",
     );
     if reaching {
         s += " final distance (last 5 episodes) |";
     }
-    s += " mean H | decision median | decision mean | decision p99 (worst episode) |\n|---|---|---|---|---|---|";
+    s += " mean H | decision median | decision mean | decision p99 (worst episode) |\n|---|---|---|---|---|---|---:|";
     if reaching {
         s += "---|";
     }
@@ -369,13 +380,15 @@ pub fn table(r: &ExperimentReport) -> String {
             .map(|e| e.map_or("—".into(), |e| e.to_string()))
             .collect();
         s += &format!(
-            "| {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} of {} |",
             m.method,
             solved.join(", "),
             plus_minus(m.return_from_11_mean, m.return_from_11_std, 1),
             m.return_from_11_spread.interval_cell(),
             cell(r.reference.as_deref(), m.versus_reference.as_ref()),
             plus_minus(m.final_return_mean, m.final_return_std, 1),
+            m.solved_episodes.0,
+            m.solved_episodes.1,
         );
         if reaching {
             s += &m.final_distance.map_or(" — |".to_string(), |(d, sd)| {
