@@ -16,8 +16,16 @@ fn task(every: usize) -> TaskConfig {
         "models/cartpole.json",
     )
     .unwrap();
-    t.controller.emotion.deliberation_every = every;
-    t.controller.emotion.deliberation_gain = 15.0;
+    // The probe alone, on the settings' plain defaults (the task file's own emotion also sets
+    // a floor, a scale, warm probes and held plans, which the tests below set where they test
+    // them).
+    let e = &mut t.controller.emotion;
+    e.deliberation_every = every;
+    e.deliberation_gain = 15.0;
+    e.deliberation_scale = 0.05;
+    e.deliberation_floor = 0.0;
+    e.deliberation_warm = false;
+    e.replan_every = None;
     t
 }
 

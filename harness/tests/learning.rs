@@ -45,10 +45,10 @@ fn mb_with_horizon_6_solves_the_swing_up_by_episode_8() {
     assert!(out.join("report.json").exists() && out.join("learning_curve.svg").exists());
 }
 
-/// The emotion-modulated controller (the default method, limbic's wiring) learns the swing-up
-/// and really modulates: its mean horizon is below H_max and above 0. Measured with seed 0:
-/// first solved episode 7, mean horizon 1.7 over episodes 2–7 (numerics version 2; 2.2 before);
-/// the test allows twice the
+/// The emotion-modulated controller (the default method and wiring: warm probes of the value of
+/// deliberation, scale 0.5) learns the swing-up and really modulates: its mean horizon is below
+/// H_max and above 0. Measured with seed 0: first solved episode 7, mean horizon 2.33 over
+/// episodes 2–7 (the former default without probes: 7 and 1.7); the test allows twice the
 /// episodes.
 #[test]
 fn the_emotion_modulated_controller_solves_by_episode_14_and_modulates() {

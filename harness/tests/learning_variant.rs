@@ -69,10 +69,10 @@ fn mb_with_horizon_6_solves_the_held_out_variant_by_episode_10() {
     assert!(first.is_some_and(|e| e <= 10), "{first:?}");
 }
 
-/// limbic's emotion (the default configuration) on the variant. Measured with seed 0 since the
-/// methods share their warm-up (numerics versions 1 and 2): first solved at episode 7; before,
-/// with a warm-up of its own, 17 (seed 1: 26), the failure issue 23 is about. The test allows
-/// twice 7.
+/// limbic's emotion (the default configuration: warm probes of the value of deliberation, scale
+/// 0.5) on the variant. Measured with seed 0 (numerics version 2): first solved at episode 8
+/// (the former default without probes: 7; before the methods shared their warm-up, 17, seed 1:
+/// 26, the failure issue 23 is about). The test allows 14, under twice 8.
 #[test]
 fn the_default_emotion_solves_the_held_out_variant_by_episode_14() {
     let first = first_solved(held_out(None), Method::Emotion, 0, 14, "variant-emotion");

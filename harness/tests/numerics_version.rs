@@ -13,7 +13,7 @@ use limbic_harness::tasks;
 use std::path::PathBuf;
 
 /// A machine class, the version its fingerprints were recorded at, and one per method.
-type Record = (&'static str, u32, [(&'static str, u64); 3]);
+type Record = (&'static str, u32, [(&'static str, u64); 4]);
 
 /// Per class of machine ([`limbic::numerics_class`]: the f64 products run through faer,
 /// whose kernels, and so the order of a sum's terms, follow the vector extensions) the version
@@ -23,13 +23,20 @@ type Record = (&'static str, u32, [(&'static str, u64); 3]);
 /// did not yet depend on the actor's DPG step). Version 1's two-episode fingerprints were the
 /// same on the AVX2 and the AVX-512 class; version 2's are recorded on AVX-512 only. A class
 /// without a record here checks repeatability only.
+///
+/// The emotion runs twice: with the task file's wiring (`emotion`, which a change of the task
+/// file's defaults changes without a change of the numerics: the reuse of stored runs compares
+/// their configurations on its own) and with the emotion's settings pinned to the wiring
+/// without probes (`emotion_no_probe`, the cart-pole's default until 2026-12-22, whose
+/// fingerprint was recorded then as `emotion`): that one changes only with the numerics.
 const RECORDS: [Record; 1] = [(
     "x86_64 avx2+fma, avx512f",
     2,
     [
         ("mf", 0xC7D5_0C14_7400_2689),
         ("mb_h2", 0x81C2_3DC7_A93F_1D88),
-        ("emotion", 0xE5AC_775D_8AA1_374D),
+        ("emotion_no_probe", 0xE5AC_775D_8AA1_374D),
+        ("emotion", 0xEC34_2BC4_33B2_430A),
     ],
 )];
 
@@ -37,7 +44,17 @@ const SEED: u64 = 4;
 const EPISODES: usize = 3;
 
 fn run_method(method: Method, name: &str) -> RunReport {
-    let task = tasks::load("cartpole").unwrap();
+    let mut task = tasks::load("cartpole").unwrap();
+    if name == "emotion_no_probe" {
+        let e = &mut task.controller.emotion;
+        (
+            e.deliberation_every,
+            e.deliberation_gain,
+            e.deliberation_floor,
+        ) = (0, 0.0, 0.0);
+        (e.deliberation_scale, e.deliberation_warm) = (0.05, false);
+        (e.replan_every, e.all_or_none) = (None, false);
+    }
     let mut plant = plant_for(task).unwrap();
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("numerics-{name}"));
     let options = RunOptions {
@@ -69,6 +86,7 @@ fn seeded_runs_give_the_fingerprints_recorded_for_this_numerics_version() {
     let methods = [
         ("mf", Method::Mb { horizon: 0 }),
         ("mb_h2", Method::Mb { horizon: 2 }),
+        ("emotion_no_probe", Method::Emotion),
         ("emotion", Method::Emotion),
     ];
     let reports: Vec<RunReport> = methods.iter().map(|(n, m)| run_method(*m, n)).collect();
@@ -95,7 +113,7 @@ fn seeded_runs_give_the_fingerprints_recorded_for_this_numerics_version() {
     let Some((_, recorded_at, fingerprints)) = RECORDS.iter().find(|(c, _, _)| *c == class) else {
         // Repeatability still holds here, bit for bit; no bits are recorded for this class.
         let again = fingerprint(&run_method(Method::Emotion, "emotion-again"));
-        assert_eq!(again, measured[2].1, "a repeat gave other numbers");
+        assert_eq!(again, measured[3].1, "a repeat gave other numbers");
         println!("no fingerprints recorded for this {class}: not compared (record the above)");
         return;
     };

@@ -116,10 +116,13 @@ fn a_short_change_experiment_runs_and_reports_the_episodes_after_the_change() {
         (r.change_episode, r.seeds, r.episodes, r.methods.len()),
         (3, 2, 4, 8)
     );
-    // Five methods, then the paper's, the warm_s05 and the warm_gate wiring as rows of their
-    // own, their runs in their own folders.
+    // Five methods, then the paper's, the former default's (without probes) and the warm_gate
+    // wiring as rows of their own, their runs in their own folders.
     assert_eq!(r.methods[5].method, "emotion-modulated (paper wiring)");
-    assert_eq!(r.methods[6].method, "emotion-modulated (warm_s05 wiring)");
+    assert_eq!(
+        r.methods[6].method,
+        "emotion-modulated (limbic_no_probe wiring)"
+    );
     assert_eq!(r.methods[7].method, "emotion-modulated (warm_gate wiring)");
     let wired: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(out.join("wiring_paper/emotion_h0_change/seed1/report.json"))
