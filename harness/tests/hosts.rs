@@ -222,8 +222,9 @@ fn the_fmpy_master_loop_reproduces_limbic_run_bit_for_bit() {
     assert_eq!(returns, expected);
 }
 
-/// Seed 0 on the full cart-pole task (measured: returns −581.8, −260.8, −356.0, −194.0,
-/// −202.8; episode 1 is the random warm-up).
+/// Seed 0 on the full cart-pole task (measured with the default emotion of 2026-12-22, numerics
+/// version 2: returns −465.8, −299.2, −265.6, −201.6, −175.1, those of `limbic run`; episode 1
+/// is the random warm-up).
 #[test]
 fn the_fmpy_master_loop_learns_over_five_episodes() {
     let task = limbic_harness::tasks::load("cartpole").unwrap();
@@ -236,6 +237,7 @@ fn the_fmpy_master_loop_learns_over_five_episodes() {
         &controller.with_extension("json"),
     );
     assert_eq!(r.len(), 5);
+    println!("fmpy returns: {r:?}");
     let (first, last) = ((r[0] + r[1]) / 2.0, (r[3] + r[4]) / 2.0);
     assert!(
         last > first + 50.0 && r[4] > r[0],
