@@ -7,6 +7,7 @@
 //! the same networks and the same warm-up episode.
 
 use limbic::agent::Method;
+use limbic_harness::jobs::experiment::figures::{figure_spec, task_with, FigureSpec};
 use limbic_harness::jobs::run::{run, Backend, RunOptions, RunReport};
 use limbic_harness::plant::plant_for;
 use limbic_harness::tasks;
@@ -26,9 +27,9 @@ type Record = (&'static str, u32, [(&'static str, u64); 4]);
 ///
 /// The emotion runs twice: with the task file's wiring (`emotion`, which a change of the task
 /// file's defaults changes without a change of the numerics: the reuse of stored runs compares
-/// their configurations on its own) and with the emotion's settings pinned to the wiring
-/// without probes (`emotion_no_probe`, the cart-pole's default until 2026-12-22, whose
-/// fingerprint was recorded then as `emotion`): that one changes only with the numerics.
+/// their configurations on its own) and with Fig. 8's wiring `limbic_no_probe`
+/// (`emotion_no_probe`, the cart-pole's default until 2026-12-22, whose fingerprint was
+/// recorded then as `emotion`): that one changes only with the numerics.
 const RECORDS: [Record; 1] = [(
     "x86_64 avx2+fma, avx512f",
     2,
@@ -46,14 +47,15 @@ const EPISODES: usize = 3;
 fn run_method(method: Method, name: &str) -> RunReport {
     let mut task = tasks::load("cartpole").unwrap();
     if name == "emotion_no_probe" {
-        let e = &mut task.controller.emotion;
-        (
-            e.deliberation_every,
-            e.deliberation_gain,
-            e.deliberation_floor,
-        ) = (0, 0.0, 0.0);
-        (e.deliberation_scale, e.deliberation_warm) = (0.05, false);
-        (e.replan_every, e.all_or_none) = (None, false);
+        // Fig. 8's wiring of that name: the task file's own settings for it, not a copy here.
+        let FigureSpec::Returns { wirings, .. } = figure_spec(&task, "8").unwrap() else {
+            panic!("the cart-pole's Fig. 8 is a returns figure");
+        };
+        let w = wirings
+            .iter()
+            .find(|w| w.name == "limbic_no_probe")
+            .unwrap();
+        task = task_with(&task, &w.set, &w.name).unwrap();
     }
     let mut plant = plant_for(task).unwrap();
     let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("numerics-{name}"));
